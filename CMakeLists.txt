@@ -1,0 +1,53 @@
+# yawsweep: power of a yawed wind turbine under sheared and veered inflow,
+# swept over a grid by workers over Cyclone DDS and served as lookup tables.
+cmake_minimum_required(VERSION 3.22)
+project(yawsweep VERSION 0.1.0 LANGUAGES C)
+
+set(CMAKE_C_STANDARD 11)
+set(CMAKE_C_STANDARD_REQUIRED ON)
+set(CMAKE_C_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE RelWithDebInfo CACHE STRING "Build type" FORCE)
+endif()
+
+option(YS_WERROR "Treat compiler warnings as errors" OFF)
+option(YS_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(YS_BUILD_TESTS "Build the test suite" ON)
+option(YS_FUZZ "Build libFuzzer targets (needs clang)" OFF)
+
+# Same bits on every host: no floating-point contraction into FMA, no fast-math.
+# A table filled by many machines must not depend on which one filled a cell.
+add_compile_options(-Wall -Wextra -ffp-contract=off -fno-fast-math)
+# M_PI and POSIX calls (clock_gettime, fork, ...) with C11.
+add_compile_definitions(_DEFAULT_SOURCE _POSIX_C_SOURCE=200809L)
+if(YS_WERROR)
+  add_compile_options(-Werror)
+endif()
+if(YS_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer
+                      -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+if(YS_FUZZ)
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+find_package(PkgConfig REQUIRED)
+find_package(NLopt REQUIRED)
+pkg_check_modules(YAML REQUIRED IMPORTED_TARGET yaml-0.1)
+pkg_check_modules(GSL REQUIRED IMPORTED_TARGET gsl)
+find_path(CSV_INCLUDE_DIR csv.h REQUIRED)
+find_library(CSV_LIBRARY csv REQUIRED)
+
+# Where the shared reference data sits (tests read it, never copy it).
+set(YS_SHARED_DIR "${CMAKE_SOURCE_DIR}/../shared" CACHE PATH "Path to ../shared")
+
+add_subdirectory(libcore)
+add_subdirectory(cli)
+
+if(YS_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()

@@ -1,0 +1,1 @@
+/* induction.c: being written. */

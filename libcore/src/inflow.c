@@ -1,0 +1,1 @@
+/* inflow.c: being written. */

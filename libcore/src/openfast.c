@@ -1,0 +1,1 @@
+/* openfast.c: being written. */

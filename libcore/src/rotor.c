@@ -1,0 +1,1 @@
+/* rotor.c: being written. */

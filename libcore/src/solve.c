@@ -1,0 +1,1 @@
+/* solve.c: being written. */

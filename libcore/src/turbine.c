@@ -1,0 +1,174 @@
+/* turbine.c: turbine storage, validation and hashing, and the dispatch
+ * between the built-in turbine and a YAML file. */
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "yawsweep/turbine.h"
+
+int ys_turbine_alloc(ys_turbine *t, size_t n_nodes, size_t n_polars)
+{
+  if (t == NULL || n_nodes < 2 || n_polars < 1)
+    return YS_ERR_INVAL;
+  t->node_r = calloc(n_nodes, sizeof(double));
+  t->node_chord = calloc(n_nodes, sizeof(double));
+  t->node_twist = calloc(n_nodes, sizeof(double));
+  t->node_polar = calloc(n_nodes, sizeof(size_t));
+  t->polars = calloc(n_polars, sizeof(ys_polar));
+  if (!t->node_r || !t->node_chord || !t->node_twist || !t->node_polar || !t->polars) {
+    free(t->node_r);
+    free(t->node_chord);
+    free(t->node_twist);
+    free(t->node_polar);
+    free(t->polars);
+    t->node_r = t->node_chord = t->node_twist = NULL;
+    t->node_polar = NULL;
+    t->polars = NULL;
+    return YS_ERR_NOMEM;
+  }
+  t->n_nodes = n_nodes;
+  t->n_polars = n_polars;
+  return YS_OK;
+}
+
+void ys_turbine_free(ys_turbine *t)
+{
+  if (t == NULL)
+    return;
+  free(t->node_r);
+  free(t->node_chord);
+  free(t->node_twist);
+  free(t->node_polar);
+  if (t->polars)
+    for (size_t i = 0; i < t->n_polars; i++)
+      ys_polar_free(&t->polars[i]);
+  free(t->polars);
+  memset(t, 0, sizeof(*t));
+}
+
+int ys_turbine_copy(ys_turbine *dst, const ys_turbine *src)
+{
+  *dst = *src;
+  dst->node_r = dst->node_chord = dst->node_twist = NULL;
+  dst->node_polar = NULL;
+  dst->polars = NULL;
+  dst->n_nodes = dst->n_polars = 0;
+  int rc = ys_turbine_alloc(dst, src->n_nodes, src->n_polars);
+  if (rc != YS_OK)
+    return rc;
+  memcpy(dst->node_r, src->node_r, src->n_nodes * sizeof(double));
+  memcpy(dst->node_chord, src->node_chord, src->n_nodes * sizeof(double));
+  memcpy(dst->node_twist, src->node_twist, src->n_nodes * sizeof(double));
+  memcpy(dst->node_polar, src->node_polar, src->n_nodes * sizeof(size_t));
+  for (size_t i = 0; i < src->n_polars; i++) {
+    if ((rc = ys_polar_copy(&dst->polars[i], &src->polars[i])) != YS_OK) {
+      ys_turbine_free(dst);
+      return rc;
+    }
+  }
+  return YS_OK;
+}
+
+static int check_scalar(ys_diag *d, const char *where, const char *field, double v, double lo,
+                        int lo_open, double hi)
+{
+  if (!isfinite(v))
+    return ys_diag_set(d, YS_ERR_NONFINITE, where, 0, field, "must be a finite number");
+  if ((lo_open ? !(v > lo) : !(v >= lo)) || !(v <= hi))
+    return ys_diag_set(d, YS_ERR_RANGE, where, 0, field, "%g is outside %s%g, %g]", v,
+                       lo_open ? "(" : "[", lo, hi);
+  return YS_OK;
+}
+
+int ys_turbine_check(const ys_turbine *t, const char *where, ys_diag *d)
+{
+  int rc;
+  if (t->n_blades < 1 || t->n_blades > 20)
+    return ys_diag_set(d, YS_ERR_RANGE, where, 0, "blades", "blade count %d is outside [1, 20]",
+                       t->n_blades);
+  if ((rc = check_scalar(d, where, "tip_radius", t->r_tip, 0.0, 1, 1000.0)) ||
+      (rc = check_scalar(d, where, "hub_radius", t->r_hub, 0.0, 0, t->r_tip)) ||
+      (rc = check_scalar(d, where, "hub_height", t->z_hub, t->r_tip, 1, 2000.0)) ||
+      (rc = check_scalar(d, where, "air_density", t->rho, 0.0, 1, 10.0)) ||
+      (rc = check_scalar(d, where, "gain", t->k0, 0.0, 1, 1e15)) ||
+      (rc = check_scalar(d, where, "pitch_deg", t->pitch, -M_PI / 2, 0, M_PI / 2)) ||
+      (rc = check_scalar(d, where, "gearbox_ratio", t->gearbox_ratio, 0.0, 1, 1e4)))
+    return rc;
+  if (!(t->r_hub < t->r_tip))
+    return ys_diag_set(d, YS_ERR_RANGE, where, 0, "hub_radius",
+                       "hub radius %g must be below the tip radius %g", t->r_hub, t->r_tip);
+  if (t->n_nodes < 2 || !t->node_r)
+    return ys_diag_set(d, YS_ERR_RANGE, where, 0, "blade", "at least 2 blade nodes needed");
+  if (t->n_polars < 1 || !t->polars)
+    return ys_diag_set(d, YS_ERR_RANGE, where, 0, "airfoils", "at least one polar needed");
+  const double tol = 1e-6 * t->r_tip;
+  for (size_t i = 0; i < t->n_nodes; i++) {
+    const double r = t->node_r[i], c = t->node_chord[i], tw = t->node_twist[i];
+    if (!isfinite(r) || !isfinite(c) || !isfinite(tw))
+      return ys_diag_set(d, YS_ERR_NONFINITE, where, 0, "blade",
+                         "blade node %zu has a value that is not finite", i + 1);
+    if (r < t->r_hub - tol || r > t->r_tip + tol)
+      return ys_diag_set(d, YS_ERR_RANGE, where, 0, "blade.r",
+                         "blade node %zu at r = %g m is outside [%g, %g] m", i + 1, r, t->r_hub,
+                         t->r_tip);
+    if (i > 0 && !(r > t->node_r[i - 1]))
+      return ys_diag_set(d, YS_ERR_RANGE, where, 0, "blade.r",
+                         "blade node %zu: radii must be strictly increasing", i + 1);
+    if (!(c > 0.0))
+      return ys_diag_set(d, YS_ERR_RANGE, where, 0, "blade.chord",
+                         "blade node %zu: chord must be positive, got %g m", i + 1, c);
+    if (fabs(tw) > M_PI)
+      return ys_diag_set(d, YS_ERR_RANGE, where, 0, "blade.twist",
+                         "blade node %zu: twist %g deg is outside [-180, 180]", i + 1,
+                         tw * 180.0 / M_PI);
+    if (t->node_polar[i] >= t->n_polars)
+      return ys_diag_set(d, YS_ERR_RANGE, where, 0, "blade.airfoil",
+                         "blade node %zu names airfoil %zu of %zu", i + 1, t->node_polar[i] + 1,
+                         t->n_polars);
+  }
+  for (size_t i = 0; i < t->n_polars; i++)
+    if ((rc = ys_polar_check(&t->polars[i], where, d)) != YS_OK)
+      return rc;
+  return YS_OK;
+}
+
+/* FNV-1a over the bytes of each value, in a fixed order. */
+static uint64_t fnv(uint64_t h, const void *p, size_t n)
+{
+  const unsigned char *b = p;
+  for (size_t i = 0; i < n; i++) {
+    h ^= b[i];
+    h *= 1099511628211ULL;
+  }
+  return h;
+}
+
+uint64_t ys_turbine_hash(const ys_turbine *t)
+{
+  uint64_t h = 14695981039346656037ULL;
+  int64_t nb = t->n_blades;
+  h = fnv(h, &nb, sizeof(nb));
+  const double s[] = {t->r_tip, t->r_hub, t->z_hub, t->rho, t->k0, t->pitch};
+  h = fnv(h, s, sizeof(s));
+  for (size_t i = 0; i < t->n_nodes; i++) {
+    uint64_t pi = t->node_polar[i];
+    h = fnv(h, &t->node_r[i], sizeof(double));
+    h = fnv(h, &t->node_chord[i], sizeof(double));
+    h = fnv(h, &t->node_twist[i], sizeof(double));
+    h = fnv(h, &pi, sizeof(pi));
+  }
+  for (size_t i = 0; i < t->n_polars; i++) {
+    const ys_polar *p = &t->polars[i];
+    h = fnv(h, p->alpha, p->n * sizeof(double));
+    h = fnv(h, p->cl, p->n * sizeof(double));
+    h = fnv(h, p->cd, p->n * sizeof(double));
+  }
+  return h;
+}
+
+int ys_turbine_load(const char *spec, ys_turbine *out, ys_diag *d)
+{
+  if (spec == NULL || strcmp(spec, "builtin") == 0)
+    return ys_turbine_builtin(out);
+  return ys_turbine_load_yaml(spec, out, d);
+}

@@ -1,0 +1,1 @@
+/* turbine_yaml.c: being written. */

@@ -1,0 +1,25 @@
+#!/bin/sh
+# Installs the Debian 12 packages yawsweep needs to build, test and run.
+# Idempotent and non-interactive: packages already present are left alone.
+set -eu
+
+pkgs="build-essential cmake pkg-config git clang
+cyclonedds-dev cyclonedds-tools libnlopt-dev libyaml-dev libgsl-dev
+libcsv-dev libnetcdf-dev netcdf-bin libsqlite3-dev libcmocka-dev iproute2 procps"
+
+missing=""
+for p in $pkgs; do
+  if ! dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed"; then
+    missing="$missing $p"
+  fi
+done
+
+if [ -n "$missing" ]; then
+  SUDO=""
+  [ "$(id -u)" -eq 0 ] || SUDO="sudo"
+  echo "install-deps: installing:$missing"
+  $SUDO apt-get update -qq
+  DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y -qq --no-install-recommends $missing
+else
+  echo "install-deps: all packages present"
+fi
