@@ -1,1 +1,227 @@
-/* rotor.c: being written. */
+/* rotor.c: discretisation of the blade and the blade-element integrals of
+ * MODEL.md (Howland et al., "Power production model with shear and veer",
+ * after Kragh & Hansen 2014). */
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "ys__rotor.h"
+
+void ys__station_coeffs(const ys_rotor *rotor, const ys__station *s, double aoa, double *cl,
+                        double *cd)
+{
+  /* Polars span [-pi, pi]; bring any angle into that period first. */
+  if (aoa < -M_PI || aoa >= M_PI)
+    aoa -= 2.0 * M_PI * floor((aoa + M_PI) / (2.0 * M_PI));
+  ys_polar_eval(&rotor->polars[s->pa], aoa, cl, cd);
+  if (s->w > 0.0) {
+    double cl2, cd2;
+    ys_polar_eval(&rotor->polars[s->pb], aoa, &cl2, &cd2);
+    *cl += s->w * (cl2 - *cl);
+    *cd += s->w * (cd2 - *cd);
+  }
+}
+
+/* Blade properties at radius r: chord and twist linear between nodes, the
+ * polar blend weight likewise; held at the end nodes outside their span. */
+static void blade_at(const ys_turbine *t, double r, ys__station *s)
+{
+  const size_t n = t->n_nodes;
+  if (r <= t->node_r[0]) {
+    s->chord = t->node_chord[0];
+    s->twist = t->node_twist[0];
+    s->pa = s->pb = t->node_polar[0];
+    s->w = 0.0;
+    return;
+  }
+  if (r >= t->node_r[n - 1]) {
+    s->chord = t->node_chord[n - 1];
+    s->twist = t->node_twist[n - 1];
+    s->pa = s->pb = t->node_polar[n - 1];
+    s->w = 0.0;
+    return;
+  }
+  size_t i = 0;
+  while (i + 2 < n && t->node_r[i + 1] <= r)
+    i++;
+  const double w = (r - t->node_r[i]) / (t->node_r[i + 1] - t->node_r[i]);
+  s->chord = t->node_chord[i] + w * (t->node_chord[i + 1] - t->node_chord[i]);
+  s->twist = t->node_twist[i] + w * (t->node_twist[i + 1] - t->node_twist[i]);
+  s->pa = t->node_polar[i];
+  s->pb = t->node_polar[i + 1];
+  s->w = s->pa == s->pb ? 0.0 : w;
+}
+
+int ys_rotor_create(const ys_turbine *t, size_t n_radial, size_t n_azimuth, ys_rotor **out)
+{
+  *out = NULL;
+  if (t == NULL || n_radial < 2 || n_radial > YS_MAX_N_RADIAL || n_azimuth < 2 ||
+      n_azimuth > YS_MAX_N_AZIMUTH)
+    return YS_ERR_INVAL;
+  ys_rotor *rt = calloc(1, sizeof(*rt));
+  if (rt == NULL)
+    return YS_ERR_NOMEM;
+  rt->n_blades = t->n_blades;
+  rt->r_tip = t->r_tip;
+  rt->r_hub = t->r_hub;
+  rt->z_hub = t->z_hub;
+  rt->rho = t->rho;
+  rt->pitch = t->pitch;
+  rt->k0 = t->k0;
+  rt->n_radial = n_radial;
+  rt->n_azimuth = n_azimuth;
+  rt->st = calloc(n_radial, sizeof(*rt->st));
+  rt->radii = calloc(n_radial, sizeof(double));
+  rt->cos_th = calloc(n_azimuth, sizeof(double));
+  rt->sin_th = calloc(n_azimuth, sizeof(double));
+  rt->polars = calloc(t->n_polars, sizeof(ys_polar));
+  if (!rt->st || !rt->radii || !rt->cos_th || !rt->sin_th || !rt->polars)
+    goto err_alloc;
+  for (size_t i = 0; i < t->n_polars; i++) {
+    if (ys_polar_copy(&rt->polars[i], &t->polars[i]) != YS_OK)
+      goto err_alloc;
+    rt->n_polars = i + 1;
+  }
+
+  /* Midpoint rule in r: n_radial equal elements over the blade span. */
+  const double h = (t->r_tip - t->r_hub) / (double)n_radial;
+  for (size_t j = 0; j < n_radial; j++) {
+    ys__station *s = &rt->st[j];
+    s->r = t->r_hub + ((double)j + 0.5) * h;
+    s->dr = h;
+    blade_at(t, s->r, s);
+    s->kload = 0.5 * t->rho * s->chord * s->dr * (double)t->n_blades / (double)n_azimuth;
+    rt->radii[j] = s->r;
+  }
+  /* theta = 0 with the blade pointing up (MODEL.md), equal spacing: the
+   * trapezoid rule of a periodic integrand. */
+  for (size_t k = 0; k < n_azimuth; k++) {
+    const double th = 2.0 * M_PI * (double)k / (double)n_azimuth;
+    rt->cos_th[k] = cos(th);
+    rt->sin_th[k] = sin(th);
+  }
+  *out = rt;
+  return YS_OK;
+
+err_alloc:
+  ys_rotor_destroy(rt);
+  return YS_ERR_NOMEM;
+}
+
+void ys_rotor_destroy(ys_rotor *rt)
+{
+  if (rt == NULL)
+    return;
+  if (rt->polars)
+    for (size_t i = 0; i < rt->n_polars; i++)
+      ys_polar_free(&rt->polars[i]);
+  free(rt->polars);
+  free(rt->st);
+  free(rt->radii);
+  free(rt->cos_th);
+  free(rt->sin_th);
+  free(rt);
+}
+
+size_t ys_rotor_n_radial(const ys_rotor *rt)
+{
+  return rt->n_radial;
+}
+size_t ys_rotor_n_azimuth(const ys_rotor *rt)
+{
+  return rt->n_azimuth;
+}
+const double *ys_rotor_radii(const ys_rotor *rt)
+{
+  return rt->radii;
+}
+double ys_rotor_tip_radius(const ys_rotor *rt)
+{
+  return rt->r_tip;
+}
+double ys_rotor_hub_height(const ys_rotor *rt)
+{
+  return rt->z_hub;
+}
+double ys_rotor_area(const ys_rotor *rt)
+{
+  return M_PI * rt->r_tip * rt->r_tip;
+}
+double ys_rotor_density(const ys_rotor *rt)
+{
+  return rt->rho;
+}
+double ys_rotor_pitch(const ys_rotor *rt)
+{
+  return rt->pitch;
+}
+double ys_rotor_gain(const ys_rotor *rt)
+{
+  return rt->k0;
+}
+size_t ys_rotor_field_len(const ys_rotor *rt)
+{
+  return 2 * rt->n_radial * rt->n_azimuth;
+}
+
+int ys_rotor_field(const ys_rotor *rt, const ys_profile *p, double yaw, double *field)
+{
+  const size_t nr = rt->n_radial, nt = rt->n_azimuth;
+  double *ax = field, *tg = field + nr * nt;
+  for (size_t j = 0; j < nr; j++) {
+    const double r = rt->st[j].r;
+    for (size_t k = 0; k < nt; k++) {
+      const double z = rt->z_hub + r * rt->cos_th[k];
+      double s, dalpha;
+      ys_profile_eval(p, rt->z_hub, rt->r_tip, z, &s, &dalpha);
+      /* Local misalignment gamma_z = alpha(z) - beta = gamma + (alpha(z) -
+       * alpha(z_h)); wind vector of Kragh & Hansen (2014) / the paper's
+       * Eq. for v_wind, without tilt. */
+      const double gz = yaw + dalpha;
+      const double c1 = cos(gz * rt->sin_th[k]);
+      const double g2 = gz * rt->cos_th[k];
+      const double vax = s * c1 * cos(g2);
+      const double vtg = s * c1 * sin(g2);
+      if (!isfinite(vax) || !isfinite(vtg))
+        return YS_ERR_NONFINITE;
+      ax[j * nt + k] = vax;
+      tg[j * nt + k] = vtg;
+    }
+  }
+  return YS_OK;
+}
+
+int ys_rotor_loads(const ys_rotor *rt, const double *field, double u_hub, double omega,
+                   double pitch, const double *a, const double *ap, ys_loads *out)
+{
+  const size_t nr = rt->n_radial, nt = rt->n_azimuth;
+  const double *ax = field, *tg = field + nr * nt;
+  double torque = 0.0, thrust = 0.0;
+  for (size_t j = 0; j < nr; j++) {
+    const ys__station *s = &rt->st[j];
+    const double u = u_hub * (1.0 - a[j]);
+    const double vrot = omega * s->r * (ap ? 1.0 + ap[j] : 1.0);
+    const double psi = s->twist + pitch;
+    double sum_t = 0.0, sum_x = 0.0;
+    for (size_t k = 0; k < nt; k++) {
+      const double uax = u * ax[j * nt + k];
+      const double vt = vrot - u * tg[j * nt + k];
+      const double w = sqrt(uax * uax + vt * vt);
+      const double phi = atan2(uax, vt);
+      double cl, cd;
+      ys__station_coeffs(rt, s, phi - psi, &cl, &cd);
+      /* W^2 [C_L sin(phi) - C_D cos(phi)] with W sin(phi) = U_ax and
+       * W cos(phi) = Omega r - U_tg, so no trigonometry is needed. */
+      sum_t += w * (cl * uax - cd * vt);
+      sum_x += w * (cl * vt + cd * uax);
+    }
+    torque += s->kload * s->r * sum_t;
+    thrust += s->kload * sum_x;
+  }
+  if (!isfinite(torque) || !isfinite(thrust))
+    return YS_ERR_NONFINITE;
+  out->torque = torque;
+  out->thrust = thrust;
+  out->power = torque * omega;
+  return YS_OK;
+}

@@ -1,1 +1,505 @@
-/* solve.c: being written. */
+/* solve.c: operating points of the yawed and aligned turbine. The rotor speed
+ * comes from the generator torque balance T_aero(Omega) = K Omega^2 (the
+ * paper's Sec. "Wind turbine generator torque control"), solved as the paper
+ * did by derivative-free minimisation of the squared residual, here with
+ * NLopt's BOBYQA inside a bracket of the stable root, or is prescribed. */
+#include <float.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include <nlopt.h>
+
+#include "yawsweep/solve.h"
+
+/* Tip-speed ratios searched for a torque balance. */
+#define TSR_MIN 0.2
+#define TSR_MAX 40.0
+/* Geometric step of the bracket search, and the aligned starting guess. */
+#define BRACKET_STEP 1.15
+#define TSR_GUESS    7.0
+/* A solve counts as converged when |T_aero - K Omega^2| <= RESID_TOL K Omega^2. */
+#define RESID_TOL 1e-7
+
+void ys_model_default(ys_model *m)
+{
+  memset(m, 0, sizeof(*m));
+  m->induction = YS_INDUCTION_CONSTANT;
+  m->induction_a = 1.0 / 3.0;
+  m->bem_tangential = 1;
+  m->n_radial = YS_DEFAULT_N_RADIAL;
+  m->n_azimuth = YS_DEFAULT_N_AZIMUTH;
+  m->speed_mode = YS_SPEED_TORQUE;
+  m->speed_value = 1.0;
+  m->u_hub = 8.0;
+  m->pitch = NAN;
+  m->xtol_rel = 1e-10;
+  m->maxeval = 200;
+}
+
+int ys_model_check(const ys_model *m, const char *where, ys_diag *d)
+{
+  if (m->n_radial < 4 || m->n_radial > YS_MAX_N_RADIAL)
+    return ys_diag_set(d, YS_ERR_RANGE, where, 0, "n_radial", "%zu is outside [4, %d]",
+                       m->n_radial, YS_MAX_N_RADIAL);
+  if (m->n_azimuth < 4 || m->n_azimuth > YS_MAX_N_AZIMUTH)
+    return ys_diag_set(d, YS_ERR_RANGE, where, 0, "n_azimuth", "%zu is outside [4, %d]",
+                       m->n_azimuth, YS_MAX_N_AZIMUTH);
+  if (m->induction != YS_INDUCTION_CONSTANT && m->induction != YS_INDUCTION_BEM)
+    return ys_diag_set(d, YS_ERR_RANGE, where, 0, "induction", "unknown induction model %d",
+                       (int)m->induction);
+  if (m->induction == YS_INDUCTION_CONSTANT) {
+    if (!isfinite(m->induction_a))
+      return ys_diag_set(d, YS_ERR_NONFINITE, where, 0, "induction", "a is not finite");
+    if (!(m->induction_a >= 0.0 && m->induction_a < 1.0))
+      return ys_diag_set(d, YS_ERR_RANGE, where, 0, "induction", "a = %g is outside [0, 1)",
+                         m->induction_a);
+  }
+  if (!isfinite(m->u_hub))
+    return ys_diag_set(d, YS_ERR_NONFINITE, where, 0, "wind_speed", "not finite");
+  if (!(m->u_hub > 0.0 && m->u_hub <= 100.0))
+    return ys_diag_set(d, YS_ERR_RANGE, where, 0, "wind_speed", "%g m/s is outside (0, 100]",
+                       m->u_hub);
+  if (isinf(m->pitch) || (isfinite(m->pitch) && fabs(m->pitch) > M_PI / 2))
+    return ys_diag_set(d, YS_ERR_RANGE, where, 0, "pitch", "pitch must be within +-90 deg");
+  switch (m->speed_mode) {
+  case YS_SPEED_TORQUE:
+  case YS_SPEED_COS: break;
+  case YS_SPEED_RATIO:
+    if (!isfinite(m->speed_value))
+      return ys_diag_set(d, YS_ERR_NONFINITE, where, 0, "rotor_speed", "ratio is not finite");
+    if (!(m->speed_value > 0.0 && m->speed_value <= 2.0))
+      return ys_diag_set(d, YS_ERR_RANGE, where, 0, "rotor_speed",
+                         "ratio %g is outside (0, 2]", m->speed_value);
+    break;
+  case YS_SPEED_MEASURED:
+    if (!isfinite(m->speed_value))
+      return ys_diag_set(d, YS_ERR_NONFINITE, where, 0, "rotor_speed",
+                         "measured speed is not finite");
+    if (!(m->speed_value > 0.0 && m->speed_value < 100.0))
+      return ys_diag_set(d, YS_ERR_RANGE, where, 0, "rotor_speed",
+                         "measured speed %g rad/s is outside (0, 100)", m->speed_value);
+    break;
+  default:
+    return ys_diag_set(d, YS_ERR_RANGE, where, 0, "rotor_speed", "unknown mode %d",
+                       (int)m->speed_mode);
+  }
+  if (!(m->xtol_rel > 0.0 && m->xtol_rel <= 1e-2))
+    return ys_diag_set(d, YS_ERR_RANGE, where, 0, "xtol_rel", "%g is outside (0, 0.01]",
+                       m->xtol_rel);
+  if (m->maxeval < 10 || m->maxeval > 1000000)
+    return ys_diag_set(d, YS_ERR_RANGE, where, 0, "maxeval", "%d is outside [10, 1e6]",
+                       m->maxeval);
+  return YS_OK;
+}
+
+const char *ys_induction_describe(const ys_model *m, char *buf, size_t n)
+{
+  if (m->induction == YS_INDUCTION_BEM)
+    snprintf(buf, n, "bem%s", m->bem_tangential ? "" : ":axial");
+  else if (m->induction_a == 0.0)
+    snprintf(buf, n, "none");
+  else
+    snprintf(buf, n, "constant:%.17g", m->induction_a);
+  return buf;
+}
+
+const char *ys_speed_describe(const ys_model *m, char *buf, size_t n)
+{
+  switch (m->speed_mode) {
+  case YS_SPEED_TORQUE: snprintf(buf, n, "torque"); break;
+  case YS_SPEED_COS: snprintf(buf, n, "cos"); break;
+  case YS_SPEED_RATIO: snprintf(buf, n, "ratio:%.17g", m->speed_value); break;
+  case YS_SPEED_MEASURED: snprintf(buf, n, "measured:%.17g", m->speed_value); break;
+  default: snprintf(buf, n, "unknown"); break;
+  }
+  return buf;
+}
+
+struct ys_case {
+  const ys_rotor *rt;
+  ys_model m;
+  ys_profile p;
+  double k0, pitch, radius;
+  double *field; /* inflow of the yaw in field_yaw */
+  double field_yaw;
+  int field_valid;
+  double *a, *ap; /* induction per station */
+  double bem_tsr; /* tsr the BEM arrays hold, NAN if none */
+  ys_state aligned;
+  ys_solve_info aligned_info;
+  int n_eval;
+};
+
+static int set_yaw(ys_case *c, double yaw)
+{
+  if (c->field_valid && c->field_yaw == yaw)
+    return YS_OK;
+  c->field_valid = 0;
+  int rc = ys_rotor_field(c->rt, &c->p, yaw, c->field);
+  if (rc != YS_OK)
+    return rc;
+  c->field_yaw = yaw;
+  c->field_valid = 1;
+  return YS_OK;
+}
+
+/* Loads at omega for the current field; BEM induction follows the tip-speed
+ * ratio, so it is re-solved whenever omega changes. */
+static int loads_at(ys_case *c, double omega, ys_loads *l)
+{
+  c->n_eval++;
+  if (c->m.induction == YS_INDUCTION_BEM) {
+    const double tsr = omega * c->radius / c->m.u_hub;
+    if (!(tsr == c->bem_tsr)) {
+      int rc = ys_rotor_bem(c->rt, tsr, c->pitch, c->a, c->ap);
+      if (rc != YS_OK) {
+        c->bem_tsr = NAN;
+        return rc;
+      }
+      c->bem_tsr = tsr;
+    }
+    return ys_rotor_loads(c->rt, c->field, c->m.u_hub, omega, c->pitch, c->a,
+                          c->m.bem_tangential ? c->ap : NULL, l);
+  }
+  return ys_rotor_loads(c->rt, c->field, c->m.u_hub, omega, c->pitch, c->a, NULL, l);
+}
+
+static void fill_state(const ys_case *c, double omega, const ys_loads *l, double gain,
+                       ys_state *s)
+{
+  const double q = 0.5 * ys_rotor_density(c->rt) * ys_rotor_area(c->rt);
+  const double u = c->m.u_hub;
+  s->omega = omega;
+  s->tsr = omega * c->radius / u;
+  s->torque = l->torque;
+  s->thrust = l->thrust;
+  s->power = l->power;
+  s->cp = l->power / (q * u * u * u);
+  s->ct = l->thrust / (q * u * u);
+  s->gain = gain;
+}
+
+/* The torque balance at the current field with gain K. */
+typedef struct tb_ctx {
+  ys_case *c;
+  double gain, scale; /* scale = K Omega_guess^2 makes the residual O(1) */
+  int failed;         /* a loads evaluation failed: status */
+  double best_x, best_r;
+} tb_ctx;
+
+static int residual(tb_ctx *t, double omega, double *r)
+{
+  ys_loads l;
+  int rc = loads_at(t->c, omega, &l);
+  if (rc != YS_OK)
+    return rc;
+  *r = (l.torque - t->gain * omega * omega) / t->scale;
+  return isfinite(*r) ? YS_OK : YS_ERR_NONFINITE;
+}
+
+static double tb_objective(unsigned n, const double *x, double *grad, void *data)
+{
+  (void)n;
+  (void)grad;
+  tb_ctx *t = data;
+  double r;
+  int rc = residual(t, x[0], &r);
+  if (rc != YS_OK) {
+    /* Never hand NLopt a non-finite value: stop it and report why. */
+    t->failed = rc;
+    return HUGE_VAL;
+  }
+  if (fabs(r) < fabs(t->best_r)) {
+    t->best_r = r;
+    t->best_x = x[0];
+  }
+  return r * r;
+}
+
+static const char *nlopt_why(nlopt_result r)
+{
+  switch (r) {
+  case NLOPT_SUCCESS: return "success";
+  case NLOPT_STOPVAL_REACHED: return "stopval reached";
+  case NLOPT_FTOL_REACHED: return "ftol reached";
+  case NLOPT_XTOL_REACHED: return "xtol_rel reached";
+  case NLOPT_MAXEVAL_REACHED: return "maxeval reached";
+  case NLOPT_MAXTIME_REACHED: return "maxtime reached";
+  case NLOPT_FAILURE: return "generic failure";
+  case NLOPT_INVALID_ARGS: return "invalid arguments";
+  case NLOPT_OUT_OF_MEMORY: return "out of memory";
+  case NLOPT_ROUNDOFF_LIMITED: return "roundoff limited";
+  case NLOPT_FORCED_STOP: return "forced stop";
+  default: return "unknown result";
+  }
+}
+
+static int torque_balance(ys_case *c, double gain, double guess, double *omega_out,
+                          ys_solve_info *info)
+{
+  const double u_over_r = c->m.u_hub / c->radius;
+  const double lo_lim = TSR_MIN * u_over_r, hi_lim = TSR_MAX * u_over_r;
+  tb_ctx t = {.c = c, .gain = gain, .scale = gain * guess * guess, .best_r = HUGE_VAL};
+  const int eval0 = c->n_eval;
+  memset(info, 0, sizeof(*info));
+  info->residual = NAN;
+  int rc;
+
+  /* Bracket the stable root, where the residual falls through zero with
+   * rising speed: step geometrically away from the guess until the sign
+   * changes. */
+  double xa = guess, ra;
+  if ((rc = residual(&t, xa, &ra)) != YS_OK)
+    goto fail_eval;
+  double xb = xa, rb = ra;
+  if (ra > 0.0) {
+    while (rb > 0.0) {
+      xa = xb;
+      ra = rb;
+      xb *= BRACKET_STEP;
+      if (xb > hi_lim) {
+        rc = YS_ERR_NO_ROOT;
+        snprintf(info->reason, sizeof(info->reason),
+                 "no root: aerodynamic torque exceeds K Omega^2 up to tip-speed ratio %g",
+                 TSR_MAX);
+        goto out;
+      }
+      if ((rc = residual(&t, xb, &rb)) != YS_OK)
+        goto fail_eval;
+    }
+  } else {
+    while (ra <= 0.0) {
+      xb = xa;
+      rb = ra;
+      xa /= BRACKET_STEP;
+      if (xa < lo_lim) {
+        rc = YS_ERR_NO_ROOT;
+        snprintf(info->reason, sizeof(info->reason),
+                 "no root: aerodynamic torque below K Omega^2 down to tip-speed ratio %g",
+                 TSR_MIN);
+        goto out;
+      }
+      if ((rc = residual(&t, xa, &ra)) != YS_OK)
+        goto fail_eval;
+    }
+  }
+
+  /* Minimise the squared residual inside [xa, xb], starting from the secant
+   * estimate of the root. */
+  nlopt_opt opt = nlopt_create(NLOPT_LN_BOBYQA, 1);
+  if (opt == NULL) {
+    rc = YS_ERR_NOMEM;
+    goto out;
+  }
+  double x = xa + ra * (xb - xa) / (ra - rb);
+  if (!(x > xa && x < xb))
+    x = 0.5 * (xa + xb);
+  const double step = 0.25 * (xb - xa);
+  double fval = 0.0;
+  nlopt_set_lower_bounds1(opt, xa);
+  nlopt_set_upper_bounds1(opt, xb);
+  nlopt_set_min_objective(opt, tb_objective, &t);
+  nlopt_set_xtol_rel(opt, c->m.xtol_rel);
+  nlopt_set_maxeval(opt, c->m.maxeval);
+  nlopt_set_initial_step(opt, &step);
+  const nlopt_result nr = nlopt_optimize(opt, &x, &fval);
+  info->nlopt_result = (int)nr;
+  char errmsg[64] = "";
+  if (nlopt_get_errmsg(opt))
+    snprintf(errmsg, sizeof(errmsg), ": %s", nlopt_get_errmsg(opt));
+  nlopt_destroy(opt);
+
+  if (t.failed) {
+    rc = t.failed;
+    snprintf(info->reason, sizeof(info->reason), "%s during the solve",
+             rc == YS_ERR_NONFINITE ? "non-finite torque" : ys_strerror(rc));
+    goto out;
+  }
+  if (!isfinite(t.best_r)) {
+    rc = YS_ERR_SOLVER;
+    snprintf(info->reason, sizeof(info->reason), "NLopt %d (%s%s) without a usable point",
+             (int)nr, nlopt_why(nr), errmsg);
+    goto out;
+  }
+  /* NLopt's answer and the best point seen are the same point unless NLopt
+   * stopped oddly; the best residual is what is reported. */
+  info->residual = t.best_r * t.scale / (gain * t.best_x * t.best_x);
+  *omega_out = t.best_x;
+  if (fabs(info->residual) <= RESID_TOL) {
+    rc = YS_OK;
+    snprintf(info->reason, sizeof(info->reason), "converged: %s (NLopt %d), residual %.1e",
+             nlopt_why(nr), (int)nr, info->residual);
+  } else if (nr == NLOPT_MAXEVAL_REACHED) {
+    rc = YS_ERR_MAXEVAL;
+    snprintf(info->reason, sizeof(info->reason),
+             "evaluation limit %d reached at residual %.1e", c->m.maxeval, info->residual);
+  } else {
+    rc = YS_ERR_SOLVER;
+    snprintf(info->reason, sizeof(info->reason), "NLopt %d (%s%s) stopped at residual %.1e",
+             (int)nr, nlopt_why(nr), errmsg, info->residual);
+  }
+  goto out;
+
+fail_eval:
+  snprintf(info->reason, sizeof(info->reason), "%s while bracketing",
+           rc == YS_ERR_NONFINITE ? "non-finite torque" : ys_strerror(rc));
+out:
+  info->status = rc;
+  info->n_eval = c->n_eval - eval0;
+  return rc;
+}
+
+int ys_case_create(const ys_rotor *rotor, double k0, const ys_model *m, const ys_profile *p,
+                   ys_case **out, ys_solve_info *ref_info)
+{
+  *out = NULL;
+  if (rotor == NULL || m == NULL || p == NULL || !(k0 > 0.0) || !isfinite(k0))
+    return YS_ERR_INVAL;
+  int rc = ys_model_check(m, NULL, NULL);
+  if (rc != YS_OK)
+    return rc;
+  if (ys_rotor_n_radial(rotor) != m->n_radial || ys_rotor_n_azimuth(rotor) != m->n_azimuth)
+    return YS_ERR_MISMATCH;
+  ys_case *c = calloc(1, sizeof(*c));
+  if (c == NULL)
+    return YS_ERR_NOMEM;
+  c->rt = rotor;
+  c->m = *m;
+  c->k0 = k0;
+  c->radius = ys_rotor_tip_radius(rotor);
+  c->bem_tsr = NAN;
+  const size_t nr = ys_rotor_n_radial(rotor);
+  c->field = malloc(ys_rotor_field_len(rotor) * sizeof(double));
+  c->a = calloc(nr, sizeof(double));
+  c->ap = calloc(nr, sizeof(double));
+  if (!c->field || !c->a || !c->ap) {
+    rc = YS_ERR_NOMEM;
+    goto fail;
+  }
+  if ((rc = ys_profile_copy(&c->p, p)) != YS_OK)
+    goto fail;
+  if (m->induction == YS_INDUCTION_CONSTANT)
+    for (size_t j = 0; j < nr; j++)
+      c->a[j] = m->induction_a;
+
+  /* The pitch is the model's override or, by default, the turbine's. */
+  c->pitch = isnan(m->pitch) ? ys_rotor_pitch(rotor) : m->pitch;
+
+  /* Aligned reference: gamma = 0 with the nominal gain. */
+  ys_solve_info info;
+  double omega = 0.0;
+  ys_loads l;
+  if ((rc = set_yaw(c, 0.0)) != YS_OK) {
+    memset(&info, 0, sizeof(info));
+    info.status = rc;
+    snprintf(info.reason, sizeof(info.reason), "inflow profile gave non-finite values");
+    goto fail_info;
+  }
+  rc = torque_balance(c, k0, TSR_GUESS * m->u_hub / c->radius, &omega, &info);
+  if (rc == YS_OK)
+    rc = loads_at(c, omega, &l);
+  if (rc != YS_OK)
+    goto fail_info;
+  fill_state(c, omega, &l, k0, &c->aligned);
+  c->aligned_info = info;
+  if (ref_info)
+    *ref_info = info;
+  *out = c;
+  return YS_OK;
+
+fail_info:
+  if (ref_info)
+    *ref_info = info;
+fail:
+  ys_case_destroy(c);
+  return rc;
+}
+
+void ys_case_destroy(ys_case *c)
+{
+  if (c == NULL)
+    return;
+  ys_profile_free(&c->p);
+  free(c->field);
+  free(c->a);
+  free(c->ap);
+  free(c);
+}
+
+const ys_state *ys_case_aligned(const ys_case *c)
+{
+  return &c->aligned;
+}
+
+int ys_case_eval(ys_case *c, double yaw, double omega, ys_state *state)
+{
+  int rc = set_yaw(c, yaw);
+  if (rc != YS_OK)
+    return rc;
+  ys_loads l;
+  if ((rc = loads_at(c, omega, &l)) != YS_OK)
+    return rc;
+  fill_state(c, omega, &l, 0.0, state);
+  return YS_OK;
+}
+
+int ys_case_point(ys_case *c, double yaw, double gain, ys_point *out)
+{
+  memset(out, 0, sizeof(*out));
+  out->yaw = yaw;
+  out->aligned = c->aligned;
+  out->power_ratio = out->rotor_speed_ratio = out->torque_ratio = out->thrust_ratio = NAN;
+  ys_solve_info *info = &out->info;
+  int rc;
+  if (!isfinite(yaw) || !(fabs(yaw) < M_PI / 2)) {
+    rc = isfinite(yaw) ? YS_ERR_RANGE : YS_ERR_NONFINITE;
+    snprintf(info->reason, sizeof(info->reason), "yaw must be inside (-90, 90) deg");
+    goto out;
+  }
+  if (c->m.speed_mode == YS_SPEED_TORQUE && (!isfinite(gain) || !(gain > 0.0))) {
+    rc = isfinite(gain) ? YS_ERR_RANGE : YS_ERR_NONFINITE;
+    snprintf(info->reason, sizeof(info->reason), "torque gain must be positive and finite");
+    goto out;
+  }
+  if ((rc = set_yaw(c, yaw)) != YS_OK) {
+    snprintf(info->reason, sizeof(info->reason), "inflow profile gave non-finite values");
+    goto out;
+  }
+  const double omega0 = c->aligned.omega;
+  double omega = omega0;
+  switch (c->m.speed_mode) {
+  case YS_SPEED_TORQUE: {
+    /* The starting guess depends only on this point's inputs, so a table
+     * cell never depends on which cells were computed before it. */
+    const double guess = omega0 * cos(yaw) * sqrt(c->k0 / gain);
+    if ((rc = torque_balance(c, gain, guess, &omega, info)) != YS_OK)
+      goto out;
+    break;
+  }
+  case YS_SPEED_COS: omega = omega0 * cos(yaw); break;
+  case YS_SPEED_RATIO: omega = omega0 * c->m.speed_value; break;
+  case YS_SPEED_MEASURED: omega = c->m.speed_value; break;
+  }
+  ys_loads l;
+  const int eval0 = c->n_eval;
+  if ((rc = loads_at(c, omega, &l)) != YS_OK) {
+    snprintf(info->reason, sizeof(info->reason), "non-finite loads at the operating speed");
+    goto out;
+  }
+  if (c->m.speed_mode != YS_SPEED_TORQUE) {
+    info->n_eval = c->n_eval - eval0;
+    snprintf(info->reason, sizeof(info->reason), "prescribed rotor speed");
+    gain = l.torque / (omega * omega);
+  }
+  fill_state(c, omega, &l, gain, &out->yawed);
+  out->power_ratio = out->yawed.power / c->aligned.power;
+  out->rotor_speed_ratio = omega / omega0;
+  out->torque_ratio = out->yawed.torque / c->aligned.torque;
+  out->thrust_ratio = out->yawed.thrust / c->aligned.thrust;
+  rc = YS_OK;
+out:
+  info->status = rc;
+  return rc;
+}

@@ -1,0 +1,91 @@
+/* yawsweep/rotor.h: the blade-element integrals of MODEL.md on a discretised
+ * rotor: inflow components per element, torque and thrust at a rotor speed,
+ * and the aligned-rotor momentum (BEM) induction. */
+#ifndef YAWSWEEP_ROTOR_H
+#define YAWSWEEP_ROTOR_H
+
+#include <stddef.h>
+
+#include "yawsweep/inflow.h"
+#include "yawsweep/status.h"
+#include "yawsweep/turbine.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/* Default resolution (see README "Accuracy"): midpoint rule with n_radial
+ * equal elements over [R_hub, R], periodic trapezoid rule with n_azimuth
+ * equally spaced azimuths. */
+#define YS_DEFAULT_N_RADIAL  64
+#define YS_DEFAULT_N_AZIMUTH 48
+#define YS_MAX_N_RADIAL      4096
+#define YS_MAX_N_AZIMUTH     4096
+
+/* A turbine discretised for the integrals: opaque, immutable once created,
+ * safe to share between threads. */
+typedef struct ys_rotor ys_rotor;
+
+/* Discretises `t` (which must pass ys_turbine_check) at the given resolution.
+ * The rotor keeps its own copy of everything it needs.
+ * @retval YS_OK, YS_ERR_INVAL (resolution outside [2, YS_MAX_*]),
+ *         YS_ERR_NOMEM */
+int ys_rotor_create(const ys_turbine *t, size_t n_radial, size_t n_azimuth, ys_rotor **out);
+
+void ys_rotor_destroy(ys_rotor *rotor);
+
+size_t ys_rotor_n_radial(const ys_rotor *rotor);
+size_t ys_rotor_n_azimuth(const ys_rotor *rotor);
+/* The station radii (m), n_radial values. */
+const double *ys_rotor_radii(const ys_rotor *rotor);
+double ys_rotor_tip_radius(const ys_rotor *rotor);
+double ys_rotor_hub_height(const ys_rotor *rotor);
+/* Rotor swept area pi R^2, m^2, and air density, kg/m^3. */
+double ys_rotor_area(const ys_rotor *rotor);
+double ys_rotor_density(const ys_rotor *rotor);
+/* The turbine's below-rated pitch (rad) and nominal gain K_0 (N m/(rad/s)^2). */
+double ys_rotor_pitch(const ys_rotor *rotor);
+double ys_rotor_gain(const ys_rotor *rotor);
+
+/* Number of doubles of a field buffer: 2 * n_radial * n_azimuth. */
+size_t ys_rotor_field_len(const ys_rotor *rotor);
+
+/* Fills `field` (ys_rotor_field_len doubles, caller-provided) with the
+ * normalised inflow of MODEL.md at every element for hub-height yaw
+ * misalignment `yaw` (rad) in profile `p`:
+ *   ax = (u(z)/u_h) cos(gamma_z sin theta) cos(gamma_z cos theta)
+ *   tg = (u(z)/u_h) cos(gamma_z sin theta) sin(gamma_z cos theta)
+ * with gamma_z = yaw + alpha(z) - alpha(z_h), z = z_h + r cos theta. These do
+ * not depend on rotor speed, so one field serves every speed and gain.
+ * @retval YS_OK, YS_ERR_NONFINITE (the profile gave a non-finite value) */
+int ys_rotor_field(const ys_rotor *rotor, const ys_profile *p, double yaw, double *field);
+
+/* Rotor loads summed over the blades and averaged over azimuth. */
+typedef struct ys_loads {
+  double torque; /* aerodynamic torque about the shaft, N m */
+  double thrust; /* axial force, N */
+  double power;  /* torque * omega, W */
+} ys_loads;
+
+/* Loads at rotor speed `omega` (rad/s) and blade pitch `pitch` (rad) for hub
+ * speed `u_hub` (m/s): U = u(z) (1 - a(r)); the tangential speed of an element
+ * is omega r (1 + a'(r)) when `ap` is given (BEM mode), omega r otherwise (the
+ * paper neglects tangential induction). Never allocates.
+ * @retval YS_OK, YS_ERR_NONFINITE */
+int ys_rotor_loads(const ys_rotor *rotor, const double *field, double u_hub, double omega,
+                   double pitch, const double *a /* n_radial */,
+                   const double *ap /* n_radial, NULL if not needed */, ys_loads *out);
+
+/* Classic blade-element momentum solution of the aligned rotor in uniform
+ * inflow at tip-speed ratio `tsr` and pitch `pitch` (rad): one residual in the
+ * inflow angle per station (Ning 2014, the CCBlade method), Prandtl tip and
+ * hub loss, Buhl's high-induction correction, drag included.
+ * a (out): axial induction per station; ap (out, NULL if not needed):
+ * tangential induction. @retval YS_OK, YS_ERR_NO_ROOT, YS_ERR_NONFINITE */
+int ys_rotor_bem(const ys_rotor *rotor, double tsr, double pitch, double *a /* out */,
+                 double *ap /* out, NULL if not needed */);
+
+#ifdef __cplusplus
+}
+#endif
+#endif

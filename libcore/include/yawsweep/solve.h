@@ -1,0 +1,121 @@
+/* yawsweep/solve.h: model settings and the operating point of a yawed turbine:
+ * rotor speed from the torque balance T_aero(Omega) = K Omega^2 (NLopt),
+ * prescribed or measured, and the ratios P_r, Omega_r, T_r, F_r of MODEL.md. */
+#ifndef YAWSWEEP_SOLVE_H
+#define YAWSWEEP_SOLVE_H
+
+#include <stddef.h>
+
+#include "yawsweep/inflow.h"
+#include "yawsweep/rotor.h"
+#include "yawsweep/status.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+typedef enum ys_induction_kind {
+  YS_INDUCTION_CONSTANT = 0, /* a(r) = a everywhere; a = 1/3 is the paper's
+                                 (authors' code), a = 0 is "none" */
+  YS_INDUCTION_BEM = 1       /* a(r) from aligned uniform-rotor BEM at the
+                                 tip-speed ratio being evaluated */
+} ys_induction_kind;
+
+typedef enum ys_speed_mode {
+  YS_SPEED_TORQUE = 0,   /* torque balance with the yawed gain K_gamma */
+  YS_SPEED_COS = 1,      /* Omega_r = cos(gamma) */
+  YS_SPEED_RATIO = 2,    /* Omega_r = speed_value */
+  YS_SPEED_MEASURED = 3  /* Omega_gamma = speed_value, rad/s */
+} ys_speed_mode;
+
+typedef struct ys_model {
+  ys_induction_kind induction;
+  double induction_a;  /* the constant a, used when induction == CONSTANT */
+  int bem_tangential;  /* BEM mode only: also hold a'(r) (default 1) */
+  size_t n_radial;     /* YS_DEFAULT_N_RADIAL */
+  size_t n_azimuth;    /* YS_DEFAULT_N_AZIMUTH */
+  ys_speed_mode speed_mode;
+  double speed_value;  /* ratio (RATIO) or rad/s (MEASURED) */
+  double u_hub;        /* hub-height wind speed, m/s (default 8) */
+  double pitch;        /* blade pitch, rad; NAN = the turbine's */
+  double xtol_rel;     /* torque balance: relative tolerance on Omega */
+  int maxeval;         /* torque balance: NLopt evaluation limit */
+} ys_model;
+
+/* The defaults: constant a = 1/3, torque balance, 8 m/s, default resolution,
+ * turbine pitch, xtol_rel 1e-10, maxeval 200. */
+void ys_model_default(ys_model *m);
+
+/* Checks ranges (resolution, 0 <= a < 1, u_hub > 0, ratio in (0, 2], ...);
+ * `where` names the input. @retval YS_OK, YS_ERR_RANGE, YS_ERR_NONFINITE */
+int ys_model_check(const ys_model *m, const char *where, ys_diag *d);
+
+/* "constant:0.333333", "none" or "bem"; writes into buf and returns it. */
+const char *ys_induction_describe(const ys_model *m, char *buf, size_t n);
+/* "torque", "cos", "ratio:0.9", "measured:1.1". */
+const char *ys_speed_describe(const ys_model *m, char *buf, size_t n);
+
+/* One operating state of the turbine. */
+typedef struct ys_state {
+  double omega;  /* rotor speed, rad/s */
+  double tsr;    /* tip-speed ratio Omega R / u_h */
+  double torque; /* aerodynamic torque, N m */
+  double thrust; /* axial force, N */
+  double power;  /* aerodynamic power, W */
+  double cp;     /* power / (1/2 rho pi R^2 u_h^3) */
+  double ct;     /* thrust / (1/2 rho pi R^2 u_h^2) */
+  double gain;   /* generator gain K in this state, N m/(rad/s)^2 */
+} ys_state;
+
+/* How a rotor-speed solve ended, NLopt style: `status` is YS_OK when the
+ * torque balance holds to tolerance; otherwise why not (YS_ERR_NO_ROOT,
+ * YS_ERR_NONFINITE, YS_ERR_MAXEVAL, YS_ERR_SOLVER). NLopt's own result and
+ * message are kept. For prescribed speeds, status is YS_OK and n_eval 1. */
+typedef struct ys_solve_info {
+  int status;
+  int nlopt_result;  /* nlopt_result, 0 if NLopt was not called */
+  int n_eval;        /* torque evaluations, bracketing included */
+  double residual;   /* (T_aero - K Omega^2) / (K Omega^2) at the answer */
+  char reason[128];  /* e.g. "converged: xtol_rel reached" */
+} ys_solve_info;
+
+typedef struct ys_point {
+  double yaw;  /* hub-height yaw misalignment, rad */
+  ys_state aligned, yawed;
+  double power_ratio;       /* P_r = P_gamma / P_0 */
+  double rotor_speed_ratio; /* Omega_r */
+  double torque_ratio;      /* T_r = P_r / Omega_r */
+  double thrust_ratio;      /* F_r */
+  ys_solve_info info;       /* the yawed solve; the aligned one is the case's */
+} ys_point;
+
+/* One turbine, model and inflow profile: the aligned reference (gamma = 0,
+ * nominal gain K_0) is solved once at creation, then any number of yawed
+ * points. Holds its own scratch; not thread-safe, one per thread. The rotor
+ * must outlive the case; the profile is copied. */
+typedef struct ys_case ys_case;
+
+/* @retval YS_OK, YS_ERR_NOMEM, YS_ERR_RANGE (bad model), or the aligned
+ *         solve's failure (also in *ref_info when given) */
+int ys_case_create(const ys_rotor *rotor, double k0 /* K_0, usually ys_rotor_gain() */, const ys_model *m, const ys_profile *p,
+                   ys_case **out, ys_solve_info *ref_info /* NULL if not needed */);
+
+void ys_case_destroy(ys_case *c);
+
+/* The aligned reference state and how its solve ended. */
+const ys_state *ys_case_aligned(const ys_case *c);
+
+/* The yawed point at yaw (rad) with yawed gain K_gamma (absolute, N m/(rad/s)^2;
+ * relative k means K_gamma = k * K_0). The speed mode is the model's.
+ * Returns out->info.status; the ratios are NAN unless it is YS_OK. */
+int ys_case_point(ys_case *c, double yaw, double gain, ys_point *out);
+
+/* Loads at an explicit rotor speed for the given yaw (rad); for tests and the
+ * bracketing check. `state` gets the loads, tsr, cp, ct (gain = 0).
+ * @retval YS_OK, YS_ERR_NONFINITE, YS_ERR_NO_ROOT (BEM) */
+int ys_case_eval(ys_case *c, double yaw, double omega, ys_state *state);
+
+#ifdef __cplusplus
+}
+#endif
+#endif
