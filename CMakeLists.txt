@@ -44,7 +44,14 @@ find_library(CSV_LIBRARY csv REQUIRED)
 # Where the shared reference data sits (tests read it, never copy it).
 set(YS_SHARED_DIR "${CMAKE_SOURCE_DIR}/../shared" CACHE PATH "Path to ../shared")
 
+find_package(CycloneDDS REQUIRED)
+pkg_check_modules(NETCDF REQUIRED IMPORTED_TARGET netcdf)
+pkg_check_modules(SQLITE REQUIRED IMPORTED_TARGET sqlite3)
+
 add_subdirectory(libcore)
+add_subdirectory(idl)
+add_subdirectory(coordinator)
+add_subdirectory(worker)
 add_subdirectory(cli)
 
 if(YS_BUILD_TESTS)

@@ -1,10 +1,595 @@
-/* main.c: the yawsweep command line (being written). */
+/* main.c: the yawsweep command line. `point` and `curve` evaluate the model
+ * for one condition or a yaw sweep; the service verbs (run, coordinator,
+ * worker, serve, listen, status) are in service.c. Angles are degrees here,
+ * radians inside libcore. */
+#include <errno.h>
+#include <getopt.h>
+#include <math.h>
 #include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
 
+#include "yawsweep/inflow.h"
+#include "yawsweep/rotor.h"
+#include "yawsweep/solve.h"
 #include "yawsweep/status.h"
+#include "yawsweep/turbine.h"
 
-int main(void)
+#ifdef YS_HAVE_SERVICE
+#include "service.h"
+#endif
+
+#define DEG (M_PI / 180.0)
+
+/* Exit codes: 0 all points solved, 1 bad input, 2 usage, 3 some point failed. */
+enum { EXIT_INPUT = 1, EXIT_USAGE = 2, EXIT_POINT_FAILED = 3 };
+
+typedef enum { FMT_TEXT, FMT_CSV, FMT_JSON } out_format;
+
+typedef struct cli_opts {
+  const char *turbine;
+  const char *profile; /* NULL, a CSV path, or "ekman[:NU_T[:LAT]]" */
+  int have_shear, have_veer;
+  double shear, veer_deg;
+  double yaw_from, yaw_to, yaw_step; /* point: from == to */
+  double gain;
+  int gain_abs;
+  ys_model model;
+  out_format format;
+} cli_opts;
+
+static void die_opt(const char *opt, const char *fmt, const char *val)
 {
-  printf("yawsweep %s\n", ys_version());
+  fprintf(stderr, "yawsweep: %s: ", opt);
+  fprintf(stderr, fmt, val);
+  fputc('\n', stderr);
+  exit(EXIT_INPUT);
+}
+
+/* Whole-string number parse: a trailing character or NaN is an error naming
+ * the option. */
+static double parse_num(const char *opt, const char *s)
+{
+  char *end;
+  errno = 0;
+  double v = strtod(s, &end);
+  if (end == s || *end != '\0' || errno == ERANGE)
+    die_opt(opt, "'%s' is not a number", s);
+  if (!isfinite(v))
+    die_opt(opt, "'%s' is not a finite number", s);
+  return v;
+}
+
+static size_t parse_count(const char *opt, const char *s)
+{
+  char *end;
+  errno = 0;
+  long v = strtol(s, &end, 10);
+  if (end == s || *end != '\0' || errno == ERANGE || v <= 0)
+    die_opt(opt, "'%s' is not a positive integer", s);
+  return (size_t)v;
+}
+
+static void parse_rotor_speed(const char *s, ys_model *m)
+{
+  if (strcmp(s, "torque") == 0) {
+    m->speed_mode = YS_SPEED_TORQUE;
+  } else if (strcmp(s, "cos") == 0) {
+    m->speed_mode = YS_SPEED_COS;
+  } else if (strncmp(s, "ratio:", 6) == 0) {
+    m->speed_mode = YS_SPEED_RATIO;
+    m->speed_value = parse_num("--rotor-speed", s + 6);
+  } else if (strncmp(s, "measured:", 9) == 0) {
+    m->speed_mode = YS_SPEED_MEASURED;
+    m->speed_value = parse_num("--rotor-speed", s + 9);
+  } else {
+    die_opt("--rotor-speed", "'%s' is not one of torque, cos, ratio:X, measured:RAD_S", s);
+  }
+}
+
+static void parse_induction(const char *s, ys_model *m)
+{
+  if (strcmp(s, "none") == 0) {
+    m->induction = YS_INDUCTION_CONSTANT;
+    m->induction_a = 0.0;
+  } else if (strcmp(s, "bem") == 0) {
+    m->induction = YS_INDUCTION_BEM;
+    m->bem_tangential = 1;
+  } else if (strcmp(s, "bem:axial") == 0) {
+    m->induction = YS_INDUCTION_BEM;
+    m->bem_tangential = 0;
+  } else if (strncmp(s, "constant:", 9) == 0) {
+    m->induction = YS_INDUCTION_CONSTANT;
+    m->induction_a = parse_num("--induction", s + 9);
+  } else if (strcmp(s, "constant") == 0) {
+    m->induction = YS_INDUCTION_CONSTANT;
+    m->induction_a = 1.0 / 3.0;
+  } else {
+    die_opt("--induction", "'%s' is not one of constant:A, none, bem, bem:axial", s);
+  }
+}
+
+/* FROM:TO:STEP (inclusive of TO within rounding) or a single value. */
+static void parse_yaw_range(const char *s, cli_opts *o, int want_range)
+{
+  char buf[256];
+  snprintf(buf, sizeof(buf), "%s", s);
+  char *c1 = strchr(buf, ':');
+  if (c1 == NULL) {
+    o->yaw_from = o->yaw_to = parse_num("--yaw", buf);
+    o->yaw_step = 1.0;
+    return;
+  }
+  if (!want_range)
+    die_opt("--yaw", "'%s': point takes one angle; use curve for FROM:TO:STEP", s);
+  char *c2 = strchr(c1 + 1, ':');
+  if (c2 == NULL)
+    die_opt("--yaw", "'%s' is not FROM:TO:STEP", s);
+  *c1 = *c2 = '\0';
+  o->yaw_from = parse_num("--yaw", buf);
+  o->yaw_to = parse_num("--yaw", c1 + 1);
+  o->yaw_step = parse_num("--yaw", c2 + 1);
+  if (!(o->yaw_step > 0.0))
+    die_opt("--yaw", "'%s': STEP must be positive", s);
+  if (o->yaw_to < o->yaw_from)
+    die_opt("--yaw", "'%s': TO must not be below FROM", s);
+  if ((o->yaw_to - o->yaw_from) / o->yaw_step > 100000.0)
+    die_opt("--yaw", "'%s' gives more than 100000 angles", s);
+}
+
+static void usage(FILE *f, const char *verb)
+{
+  const int curve = strcmp(verb, "curve") == 0;
+  fprintf(f,
+          "usage: yawsweep %s [options]\n"
+          "\n"
+          "%s\n"
+          "\n"
+          "options (angles in degrees, SI otherwise; default in brackets):\n"
+          "  --turbine PATH|builtin   turbine YAML file or the built-in turbine [builtin]\n"
+          "  --shear A                power-law shear exponent alpha_v [0]\n"
+          "  --veer DEG               veer across the rotor, alpha(z_h+R)-alpha(z_h-R),\n"
+          "                           linear in height; positive = veering [0]\n"
+          "  --profile FILE|ekman[:NU_T[:LAT]]\n"
+          "                           measured profile CSV (height,speed,direction), or\n"
+          "                           the Ekman layer (eddy viscosity m^2/s, latitude deg)\n"
+          "                           [power law from --shear/--veer]\n"
+          "  --yaw %-18s hub-height yaw misalignment gamma = alpha(z_h) - beta,\n"
+          "                           inside (-90, 90); positive = nacelle counter-\n"
+          "                           clockwise of the wind seen from above [%s]\n"
+          "  --gain K                 yawed torque gain relative to nominal, K_gamma/K_0 [1]\n"
+          "  --gain-abs K             yawed torque gain, absolute, low-speed shaft,\n"
+          "                           N m/(rad/s)^2 (instead of --gain)\n"
+          "  --rotor-speed MODE       torque (torque balance T_aero = K Omega^2, NLopt),\n"
+          "                           cos (Omega_r = cos gamma), ratio:X (Omega_r = X),\n"
+          "                           measured:W (Omega_gamma = W rad/s) [torque]\n"
+          "  --induction MODEL        constant:A (a = A), none (a = 0), bem (a(r), a'(r)\n"
+          "                           from aligned-rotor BEM), bem:axial (a(r) only)\n"
+          "                           [constant:0.3333333333333333]\n"
+          "  --wind-speed U           hub-height wind speed, m/s [8]\n"
+          "  --pitch DEG              blade pitch [the turbine's]\n"
+          "  --radial N               radial elements [%d]\n"
+          "  --azimuth N              azimuth points [%d]\n"
+          "  --format text|csv|json   output format [text]\n"
+          "  -h, --help               this text\n",
+          verb,
+          curve ? "Power, rotor-speed, torque and thrust ratios of the yawed turbine over a "
+                  "range of yaw angles,\none row per angle."
+                : "Power, rotor-speed, torque and thrust ratios of the yawed turbine at one "
+                  "condition,\nwith the aligned and yawed states behind them.",
+          curve ? "FROM:TO:STEP" : "DEG", curve ? "-30:30:5" : "0", YS_DEFAULT_N_RADIAL,
+          YS_DEFAULT_N_AZIMUTH);
+}
+
+static int parse_opts(int argc, char **argv, cli_opts *o, int curve)
+{
+  static const struct option longopts[] = {
+      {"turbine", required_argument, NULL, 't'},   {"shear", required_argument, NULL, 's'},
+      {"veer", required_argument, NULL, 'v'},      {"profile", required_argument, NULL, 'p'},
+      {"yaw", required_argument, NULL, 'y'},       {"gain", required_argument, NULL, 'g'},
+      {"gain-abs", required_argument, NULL, 'G'},  {"rotor-speed", required_argument, NULL, 'r'},
+      {"induction", required_argument, NULL, 'i'}, {"wind-speed", required_argument, NULL, 'u'},
+      {"pitch", required_argument, NULL, 'P'},     {"radial", required_argument, NULL, 'R'},
+      {"azimuth", required_argument, NULL, 'A'},   {"format", required_argument, NULL, 'f'},
+      {"help", no_argument, NULL, 'h'},            {NULL, 0, NULL, 0}};
+  memset(o, 0, sizeof(*o));
+  o->turbine = "builtin";
+  o->gain = 1.0;
+  ys_model_default(&o->model);
+  if (curve) {
+    o->yaw_from = -30.0;
+    o->yaw_to = 30.0;
+    o->yaw_step = 5.0;
+  } else {
+    o->yaw_step = 1.0;
+  }
+  int have_gain = 0;
+  int ch;
+  opterr = 0;
+  optind = 1;
+  while ((ch = getopt_long(argc, argv, "h", longopts, NULL)) != -1) {
+    switch (ch) {
+    case 't': o->turbine = optarg; break;
+    case 's':
+      o->shear = parse_num("--shear", optarg);
+      o->have_shear = 1;
+      break;
+    case 'v':
+      o->veer_deg = parse_num("--veer", optarg);
+      o->have_veer = 1;
+      break;
+    case 'p': o->profile = optarg; break;
+    case 'y': parse_yaw_range(optarg, o, curve); break;
+    case 'g':
+      if (have_gain && o->gain_abs)
+        die_opt("--gain", "%s", "--gain and --gain-abs are exclusive");
+      o->gain = parse_num("--gain", optarg);
+      have_gain = 1;
+      break;
+    case 'G':
+      if (have_gain && !o->gain_abs)
+        die_opt("--gain-abs", "%s", "--gain and --gain-abs are exclusive");
+      o->gain = parse_num("--gain-abs", optarg);
+      o->gain_abs = 1;
+      have_gain = 1;
+      break;
+    case 'r': parse_rotor_speed(optarg, &o->model); break;
+    case 'i': parse_induction(optarg, &o->model); break;
+    case 'u': o->model.u_hub = parse_num("--wind-speed", optarg); break;
+    case 'P': o->model.pitch = parse_num("--pitch", optarg) * DEG; break;
+    case 'R': o->model.n_radial = parse_count("--radial", optarg); break;
+    case 'A': o->model.n_azimuth = parse_count("--azimuth", optarg); break;
+    case 'f':
+      if (strcmp(optarg, "text") == 0)
+        o->format = FMT_TEXT;
+      else if (strcmp(optarg, "csv") == 0)
+        o->format = FMT_CSV;
+      else if (strcmp(optarg, "json") == 0)
+        o->format = FMT_JSON;
+      else
+        die_opt("--format", "'%s' is not one of text, csv, json", optarg);
+      break;
+    case 'h': usage(stdout, argv[0]); exit(0);
+    default:
+      if (optopt)
+        fprintf(stderr, "yawsweep %s: option -%c needs a value or is unknown\n", argv[0], optopt);
+      else
+        fprintf(stderr, "yawsweep %s: unknown option or missing value: %s\n", argv[0],
+                argv[optind - 1]);
+      fprintf(stderr, "try 'yawsweep %s --help'\n", argv[0]);
+      exit(EXIT_USAGE);
+    }
+  }
+  if (optind < argc) {
+    fprintf(stderr, "yawsweep %s: unexpected argument '%s'\n", argv[0], argv[optind]);
+    exit(EXIT_USAGE);
+  }
+  if (o->profile && (o->have_shear || o->have_veer))
+    die_opt("--profile", "%s", "--profile and --shear/--veer are exclusive");
+  if (!(fabs(o->yaw_from) < 90.0) || !(fabs(o->yaw_to) < 90.0)) {
+    fprintf(stderr, "yawsweep: --yaw: %g is outside (-90, 90) deg\n",
+            fabs(o->yaw_from) >= 90.0 ? o->yaw_from : o->yaw_to);
+    exit(EXIT_INPUT);
+  }
+  if (!(fabs(o->veer_deg) < 180.0)) {
+    fprintf(stderr, "yawsweep: --veer: %g is outside (-180, 180) deg\n", o->veer_deg);
+    exit(EXIT_INPUT);
+  }
+  if (!(o->gain > 0.0)) {
+    fprintf(stderr, "yawsweep: %s: %g must be positive\n", o->gain_abs ? "--gain-abs" : "--gain",
+            o->gain);
+    exit(EXIT_INPUT);
+  }
   return 0;
+}
+
+static void report_diag(const ys_diag *d, int rc)
+{
+  char buf[1400];
+  fprintf(stderr, "yawsweep: %s (%s)\n", ys_diag_format(d, buf, sizeof(buf)), ys_strerror(rc));
+}
+
+/* The profile named by the options; fills `why` on failure. */
+static int make_profile(const cli_opts *o, ys_profile *p, ys_diag *d)
+{
+  if (o->profile == NULL) {
+    *p = ys_profile_power_law(o->shear, o->veer_deg * DEG);
+    return ys_profile_check(p, "--shear/--veer", d);
+  }
+  if (strncmp(o->profile, "ekman", 5) == 0 && (o->profile[5] == '\0' || o->profile[5] == ':')) {
+    double nu = 0.0, lat = NAN;
+    const char *s = o->profile + 5;
+    if (*s == ':') {
+      char buf[128];
+      snprintf(buf, sizeof(buf), "%s", s + 1);
+      char *c = strchr(buf, ':');
+      if (c)
+        *c = '\0';
+      nu = parse_num("--profile", buf);
+      if (c)
+        lat = parse_num("--profile", c + 1) * DEG;
+    }
+    *p = ys_profile_ekman(nu, lat);
+    return ys_profile_check(p, "--profile", d);
+  }
+  return ys_profile_load_csv(o->profile, p, d);
+}
+
+static const char *status_word(int status)
+{
+  switch (status) {
+  case YS_OK: return "ok";
+  case YS_ERR_NO_ROOT: return "no_root";
+  case YS_ERR_NONFINITE: return "nonfinite";
+  case YS_ERR_MAXEVAL: return "maxeval";
+  case YS_ERR_SOLVER: return "solver_failed";
+  case YS_ERR_RANGE: return "out_of_range";
+  default: return "failed";
+  }
+}
+
+/* Writes a JSON string literal (control characters and quotes escaped). */
+static void json_str(FILE *f, const char *s)
+{
+  fputc('"', f);
+  for (; *s; s++) {
+    const unsigned char c = (unsigned char)*s;
+    if (c == '"' || c == '\\')
+      fprintf(f, "\\%c", c);
+    else if (c < 0x20)
+      fprintf(f, "\\u%04x", c);
+    else
+      fputc(c, f);
+  }
+  fputc('"', f);
+}
+
+/* JSON has no NaN: a failed point's ratios are null. */
+static void json_num(FILE *f, double v)
+{
+  if (isfinite(v))
+    fprintf(f, "%.17g", v);
+  else
+    fputs("null", f);
+}
+
+static const char *csv_header =
+    "yaw_deg,power_ratio,rotor_speed_ratio,torque_ratio,thrust_ratio,status,"
+    "omega0_rad_s,omega_rad_s,tsr0,tsr,power0_W,power_W,torque0_Nm,torque_Nm,thrust0_N,thrust_N,"
+    "cp0,cp,ct0,ct,gain0,gain,n_eval,induction,rotor_speed_mode";
+
+static void print_csv_row(const ys_point *pt, const char *ind, const char *spd)
+{
+  const ys_state *a = &pt->aligned, *y = &pt->yawed;
+  printf("%.17g,%.17g,%.17g,%.17g,%.17g,%s,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,"
+         "%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%d,%s,%s\n",
+         pt->yaw / DEG, pt->power_ratio, pt->rotor_speed_ratio, pt->torque_ratio,
+         pt->thrust_ratio, status_word(pt->info.status), a->omega, y->omega, a->tsr, y->tsr,
+         a->power, y->power, a->torque, y->torque, a->thrust, y->thrust, a->cp, y->cp, a->ct,
+         y->ct, a->gain, y->gain, pt->info.n_eval, ind, spd);
+}
+
+static void print_json_state(const char *name, const ys_state *s)
+{
+  printf("\"%s\": {\"omega_rad_s\": ", name);
+  json_num(stdout, s->omega);
+  printf(", \"tsr\": ");
+  json_num(stdout, s->tsr);
+  printf(", \"power_W\": ");
+  json_num(stdout, s->power);
+  printf(", \"torque_Nm\": ");
+  json_num(stdout, s->torque);
+  printf(", \"thrust_N\": ");
+  json_num(stdout, s->thrust);
+  printf(", \"cp\": ");
+  json_num(stdout, s->cp);
+  printf(", \"ct\": ");
+  json_num(stdout, s->ct);
+  printf(", \"gain\": ");
+  json_num(stdout, s->gain);
+  printf("}");
+}
+
+static void print_json_point(const ys_point *pt)
+{
+  printf("{\"yaw_deg\": %.17g, \"power_ratio\": ", pt->yaw / DEG);
+  json_num(stdout, pt->power_ratio);
+  printf(", \"rotor_speed_ratio\": ");
+  json_num(stdout, pt->rotor_speed_ratio);
+  printf(", \"torque_ratio\": ");
+  json_num(stdout, pt->torque_ratio);
+  printf(", \"thrust_ratio\": ");
+  json_num(stdout, pt->thrust_ratio);
+  printf(", \"status\": \"%s\", \"reason\": ", status_word(pt->info.status));
+  json_str(stdout, pt->info.reason);
+  printf(", \"n_eval\": %d, ", pt->info.n_eval);
+  print_json_state("aligned", &pt->aligned);
+  printf(", ");
+  print_json_state("yawed", &pt->yawed);
+  printf("}");
+}
+
+static void print_text_point(const ys_point *pt)
+{
+  const ys_state *a = &pt->aligned, *y = &pt->yawed;
+  printf("yaw %+.4g deg: P_r %.6f  Omega_r %.6f  T_r %.6f  F_r %.6f  [%s]\n", pt->yaw / DEG,
+         pt->power_ratio, pt->rotor_speed_ratio, pt->torque_ratio, pt->thrust_ratio,
+         pt->info.reason[0] ? pt->info.reason : status_word(pt->info.status));
+  printf("  %-8s %12s %8s %12s %12s %12s %7s %7s\n", "state", "omega rad/s", "tsr", "power W",
+         "torque N m", "thrust N", "C_p", "C_t");
+  printf("  %-8s %12.6f %8.4f %12.6g %12.6g %12.6g %7.4f %7.4f\n", "aligned", a->omega, a->tsr,
+         a->power, a->torque, a->thrust, a->cp, a->ct);
+  printf("  %-8s %12.6f %8.4f %12.6g %12.6g %12.6g %7.4f %7.4f\n", "yawed", y->omega, y->tsr,
+         y->power, y->torque, y->thrust, y->cp, y->ct);
+}
+
+static int cmd_point_curve(int argc, char **argv)
+{
+  const int curve = strcmp(argv[0], "curve") == 0;
+  cli_opts o;
+  parse_opts(argc, argv, &o, curve);
+
+  ys_diag d;
+  ys_diag_clear(&d);
+  int rc = ys_model_check(&o.model, "options", &d);
+  if (rc != YS_OK) {
+    /* Name the option rather than the model field. */
+    static const struct {
+      const char *field, *opt;
+    } map[] = {{"n_radial", "--radial"},       {"n_azimuth", "--azimuth"},
+               {"induction", "--induction"},   {"wind_speed", "--wind-speed"},
+               {"pitch", "--pitch"},           {"rotor_speed", "--rotor-speed"}};
+    const char *opt = d.field;
+    for (size_t i = 0; i < sizeof(map) / sizeof(map[0]); i++)
+      if (strcmp(map[i].field, d.field) == 0)
+        opt = map[i].opt;
+    fprintf(stderr, "yawsweep: %s: %s\n", opt, d.msg);
+    return EXIT_INPUT;
+  }
+
+  ys_turbine t = {0};
+  ys_profile p = {0};
+  ys_rotor *rotor = NULL;
+  ys_case *c = NULL;
+  int exit_code = EXIT_INPUT;
+  if ((rc = ys_turbine_load(o.turbine, &t, &d)) != YS_OK) {
+    report_diag(&d, rc);
+    goto out;
+  }
+  if ((rc = make_profile(&o, &p, &d)) != YS_OK) {
+    report_diag(&d, rc);
+    goto out;
+  }
+  if ((rc = ys_rotor_create(&t, o.model.n_radial, o.model.n_azimuth, &rotor)) != YS_OK) {
+    fprintf(stderr, "yawsweep: cannot discretise the rotor: %s\n", ys_strerror(rc));
+    goto out;
+  }
+  ys_solve_info ref;
+  if ((rc = ys_case_create(rotor, t.k0, &o.model, &p, &c, &ref)) != YS_OK) {
+    fprintf(stderr, "yawsweep: aligned reference failed: %s (%s)\n",
+            ref.reason[0] ? ref.reason : "", ys_strerror(rc));
+    exit_code = EXIT_POINT_FAILED;
+    goto out;
+  }
+  const double gain = o.gain_abs ? o.gain : o.gain * t.k0;
+  char ind[64], spd[64];
+  ys_induction_describe(&o.model, ind, sizeof(ind));
+  ys_speed_describe(&o.model, spd, sizeof(spd));
+
+  double fitted_shear = NAN;
+  (void)ys_profile_fit_shear(&p, t.z_hub, t.r_tip, &fitted_shear);
+  const double rotor_veer = ys_profile_veer(&p, t.z_hub, t.r_tip);
+
+  const size_t n = (size_t)floor((o.yaw_to - o.yaw_from) / o.yaw_step + 1e-9) + 1;
+  if (o.format == FMT_CSV) {
+    puts(csv_header);
+  } else if (o.format == FMT_JSON) {
+    printf("{\"turbine\": ");
+    json_str(stdout, t.name);
+    printf(", \"induction\": ");
+    json_str(stdout, ind);
+    printf(", \"rotor_speed\": ");
+    json_str(stdout, spd);
+    printf(", \"wind_speed\": %.17g, \"gain\": %.17g, \"gain0\": %.17g", o.model.u_hub, gain,
+           t.k0);
+    printf(", \"resolution\": {\"radial\": %zu, \"azimuth\": %zu}", o.model.n_radial,
+           o.model.n_azimuth);
+    printf(", \"profile\": {\"shear_fit\": ");
+    json_num(stdout, fitted_shear);
+    printf(", \"veer_deg\": ");
+    json_num(stdout, rotor_veer / DEG);
+    printf("}, \"points\": [");
+  } else {
+    printf("# turbine %s; induction %s; rotor speed %s; u_h %g m/s; gain %.6g (K_0 %.6g)\n",
+           t.name, ind, spd, o.model.u_hub, gain, t.k0);
+    printf("# profile: shear (fit over rotor) %.4f, veer across rotor %.3f deg; resolution "
+           "%zu x %zu\n",
+           fitted_shear, rotor_veer / DEG, o.model.n_radial, o.model.n_azimuth);
+    if (curve)
+      printf("%8s %10s %10s %10s %10s  %s\n", "yaw_deg", "P_r", "Omega_r", "T_r", "F_r",
+             "status");
+  }
+  int failed = 0;
+  for (size_t i = 0; i < n; i++) {
+    const double yaw_deg = o.yaw_from + (double)i * o.yaw_step;
+    ys_point pt;
+    if (ys_case_point(c, yaw_deg * DEG, gain, &pt) != YS_OK)
+      failed++;
+    if (o.format == FMT_CSV) {
+      print_csv_row(&pt, ind, spd);
+    } else if (o.format == FMT_JSON) {
+      if (i)
+        printf(", ");
+      print_json_point(&pt);
+    } else if (curve) {
+      printf("%8.3f %10.6f %10.6f %10.6f %10.6f  %s\n", yaw_deg, pt.power_ratio,
+             pt.rotor_speed_ratio, pt.torque_ratio, pt.thrust_ratio,
+             pt.info.status == YS_OK ? "ok" : pt.info.reason);
+    } else {
+      print_text_point(&pt);
+    }
+  }
+  if (o.format == FMT_JSON)
+    printf("]}\n");
+  exit_code = failed ? EXIT_POINT_FAILED : 0;
+  if (failed)
+    fprintf(stderr, "yawsweep: %d of %zu points did not solve (see status)\n", failed, n);
+out:
+  ys_case_destroy(c);
+  ys_rotor_destroy(rotor);
+  ys_profile_free(&p);
+  ys_turbine_free(&t);
+  return exit_code;
+}
+
+static void main_usage(FILE *f)
+{
+  fprintf(f, "usage: yawsweep VERB [options]   (yawsweep VERB --help for each)\n"
+             "\n"
+             "model:\n"
+             "  point        one condition: P_r, Omega_r, T_r, F_r and the states behind them\n"
+             "  curve        the same over a range of yaw angles\n"
+#ifdef YS_HAVE_SERVICE
+             "service (Cyclone DDS):\n"
+             "  run          coordinator + one worker per core on loopback: a whole sweep\n"
+             "  coordinator  publish a job's work and collect its table\n"
+             "  worker       compute work items for any coordinator on the domain\n"
+             "  serve        publish finished tables on the bus\n"
+             "  listen       receive tables as a controller would\n"
+             "  status       show jobs, workers and rejected-sample counts on the bus\n"
+#endif
+             "  --version    print the version\n");
+}
+
+int main(int argc, char **argv)
+{
+  if (argc < 2) {
+    main_usage(stderr);
+    return EXIT_USAGE;
+  }
+  const char *verb = argv[1];
+  if (strcmp(verb, "point") == 0 || strcmp(verb, "curve") == 0)
+    return cmd_point_curve(argc - 1, argv + 1);
+#ifdef YS_HAVE_SERVICE
+  static const struct {
+    const char *name;
+    int (*fn)(int, char **);
+  } verbs[] = {{"run", ys_cli_run},       {"coordinator", ys_cli_coordinator},
+               {"worker", ys_cli_worker}, {"serve", ys_cli_serve},
+               {"listen", ys_cli_listen}, {"status", ys_cli_status}};
+  for (size_t i = 0; i < sizeof(verbs) / sizeof(verbs[0]); i++)
+    if (strcmp(verb, verbs[i].name) == 0)
+      return verbs[i].fn(argc - 1, argv + 1);
+#endif
+  if (strcmp(verb, "--version") == 0) {
+    printf("yawsweep %s\n", ys_version());
+    return 0;
+  }
+  if (strcmp(verb, "--help") == 0 || strcmp(verb, "-h") == 0 || strcmp(verb, "help") == 0) {
+    main_usage(stdout);
+    return 0;
+  }
+  fprintf(stderr, "yawsweep: unknown verb '%s'\n", verb);
+  main_usage(stderr);
+  return EXIT_USAGE;
 }

@@ -11,6 +11,9 @@ add_library(yawsweep_core STATIC
   src/rotor.c
   src/induction.c
   src/solve.c
+  src/job.c
+  src/table.c
+  src/sweep.c
 )
 add_library(yawsweep::core ALIAS yawsweep_core)
 target_include_directories(yawsweep_core
@@ -20,5 +23,5 @@ target_compile_definitions(yawsweep_core PRIVATE
   YS_VERSION_STRING="${PROJECT_VERSION}")
 target_link_libraries(yawsweep_core
   PUBLIC m
-  PRIVATE NLopt::nlopt PkgConfig::YAML PkgConfig::GSL ${CSV_LIBRARY})
+  PRIVATE NLopt::nlopt PkgConfig::YAML PkgConfig::GSL PkgConfig::NETCDF ${CSV_LIBRARY})
 set_target_properties(yawsweep_core PROPERTIES POSITION_INDEPENDENT_CODE ON)

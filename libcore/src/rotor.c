@@ -52,12 +52,11 @@ static void blade_at(const ys_turbine *t, double r, ys__station *s)
   s->w = s->pa == s->pb ? 0.0 : w;
 }
 
-int ys_rotor_create(const ys_turbine *t, size_t n_radial, size_t n_azimuth, ys_rotor **out)
+/* Stations at the given radii with the given integration weights (m). */
+static int rotor_new(const ys_turbine *t, size_t n_radial, size_t n_azimuth, const double *r,
+                     const double *weight, ys_rotor **out)
 {
   *out = NULL;
-  if (t == NULL || n_radial < 2 || n_radial > YS_MAX_N_RADIAL || n_azimuth < 2 ||
-      n_azimuth > YS_MAX_N_AZIMUTH)
-    return YS_ERR_INVAL;
   ys_rotor *rt = calloc(1, sizeof(*rt));
   if (rt == NULL)
     return YS_ERR_NOMEM;
@@ -83,12 +82,10 @@ int ys_rotor_create(const ys_turbine *t, size_t n_radial, size_t n_azimuth, ys_r
     rt->n_polars = i + 1;
   }
 
-  /* Midpoint rule in r: n_radial equal elements over the blade span. */
-  const double h = (t->r_tip - t->r_hub) / (double)n_radial;
   for (size_t j = 0; j < n_radial; j++) {
     ys__station *s = &rt->st[j];
-    s->r = t->r_hub + ((double)j + 0.5) * h;
-    s->dr = h;
+    s->r = r[j];
+    s->dr = weight[j];
     blade_at(t, s->r, s);
     s->kload = 0.5 * t->rho * s->chord * s->dr * (double)t->n_blades / (double)n_azimuth;
     rt->radii[j] = s->r;
@@ -106,6 +103,62 @@ int ys_rotor_create(const ys_turbine *t, size_t n_radial, size_t n_azimuth, ys_r
 err_alloc:
   ys_rotor_destroy(rt);
   return YS_ERR_NOMEM;
+}
+
+int ys_rotor_create(const ys_turbine *t, size_t n_radial, size_t n_azimuth, ys_rotor **out)
+{
+  *out = NULL;
+  if (t == NULL || n_radial < 2 || n_radial > YS_MAX_N_RADIAL || n_azimuth < 2 ||
+      n_azimuth > YS_MAX_N_AZIMUTH)
+    return YS_ERR_INVAL;
+  double *r = malloc(n_radial * sizeof(double)), *w = malloc(n_radial * sizeof(double));
+  int rc = YS_ERR_NOMEM;
+  if (r && w) {
+    /* Midpoint rule in r: n_radial equal elements over the blade span. */
+    const double h = (t->r_tip - t->r_hub) / (double)n_radial;
+    for (size_t j = 0; j < n_radial; j++) {
+      r[j] = t->r_hub + ((double)j + 0.5) * h;
+      w[j] = h;
+    }
+    rc = rotor_new(t, n_radial, n_azimuth, r, w, out);
+  }
+  free(r);
+  free(w);
+  return rc;
+}
+
+/* Nodes this close to either end of the blade (fraction of R) are the ends. */
+#define NODE_END_FRACTION 1e-3
+
+int ys_rotor_create_at_nodes(const ys_turbine *t, size_t n_azimuth, ys_rotor **out)
+{
+  *out = NULL;
+  if (t == NULL || n_azimuth < 2 || n_azimuth > YS_MAX_N_AZIMUTH)
+    return YS_ERR_INVAL;
+  const double tol = NODE_END_FRACTION * t->r_tip;
+  double *r = malloc((t->n_nodes + 2) * sizeof(double));
+  double *w = malloc((t->n_nodes + 2) * sizeof(double));
+  int rc = YS_ERR_NOMEM;
+  if (r == NULL || w == NULL)
+    goto out;
+  /* r[0] = R_hub, r[1..n] the inner nodes, r[n+1] = R; the end loads are
+   * zero, so the trapezoid weight of inner node i is (r[i+1] - r[i-1]) / 2. */
+  size_t n = 0;
+  r[0] = t->r_hub;
+  for (size_t i = 0; i < t->n_nodes; i++)
+    if (t->node_r[i] > t->r_hub + tol && t->node_r[i] < t->r_tip - tol)
+      r[++n] = t->node_r[i];
+  r[n + 1] = t->r_tip;
+  rc = YS_ERR_INVAL;
+  if (n < 2)
+    goto out;
+  for (size_t i = 1; i <= n; i++)
+    w[i] = 0.5 * (r[i + 1] - r[i - 1]);
+  rc = rotor_new(t, n, n_azimuth, r + 1, w + 1, out);
+out:
+  free(r);
+  free(w);
+  return rc;
 }
 
 void ys_rotor_destroy(ys_rotor *rt)

@@ -145,8 +145,7 @@ void ys_profile_eval(const ys_profile *p, double z_hub, double radius, double z,
  * @retval YS_ERR_INVAL  NULL argument, z_hub or radius not finite and > 0,
  *                       unknown kind
  * @retval YS_ERR_NONFINITE the fit gave a non-finite value */
-int ys_profile_fit_shear(const ys_profile *p, double z_hub, double radius,
-                         double *shear /* out */);
+int ys_profile_fit_shear(const ys_profile *p, double z_hub, double radius, double *shear /* out */);
 
 /* Veer across the rotor alpha(z_h + R) - alpha(z_h - R), rad, wrapped to
  * (-pi, pi] (the paper's Eq. for Delta alpha: the shortest rotation).

@@ -32,6 +32,15 @@ typedef struct ys_rotor ys_rotor;
  *         YS_ERR_NOMEM */
 int ys_rotor_create(const ys_turbine *t, size_t n_radial, size_t n_azimuth, ys_rotor **out);
 
+/* The same at the turbine's own blade nodes, as AeroDyn and CCBlade evaluate
+ * a blade: loads at every node strictly inside (R_hub, R) (nodes within
+ * 1e-3 R of either end are dropped), integrated by the trapezoid rule with
+ * zero load at R_hub and R (Ning 2014, CCBlade). This is the convention of
+ * the published C_p of such codes; it converges to the midpoint rule only as
+ * the nodes get dense. @retval YS_OK, YS_ERR_INVAL (fewer than 2 inner
+ * nodes), YS_ERR_NOMEM */
+int ys_rotor_create_at_nodes(const ys_turbine *t, size_t n_azimuth, ys_rotor **out);
+
 void ys_rotor_destroy(ys_rotor *rotor);
 
 size_t ys_rotor_n_radial(const ys_rotor *rotor);

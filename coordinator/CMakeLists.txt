@@ -1,0 +1,1 @@
+# DDS types (being written).

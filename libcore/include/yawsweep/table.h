@@ -1,0 +1,83 @@
+/* yawsweep/table.h: the lookup table a sweep produces, dimensions shear x veer
+ * x yaw x gain, computed cell by cell, written as NetCDF-4 (and CSV). */
+#ifndef YAWSWEEP_TABLE_H
+#define YAWSWEEP_TABLE_H
+
+#include <stddef.h>
+#include <stdint.h>
+
+#include "yawsweep/job.h"
+#include "yawsweep/rotor.h"
+#include "yawsweep/solve.h"
+#include "yawsweep/status.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/* Values of one grid point. status is a ys_status: YS_OK or why the solve
+ * failed (the ratios are NAN then). */
+typedef struct ys_cell {
+  double power_ratio, rotor_speed_ratio, torque_ratio, thrust_ratio;
+  double omega, power, torque, thrust; /* yawed state, SI */
+  int32_t status;
+} ys_cell;
+
+/* The whole table, row-major: index = ((is * n_veer + iv) * n_yaw + iy) * n_gain + ig. */
+typedef struct ys_table {
+  size_t n_shear, n_veer, n_yaw, n_gain;
+  double *shear, *veer, *yaw, *gain; /* axes as in the job (SI, rad) */
+  int gain_relative;
+  ys_cell *cells;  /* n_points */
+  uint8_t *filled; /* 1 where the cell has been computed */
+  /* aligned reference per (shear, veer): omega, power, thrust, torque */
+  double *ref_omega, *ref_power, *ref_thrust, *ref_torque;
+  int32_t *ref_status;
+  /* metadata for the file attributes */
+  char job_name[128];
+  char turbine_name[128];
+  uint64_t turbine_hash, job_hash;
+  char induction[64], rotor_speed[64];
+  size_t n_radial, n_azimuth;
+  double u_hub;
+} ys_table;
+
+static inline size_t ys_table_index(const ys_table *t, size_t is, size_t iv, size_t iy, size_t ig)
+{
+  return ((is * t->n_veer + iv) * t->n_yaw + iy) * t->n_gain + ig;
+}
+
+/* Allocates an empty table shaped and labelled after the job.
+ * @retval YS_OK, YS_ERR_NOMEM */
+int ys_table_init(ys_table *t, const ys_job *job);
+void ys_table_free(ys_table *t);
+size_t ys_table_points(const ys_table *t);
+
+/* Computes the cells of one (shear, veer) pair, every yaw and gain, with
+ * libcore: the aligned reference once, then each yaw's inflow once for all
+ * gains. `rotor` must be made from job->turbine at the job's resolution.
+ * Writes n_yaw * n_gain cells to `cells` (yaw-major) and the reference to
+ * *ref. Deterministic: the same inputs give the same bits whatever else was
+ * computed before. @retval YS_OK (per-cell failures are in cell status),
+ * YS_ERR_NOMEM, or the reference's failure (then every cell has it). */
+int ys_sweep_pair(const ys_rotor *rotor, const ys_job *job, size_t is, size_t iv,
+                  ys_cell *cells /* out, n_yaw * n_gain */, ys_cell *ref /* out */);
+
+/* Fills the whole table in this process (no DDS): the reference for the
+ * determinism tests and `yawsweep sweep --local`. */
+int ys_table_compute_local(ys_table *t, const ys_job *job);
+
+/* Writes NetCDF-4 (dimensions shear, veer, yaw, gain; variables power_ratio,
+ * rotor_speed_ratio, torque_ratio, thrust_ratio, status, ...; attributes with
+ * conventions, turbine name and hash, model, version, time) to a temporary
+ * name beside `path` and renames it into place.
+ * @retval YS_OK, YS_ERR_IO (d names the path and NetCDF's message) */
+int ys_table_write_netcdf(const ys_table *t, const char *path, ys_diag *d);
+int ys_table_read_netcdf(const char *path, ys_table *t, ys_diag *d);
+/* One row per point: shear,veer_deg,yaw_deg,gain,power_ratio,...,status. */
+int ys_table_write_csv(const ys_table *t, const char *path, ys_diag *d);
+
+#ifdef __cplusplus
+}
+#endif
+#endif
