@@ -1,1 +1,3 @@
-# DDS types (being written).
+# The DDS types (yawsweep.idl), compiled by Cyclone's idlc into the
+# yawsweep_idl INTERFACE target: link it together with CycloneDDS::ddsc.
+idlc_generate(TARGET yawsweep_idl FILES yawsweep.idl WARNINGS no-implicit-extensibility)

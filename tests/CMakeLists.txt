@@ -18,7 +18,8 @@ function(ys_add_cmocka_test name)
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}
                                              ${PROJECT_SOURCE_DIR}/libcore/src)
   target_compile_definitions(${name} PRIVATE
-    YS_REF_DIR="${YS_REF_DIR}" YS_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")
+    YS_REF_DIR="${YS_REF_DIR}" YS_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data"
+    YS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   target_link_libraries(${name} PRIVATE yawsweep::core PkgConfig::CMOCKA ${A_LIBS})
   foreach(c IN LISTS A_CASES)
     add_test(NAME ${name}.${c} COMMAND ${name} ${c})

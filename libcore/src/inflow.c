@@ -3,6 +3,7 @@
  * from CSV (tokenised by libcsv) and interpolated linearly in height. */
 #include <ctype.h>
 #include <errno.h>
+#include <float.h>
 #include <locale.h>
 #include <math.h>
 #include <stdbool.h>
@@ -48,6 +49,10 @@
 
 /* How much of a bad cell a diagnostic quotes. */
 #define YS_CSV_QUOTE_MAX 40
+
+/* The largest step between unwrapped gates ys_profile_check() accepts: half
+ * a turn, with room for the rounding of the degree-to-radian conversion. */
+#define YS_HALF_TURN_MAX (M_PI * (1.0 + 8.0 * DBL_EPSILON))
 
 #define YS_DEG      (M_PI / 180.0)
 #define YS_TURN_RAD (2.0 * M_PI)
@@ -344,8 +349,9 @@ static int check_measured(const ys_profile *p, const char *w, ys_diag *d)
       return ys_diag_set(d, YS_ERR_NONFINITE, w, 0, "direction",
                          "gate %zu: direction is not finite", g);
     /* Unwrapped directions never step by more than half a turn; a larger
-     * step would make the linear interpolation turn the long way round. */
-    if (i > 0 && !(fabs(p->dir[i] - p->dir[i - 1]) <= M_PI))
+     * step would make the linear interpolation turn the long way round. An
+     * exact half turn in degrees may come out an ulp or so above pi in rad. */
+    if (i > 0 && !(fabs(p->dir[i] - p->dir[i - 1]) <= YS_HALF_TURN_MAX))
       return ys_diag_set(d, YS_ERR_RANGE, w, 0, "direction",
                          "gate %zu: direction steps by %g deg from the gate below; unwrapped "
                          "directions differ by at most 180 deg",

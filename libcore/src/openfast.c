@@ -296,8 +296,7 @@ static int tok_number(const tok *t, const char *path, long line, const char *key
   case YS__NUM_NONFINITE:
     return ys_diag_set(d, YS_ERR_NONFINITE, path, line, key, "'%.*s' is not a finite number",
                        TOKF(t));
-  default:
-    return ys_diag_set(d, YS_ERR_PARSE, path, line, key, "'%.*s' is not a number", TOKF(t));
+  default: return ys_diag_set(d, YS_ERR_PARSE, path, line, key, "'%.*s' is not a number", TOKF(t));
   }
 }
 
@@ -372,6 +371,9 @@ static int need_key(const ys__lines *l, const char *path, const char *key, tok *
 {
   size_t nval;
   const long i = find_openfast_key(l, key, value, &nval);
+  /* Set on every path: callers read *line only on success, but the
+   * compiler cannot see that ys_diag_set() never returns YS_OK here. */
+  *line = 0;
   if (i < 0)
     return ys_diag_set(d, YS_ERR_PARSE, path, 0, key,
                        "no line 'value  %s  - description' in the file", key);
@@ -454,8 +456,8 @@ static int next_row(const ys__lines *l, const char *path, size_t *i, size_t k, s
 /* Parses the first ncol numbers of table row k (0-based, of n) at line index
  * i; extra columns are ignored. */
 static int row_numbers(const ys__lines *l, const char *path, size_t i, size_t ncol,
-                       const char *const *col, size_t k, size_t n, const char *count_key,
-                       double *v, ys_diag *d)
+                       const char *const *col, size_t k, size_t n, const char *count_key, double *v,
+                       ys_diag *d)
 {
   tok t[MAX_COLS];
   const long line = (long)i + 1;
@@ -481,8 +483,8 @@ static int row_numbers(const ys__lines *l, const char *path, size_t i, size_t nc
 /* A count that is too small leaves numeric rows after the table, which the
  * model would silently lose. What follows a full table in AirfoilInfo is a
  * comment, the end of the file or the next table's "value Key" lines. */
-static int check_no_extra_row(const ys__lines *l, const char *path, size_t i, size_t ncol,
-                              size_t n, const char *count_key, long count_line, ys_diag *d)
+static int check_no_extra_row(const ys__lines *l, const char *path, size_t i, size_t ncol, size_t n,
+                              const char *count_key, long count_line, ys_diag *d)
 {
   for (; i < l->n; i++) {
     const char *s = l->line[i];
@@ -555,8 +557,8 @@ int ys__airfoilinfo_parse(const ys__lines *l, const char *path, ys_polar *out, y
       goto fail_table;
     }
     if (row[2] < 0.0) {
-      rc = ys_diag_set(d, YS_ERR_RANGE, path, last_line, "Cd",
-                       "drag must not be negative, got %g", row[2]);
+      rc = ys_diag_set(d, YS_ERR_RANGE, path, last_line, "Cd", "drag must not be negative, got %g",
+                       row[2]);
       goto fail_table;
     }
     out->alpha[k] = row[0] * DEG_TO_RAD;
@@ -610,8 +612,7 @@ void ys__blade_free(ys__blade *b)
   memset(b, 0, sizeof(*b));
 }
 
-int ys__blade_parse(const ys__lines *l, const char *path, size_t n_af, ys__blade *out,
-                    ys_diag *d)
+int ys__blade_parse(const ys__lines *l, const char *path, size_t n_af, ys__blade *out, ys_diag *d)
 {
   int rc;
   memset(out, 0, sizeof(*out));
@@ -656,8 +657,7 @@ int ys__blade_parse(const ys__lines *l, const char *path, size_t n_af, ys__blade
   for (size_t k = 0; k < out->n; k++, i++) {
     double row[B_NCOL];
     if ((rc = next_row(l, path, &i, k, out->n, "NumBlNds", count_line, d)) != YS_OK ||
-        (rc = row_numbers(l, path, i, B_NCOL, blade_cols, k, out->n, "NumBlNds", row, d)) !=
-            YS_OK)
+        (rc = row_numbers(l, path, i, B_NCOL, blade_cols, k, out->n, "NumBlNds", row, d)) != YS_OK)
       goto fail_table;
     const long line = (long)i + 1;
     if (row[B_SPN] < 0.0 || (k > 0 && !(row[B_SPN] > out->span[k - 1]))) {
@@ -839,8 +839,8 @@ int ys__aerodyn_read(const char *path, const ys__ref *ref, size_t n_af_inline, i
     return rc;
   if ((rc = read_air_dens(&l, path, &out->air_dens, d)) != YS_OK)
     goto fail_parse;
-  if (n_af_inline == 0 && ((rc = check_incols(&l, path, d)) != YS_OK ||
-                           (rc = read_afnames(&l, path, out, d)) != YS_OK))
+  if (n_af_inline == 0 &&
+      ((rc = check_incols(&l, path, d)) != YS_OK || (rc = read_afnames(&l, path, out, d)) != YS_OK))
     goto fail_parse;
   if (want_blade &&
       (rc = read_blade(&l, path, n_af_inline ? n_af_inline : out->n_af, out, d)) != YS_OK)
@@ -879,8 +879,8 @@ int ys__elastodyn_parse(const ys__lines *l, const char *path, ys__elastodyn *out
     return rc;
   if (!(out->hub_rad.v < out->tip_rad.v))
     return ys_diag_set(d, YS_ERR_RANGE, path, out->hub_rad.line, "HubRad",
-                       "%g m must be below TipRad (%g m, line %ld)", out->hub_rad.v,
-                       out->tip_rad.v, out->tip_rad.line);
+                       "%g m must be below TipRad (%g m, line %ld)", out->hub_rad.v, out->tip_rad.v,
+                       out->tip_rad.line);
   /* ElastoDyn's own hub height: the shaft meets the yaw axis Twr2Shft above
    * the tower top and the apex sits OverHang along the tilted shaft. */
   out->z_hub = out->tower_ht.v + out->twr2shft.v + out->overhang.v * sin(out->shft_tilt.v);

@@ -90,8 +90,7 @@ typedef struct ys__blade {
  * number of airfoils BlAFID may name (1..n_af). Trailing columns are
  * ignored. @retval YS_OK, YS_ERR_PARSE, YS_ERR_RANGE, YS_ERR_NONFINITE,
  * YS_ERR_NOMEM */
-int ys__blade_parse(const ys__lines *l, const char *path, size_t n_af, ys__blade *out,
-                    ys_diag *d);
+int ys__blade_parse(const ys__lines *l, const char *path, size_t n_af, ys__blade *out, ys_diag *d);
 void ys__blade_free(ys__blade *b);
 
 /* What the turbine loader takes from an AeroDyn v15 main file. */
@@ -114,8 +113,7 @@ void ys__aerodyn_free(ys__aerodyn *a);
 
 /* What the turbine loader takes from an ElastoDyn file (angles in rad). */
 typedef struct ys__elastodyn {
-  ys__value num_bl, tip_rad, hub_rad, precone, shft_tilt, tower_ht, twr2shft, overhang,
-      gb_ratio;
+  ys__value num_bl, tip_rad, hub_rad, precone, shft_tilt, tower_ht, twr2shft, overhang, gb_ratio;
   double z_hub; /* m, TowerHt + Twr2Shft + OverHang sin(ShftTilt), as ElastoDyn */
 } ys__elastodyn;
 

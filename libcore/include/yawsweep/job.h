@@ -16,6 +16,13 @@ extern "C" {
 
 #define YS_MAX_AXIS_LEN 100000
 
+/* Most grid points one job may have. A ys_table holds 73 bytes per point in
+ * memory (and about as much in the NetCDF file), so 10 million points is
+ * 0.7 GB on the coordinator; at about 1 ms per point it is also close to 3
+ * core-hours, a day's run for a small cluster. Larger sweeps are split into
+ * several jobs (e.g. by shear). */
+#define YS_JOB_MAX_POINTS 10000000
+
 /* One grid axis: strictly increasing, finite values in SI/radians inside
  * (degrees in files). */
 typedef struct ys_axis {
@@ -37,18 +44,64 @@ typedef struct ys_job {
   char csv_output[1024];   /* CSV export path, "" = none */
 } ys_job;
 
-/* Reads and validates a job file; relative paths (turbine, outputs) are
- * resolved against the job file's folder. Every key is checked; an unknown
- * key, a malformed value, an axis out of range or a grid over `max_points`
- * points (0 = no limit) is an error naming the key and line.
- * @retval YS_OK, YS_ERR_IO, YS_ERR_PARSE, YS_ERR_RANGE, YS_ERR_NONFINITE,
- *         YS_ERR_NOMEM */
+/* Reads and validates a job file (schema: README "Job files and tables");
+ * relative paths (turbine, outputs) are resolved against the job file's
+ * folder, except the default table <name>.nc, which goes in the current
+ * folder. Every key is checked before anything is computed; an unknown or
+ * duplicated key, a value of the wrong type, NaN or infinity, an axis that is
+ * empty, not strictly increasing or out of range, a grid over
+ * YS_MAX_AXIS_LEN values per axis or YS_JOB_MAX_POINTS points, or an output
+ * folder that is not writable is an error naming the key (dotted path, e.g.
+ * "grid.yaw_deg") and its line. Turbine errors keep the turbine file's own
+ * diagnostic. On success out->output is always set (the default filled in);
+ * on error *out owns nothing (ys_job_free() is still safe).
+ * @retval YS_OK
+ * @retval YS_ERR_INVAL     NULL argument
+ * @retval YS_ERR_IO        the job file cannot be read, an output folder is
+ *                          not writable, or the turbine file cannot be read
+ * @retval YS_ERR_PARSE     YAML syntax, unknown/duplicate/missing key, wrong
+ *                          type, malformed number or FROM:TO:STEP string
+ * @retval YS_ERR_RANGE     a value outside its range, an axis not strictly
+ *                          increasing, a grid too large
+ * @retval YS_ERR_NONFINITE NaN or infinity
+ * @retval YS_ERR_NOMEM */
 int ys_job_load_yaml(const char *path, ys_job *out, ys_diag *d);
 
-/* The built-in demo job (builtin turbine, a small paper-like grid). */
+/* The built-in demo job "demo": builtin turbine, default model, shear
+ * {0, 0.15, 0.3}, veer {0, 10, 20} deg, yaw -30:30:2 deg, relative gain
+ * {0.8, 1.0, 1.2}; output demo.nc in the current folder.
+ * @retval YS_OK, YS_ERR_NOMEM */
 int ys_job_demo(ys_job *out);
 
+/* Frees the axes and the turbine and zeroes the job; NULL allowed. */
 void ys_job_free(ys_job *job);
+
+/* Deep copy (the coordinator keeps one per running job). On failure dst owns
+ * nothing. @retval YS_OK, YS_ERR_NOMEM, YS_ERR_INVAL */
+int ys_job_copy(ys_job *dst, const ys_job *src);
+
+/* Parses "FROM:TO:STEP" into out (values as written, e.g. degrees): FROM,
+ * FROM + STEP, ... up to and including TO when TO is on the grid. Decimal
+ * numbers without exponent are stepped in exact integer arithmetic, so
+ * "-30:30:0.1" gives 601 values, each the double nearest its decimal value
+ * (0 exactly in the middle); other forms are stepped in floating point with
+ * TO included within 1e-9 steps. Requires finite numbers, STEP > 0,
+ * FROM <= TO, at most max_len values (checked before allocating). On error
+ * d->msg says why (file, line and field are left for the caller).
+ * @retval YS_OK, YS_ERR_PARSE, YS_ERR_RANGE, YS_ERR_NONFINITE, YS_ERR_NOMEM */
+int ys_axis_parse_range(const char *spec, size_t max_len, ys_axis *out, ys_diag *d);
+
+/* Frees an axis' values; NULL allowed. */
+void ys_axis_free(ys_axis *a);
+
+/* Degrees to radians as the job reader does it: deg * (pi / 180). */
+double ys_angle_rad(double deg);
+
+/* Radians to degrees for files and tables: the double nearest rad * 180/pi
+ * for which ys_angle_rad() gives back exactly `rad`, preferring the one with
+ * the shortest decimal form, so that 10 deg read from a job is written as 10,
+ * not 10.000000000000002, and reads back to the same bits. */
+double ys_angle_deg(double rad);
 
 /* Number of grid points n_shear * n_veer * n_yaw * n_gain. */
 size_t ys_job_points(const ys_job *job);

@@ -65,7 +65,8 @@ int ys_turbine_check(const ys_turbine *t, const char *where, ys_diag *d);
 uint64_t ys_turbine_hash(const ys_turbine *t);
 
 /* The project's own built-in 5 MW-class turbine (see builtin.c for how it was
- * designed). @retval YS_OK, YS_ERR_NOMEM */
+ * designed; docs/builtin-turbine.md). @retval YS_OK, YS_ERR_NOMEM,
+ * YS_ERR_INVAL (out is NULL) */
 int ys_turbine_builtin(ys_turbine *out);
 
 /* Loads a turbine YAML file (see README "Turbine files"): inline data, or

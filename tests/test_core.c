@@ -1,0 +1,464 @@
+/* test_core.c: the model against the exact identities of MODEL.md, the
+ * paper's qualitative results, convergence in resolution, a published BEM
+ * C_p, and the torque balance against a bracketing check. Runs on the
+ * built-in turbine and on the NREL 5 MW read from ../shared/reference. */
+#include <math.h>
+#include <stdlib.h>
+
+#include "ys_test.h"
+
+#include "yawsweep/inflow.h"
+#include "yawsweep/rotor.h"
+#include "yawsweep/solve.h"
+#include "yawsweep/turbine.h"
+
+#define DEG (M_PI / 180.0)
+#define NREL_YAML YS_SOURCE_DIR "/examples/turbines/nrel5mw.yaml"
+
+/* The torque balance holds to RESID_TOL = 1e-7 relative (solve.c), so
+ * T_r = Omega_r^2 holds to about 2e-7 and P_r = Omega_r^3 to about 3e-7;
+ * measured residuals are ~1e-15. */
+#define TOL_BALANCE 1e-6
+/* Identities that map the discrete azimuth grid onto itself hold to
+ * rounding and solver tolerance. */
+#define TOL_SYMMETRY 1e-9
+
+typedef enum { T_BUILTIN, T_NREL } which_turbine;
+
+static void load_turbine(which_turbine w, ys_turbine *t)
+{
+  ys_diag d;
+  ys_diag_clear(&d);
+  int rc;
+  if (w == T_NREL) {
+    YS_REQUIRE_REF();
+    rc = ys_turbine_load_yaml(NREL_YAML, t, &d);
+  } else {
+    rc = ys_turbine_builtin(t);
+  }
+  if (rc != YS_OK) {
+    char buf[1400];
+    fail_msg("turbine load failed: %s", ys_diag_format(&d, buf, sizeof(buf)));
+  }
+}
+
+typedef struct fixture {
+  ys_turbine t;
+  ys_rotor *rotor;
+  ys_model m;
+} fixture;
+
+static void fixture_init(fixture *f, which_turbine w, size_t nr, size_t na)
+{
+  memset(f, 0, sizeof(*f));
+  load_turbine(w, &f->t);
+  ys_model_default(&f->m);
+  f->m.n_radial = nr ? nr : YS_DEFAULT_N_RADIAL;
+  f->m.n_azimuth = na ? na : YS_DEFAULT_N_AZIMUTH;
+  assert_int_equal(ys_rotor_create(&f->t, f->m.n_radial, f->m.n_azimuth, &f->rotor), YS_OK);
+}
+
+static void fixture_fini(fixture *f)
+{
+  ys_rotor_destroy(f->rotor);
+  ys_turbine_free(&f->t);
+}
+
+/* One point, asserting that the reference and the point both solve. */
+static ys_point solve(const fixture *f, const ys_profile *p, double yaw_deg, double k)
+{
+  ys_case *c = NULL;
+  ys_solve_info ri;
+  int rc = ys_case_create(f->rotor, f->t.k0, &f->m, p, &c, &ri);
+  if (rc != YS_OK)
+    fail_msg("reference failed: %s", ri.reason);
+  ys_point pt;
+  rc = ys_case_point(c, yaw_deg * DEG, k * f->t.k0, &pt);
+  if (rc != YS_OK)
+    fail_msg("point at yaw %g failed: %s", yaw_deg, pt.info.reason);
+  ys_case_destroy(c);
+  return pt;
+}
+
+/* A measured profile from explicit gates, heights in m, directions in deg. */
+static ys_profile measured(size_t n, const double *z, const double *u, const double *dir_deg)
+{
+  ys_profile p = {0};
+  p.kind = YS_PROFILE_MEASURED;
+  p.n = n;
+  p.z = malloc(n * sizeof(double));
+  p.speed = malloc(n * sizeof(double));
+  p.dir = malloc(n * sizeof(double));
+  for (size_t i = 0; i < n; i++) {
+    p.z[i] = z[i];
+    p.speed[i] = u[i];
+    p.dir[i] = dir_deg[i] * DEG;
+  }
+  snprintf(p.source, sizeof(p.source), "test");
+  return p;
+}
+
+/* MODEL.md: with k = 1, T_r = Omega_r^2 and P_r = Omega_r^3. */
+static void check_k1(which_turbine w)
+{
+  fixture f;
+  fixture_init(&f, w, 0, 0);
+  const double prof[][2] = {{0.0, 0.0}, {0.3, 30.0}, {-0.3, 30.0}, {0.2, -15.0}};
+  for (size_t i = 0; i < 4; i++) {
+    ys_profile p = ys_profile_power_law(prof[i][0], prof[i][1] * DEG);
+    for (double yaw = -30.0; yaw <= 30.0; yaw += 15.0) {
+      ys_point pt = solve(&f, &p, yaw, 1.0);
+      const double o = pt.rotor_speed_ratio;
+      assert_double_equal(pt.torque_ratio, o * o, TOL_BALANCE);
+      assert_double_equal(pt.power_ratio, o * o * o, TOL_BALANCE);
+    }
+  }
+  fixture_fini(&f);
+}
+
+static void identity_k1_builtin(void **s)
+{
+  (void)s;
+  check_k1(T_BUILTIN);
+}
+static void identity_k1_nrel(void **s)
+{
+  (void)s;
+  check_k1(T_NREL);
+}
+
+/* MODEL.md: uniform speed with linear veer gives P_r(gamma) = P_r(-gamma). */
+static void check_uniform_veer(which_turbine w)
+{
+  fixture f;
+  fixture_init(&f, w, 0, 0);
+  const double veers[] = {30.0, -20.0, 10.0};
+  for (size_t i = 0; i < 3; i++) {
+    ys_profile p = ys_profile_power_law(0.0, veers[i] * DEG);
+    for (double yaw = 10.0; yaw <= 30.0; yaw += 10.0) {
+      for (double k = 0.8; k <= 1.21; k += 0.4) {
+        ys_point a = solve(&f, &p, yaw, k), b = solve(&f, &p, -yaw, k);
+        assert_double_equal(a.power_ratio, b.power_ratio, TOL_SYMMETRY);
+        assert_double_equal(a.rotor_speed_ratio, b.rotor_speed_ratio, TOL_SYMMETRY);
+      }
+    }
+  }
+  fixture_fini(&f);
+}
+
+static void identity_uniform_veer_builtin(void **s)
+{
+  (void)s;
+  check_uniform_veer(T_BUILTIN);
+}
+static void identity_uniform_veer_nrel(void **s)
+{
+  (void)s;
+  check_uniform_veer(T_NREL);
+}
+
+/* MODEL.md mirror: P(gamma; u, alpha) = P(-gamma; u mirrored about hub
+ * height, -alpha mirrored). Gates symmetric about the hub make the mirrored
+ * profile exactly representable. Compared on absolute power, so the aligned
+ * states (gamma = 0 of each profile) must agree too. */
+static void check_mirror(which_turbine w)
+{
+  fixture f;
+  fixture_init(&f, w, 0, 0);
+  const double zh = f.t.z_hub;
+  const double d[] = {-70.0, -45.0, -20.0, 0.0, 20.0, 45.0, 70.0};
+  const double u[] = {6.1, 6.9, 7.6, 8.0, 8.7, 9.1, 9.8};   /* sheared, not a power law */
+  const double a[] = {-11.0, -8.0, -2.0, 0.0, 5.0, 9.0, 17.0}; /* veering, not linear */
+  double z[7], um[7], am[7];
+  for (size_t i = 0; i < 7; i++) {
+    z[i] = zh + d[i];
+    um[i] = u[6 - i];
+    am[i] = -a[6 - i];
+  }
+  ys_profile p = measured(7, z, u, a), q = measured(7, z, um, am);
+  for (double k = 0.9; k <= 1.11; k += 0.2) {
+    for (double yaw = -25.0; yaw <= 25.0; yaw += 12.5) {
+      ys_point x = solve(&f, &p, yaw, k), y = solve(&f, &q, -yaw, k);
+      assert_double_equal(x.yawed.power / y.yawed.power, 1.0, TOL_SYMMETRY);
+      assert_double_equal(x.power_ratio, y.power_ratio, TOL_SYMMETRY);
+      assert_double_equal(x.thrust_ratio, y.thrust_ratio, TOL_SYMMETRY);
+    }
+  }
+  /* Shear alone (no veer) is not symmetric in yaw in this model. */
+  ys_profile sh = ys_profile_power_law(0.3, 0.0);
+  ys_point plus = solve(&f, &sh, 20.0, 1.0), minus = solve(&f, &sh, -20.0, 1.0);
+  print_message("shear 0.3 alone: P_r(+20) %.6f, P_r(-20) %.6f\n", plus.power_ratio,
+                minus.power_ratio);
+  assert_true(fabs(plus.power_ratio - minus.power_ratio) > 1e-3);
+  ys_profile_free(&p);
+  ys_profile_free(&q);
+  fixture_fini(&f);
+}
+
+static void identity_mirror_builtin(void **s)
+{
+  (void)s;
+  check_mirror(T_BUILTIN);
+}
+static void identity_mirror_nrel(void **s)
+{
+  (void)s;
+  check_mirror(T_NREL);
+}
+
+/* MODEL.md: gamma = 0, k = 1 gives P_r = Omega_r = T_r = 1 for every profile.
+ * The yawed point is solved afresh (not copied from the reference). */
+static void check_zero_yaw(which_turbine w)
+{
+  fixture f;
+  fixture_init(&f, w, 0, 0);
+  const double z[] = {40, 60, 80, 100, 120, 140, 160, 180, 200};
+  const double u[] = {5.0, 6.2, 7.1, 7.8, 8.5, 9.4, 9.9, 9.6, 9.0};
+  const double a[] = {200, 204, 209, 213, 219, 226, 231, 233, 234};
+  ys_profile ps[] = {ys_profile_power_law(0.3, 30 * DEG), ys_profile_power_law(-0.3, 30 * DEG),
+                     ys_profile_ekman(0.0, NAN), measured(9, z, u, a)};
+  for (size_t i = 0; i < 4; i++) {
+    ys_point pt = solve(&f, &ps[i], 0.0, 1.0);
+    assert_double_equal(pt.power_ratio, 1.0, TOL_BALANCE);
+    assert_double_equal(pt.rotor_speed_ratio, 1.0, TOL_BALANCE);
+    assert_double_equal(pt.torque_ratio, 1.0, TOL_BALANCE);
+    assert_double_equal(pt.thrust_ratio, 1.0, TOL_BALANCE);
+  }
+  ys_profile_free(&ps[3]);
+  fixture_fini(&f);
+}
+
+static void identity_zero_yaw_builtin(void **s)
+{
+  (void)s;
+  check_zero_yaw(T_BUILTIN);
+}
+static void identity_zero_yaw_nrel(void **s)
+{
+  (void)s;
+  check_zero_yaw(T_NREL);
+}
+
+/* The paper's qualitative results (MODEL.md) on the NREL 5 MW. */
+static void paper_qualitative_nrel(void **s)
+{
+  (void)s;
+  fixture f;
+  fixture_init(&f, T_NREL, 0, 0);
+  ys_profile pos = ys_profile_power_law(0.3, 30 * DEG), neg = ys_profile_power_law(-0.3, 30 * DEG);
+  for (double yaw = 10.0; yaw <= 30.0; yaw += 10.0) {
+    ys_point pm = solve(&f, &pos, -yaw, 1.0), pp = solve(&f, &pos, yaw, 1.0);
+    ys_point nm = solve(&f, &neg, -yaw, 1.0), np = solve(&f, &neg, yaw, 1.0);
+    print_message("|yaw| %2.0f: +0.3/+30: P_r(-) %.4f P_r(+) %.4f; -0.3/+30: P_r(-) %.4f "
+                  "P_r(+) %.4f\n",
+                  yaw, pm.power_ratio, pp.power_ratio, nm.power_ratio, np.power_ratio);
+    assert_true(pm.power_ratio > pp.power_ratio);
+    assert_true(pm.rotor_speed_ratio > pp.rotor_speed_ratio);
+    assert_true(nm.power_ratio < np.power_ratio);
+    assert_true(nm.rotor_speed_ratio < np.rotor_speed_ratio);
+  }
+  /* With Omega_r = cos(gamma) prescribed, P_r follows cos^3 closely for all
+   * profiles: within 0.03 up to 30 deg. */
+  f.m.speed_mode = YS_SPEED_COS;
+  ys_profile all[] = {pos, neg, ys_profile_power_law(0.0, 0.0)};
+  for (size_t i = 0; i < 3; i++)
+    for (double yaw = -30.0; yaw <= 30.0; yaw += 10.0) {
+      ys_point pt = solve(&f, &all[i], yaw, 1.0);
+      const double c = cos(yaw * DEG);
+      assert_double_equal(pt.power_ratio, c * c * c, 0.03);
+    }
+  /* With torque control P_r is no single cos^Pp: the effective exponent
+   * ln P_r / ln cos gamma differs between +-20 deg by more than 0.3 under
+   * shear and veer. */
+  f.m.speed_mode = YS_SPEED_TORQUE;
+  ys_point a = solve(&f, &pos, -20.0, 1.0), b = solve(&f, &pos, 20.0, 1.0);
+  const double lc = log(cos(20.0 * DEG));
+  const double pa = log(a.power_ratio) / lc, pb = log(b.power_ratio) / lc;
+  print_message("effective Pp at -20: %.3f, at +20: %.3f\n", pa, pb);
+  assert_true(fabs(pa - pb) > 0.3);
+  fixture_fini(&f);
+}
+
+/* Convergence: the default resolution is within 1e-4 in P_r of a resolution
+ * four times finer in both directions. */
+static void check_convergence(which_turbine w)
+{
+  fixture lo, hi;
+  fixture_init(&lo, w, 0, 0);
+  fixture_init(&hi, w, 4 * YS_DEFAULT_N_RADIAL, 4 * YS_DEFAULT_N_AZIMUTH);
+  const double prof[][2] = {{0.3, 30.0}, {-0.3, 30.0}, {0.0, 0.0}};
+  double worst = 0.0;
+  for (size_t i = 0; i < 3; i++) {
+    ys_profile p = ys_profile_power_law(prof[i][0], prof[i][1] * DEG);
+    for (double yaw = -30.0; yaw <= 30.0; yaw += 10.0) {
+      for (double k = 0.8; k <= 1.21; k += 0.4) {
+        const double e = fabs(solve(&lo, &p, yaw, k).power_ratio - solve(&hi, &p, yaw, k).power_ratio);
+        if (e > worst)
+          worst = e;
+      }
+    }
+  }
+  print_message("max |P_r(%d x %d) - P_r(%d x %d)| = %.3e\n", YS_DEFAULT_N_RADIAL,
+                YS_DEFAULT_N_AZIMUTH, 4 * YS_DEFAULT_N_RADIAL, 4 * YS_DEFAULT_N_AZIMUTH, worst);
+  assert_true(worst < 1e-4);
+  fixture_fini(&lo);
+  fixture_fini(&hi);
+}
+
+static void convergence_builtin(void **s)
+{
+  (void)s;
+  check_convergence(T_BUILTIN);
+}
+static void convergence_nrel(void **s)
+{
+  (void)s;
+  check_convergence(T_NREL);
+}
+
+/* NREL 5 MW, uniform 8 m/s, TSR 7.55, pitch 0, BEM induction: C_p within
+ * 0.01 of the 0.48 that published BEM codes give. Evaluated as those codes
+ * do (loads at the blade nodes, trapezoid with zero load at hub and tip);
+ * the converged midpoint value is printed for the README. */
+static void cp_bem_nrel(void **s)
+{
+  (void)s;
+  ys_turbine t;
+  load_turbine(T_NREL, &t);
+  ys_model m;
+  ys_model_default(&m);
+  m.induction = YS_INDUCTION_BEM;
+  m.u_hub = 8.0;
+  m.pitch = 0.0;
+  const double tsr = 7.55;
+  ys_profile p = ys_profile_power_law(0.0, 0.0);
+  double cp[2];
+  for (int conv = 0; conv < 2; conv++) {
+    ys_rotor *r = NULL;
+    if (conv == 0)
+      assert_int_equal(ys_rotor_create_at_nodes(&t, 8, &r), YS_OK);
+    else
+      assert_int_equal(ys_rotor_create(&t, 256, 8, &r), YS_OK);
+    m.n_radial = ys_rotor_n_radial(r);
+    m.n_azimuth = ys_rotor_n_azimuth(r);
+    ys_case *c = NULL;
+    assert_int_equal(ys_case_create(r, t.k0, &m, &p, &c, NULL), YS_OK);
+    ys_state st;
+    assert_int_equal(ys_case_eval(c, 0.0, tsr * m.u_hub / t.r_tip, &st), YS_OK);
+    cp[conv] = st.cp;
+    ys_case_destroy(c);
+    ys_rotor_destroy(r);
+  }
+  print_message("C_p(7.55): at the blade nodes %.4f, converged midpoint (256 elements) %.4f\n",
+                cp[0], cp[1]);
+  assert_double_equal(cp[0], 0.48, 0.01);
+  ys_turbine_free(&t);
+}
+
+/* The NLopt torque balance agrees with a bracketing check: the residual
+ * T_aero - K Omega^2 changes sign from + to - across the answer. */
+static void check_bracket(which_turbine w)
+{
+  fixture f;
+  fixture_init(&f, w, 0, 0);
+  const double prof[][2] = {{0.3, 30.0}, {-0.3, 30.0}, {0.0, 0.0}};
+  for (size_t i = 0; i < 3; i++) {
+    ys_profile p = ys_profile_power_law(prof[i][0], prof[i][1] * DEG);
+    ys_case *c = NULL;
+    assert_int_equal(ys_case_create(f.rotor, f.t.k0, &f.m, &p, &c, NULL), YS_OK);
+    for (double yaw = -30.0; yaw <= 30.0; yaw += 15.0) {
+      for (double k = 0.7; k <= 1.31; k += 0.3) {
+        const double K = k * f.t.k0;
+        ys_point pt;
+        assert_int_equal(ys_case_point(c, yaw * DEG, K, &pt), YS_OK);
+        assert_int_equal(pt.info.status, YS_OK);
+        assert_true(pt.info.nlopt_result > 0);
+        const double om = pt.yawed.omega, eps = 1e-6;
+        ys_state lo, hi;
+        assert_int_equal(ys_case_eval(c, yaw * DEG, om * (1 - eps), &lo), YS_OK);
+        assert_int_equal(ys_case_eval(c, yaw * DEG, om * (1 + eps), &hi), YS_OK);
+        const double rlo = lo.torque - K * lo.omega * lo.omega;
+        const double rhi = hi.torque - K * hi.omega * hi.omega;
+        assert_true(rlo > 0.0);
+        assert_true(rhi < 0.0);
+      }
+    }
+    ys_case_destroy(c);
+  }
+  fixture_fini(&f);
+}
+
+static void torque_balance_bracket_builtin(void **s)
+{
+  (void)s;
+  check_bracket(T_BUILTIN);
+}
+static void torque_balance_bracket_nrel(void **s)
+{
+  (void)s;
+  check_bracket(T_NREL);
+}
+
+/* A gain so high that no tip-speed ratio balances it is reported as no
+ * root, with NAN ratios, never as a number that looks valid. */
+static void torque_balance_no_root(void **s)
+{
+  (void)s;
+  fixture f;
+  fixture_init(&f, T_BUILTIN, 16, 16);
+  ys_profile p = ys_profile_power_law(0.0, 0.0);
+  ys_case *c = NULL;
+  assert_int_equal(ys_case_create(f.rotor, f.t.k0, &f.m, &p, &c, NULL), YS_OK);
+  ys_point pt;
+  assert_int_equal(ys_case_point(c, 10 * DEG, 1e6 * f.t.k0, &pt), YS_ERR_NO_ROOT);
+  assert_int_equal(pt.info.status, YS_ERR_NO_ROOT);
+  assert_true(isnan(pt.power_ratio));
+  assert_non_null(strstr(pt.info.reason, "no root"));
+  assert_int_equal(ys_case_point(c, 95 * DEG, f.t.k0, &pt), YS_ERR_RANGE);
+  assert_int_equal(ys_case_point(c, NAN, f.t.k0, &pt), YS_ERR_NONFINITE);
+  ys_case_destroy(c);
+  fixture_fini(&f);
+}
+
+/* Prescribed and measured rotor speeds give the speed asked for. */
+static void prescribed_speeds(void **s)
+{
+  (void)s;
+  fixture f;
+  fixture_init(&f, T_BUILTIN, 0, 0);
+  ys_profile p = ys_profile_power_law(0.2, 10 * DEG);
+  f.m.speed_mode = YS_SPEED_COS;
+  ys_point a = solve(&f, &p, 25.0, 1.0);
+  assert_double_equal(a.rotor_speed_ratio, cos(25 * DEG), 1e-15);
+  f.m.speed_mode = YS_SPEED_RATIO;
+  f.m.speed_value = 0.93;
+  a = solve(&f, &p, -15.0, 1.0);
+  assert_double_equal(a.rotor_speed_ratio, 0.93, 1e-15);
+  assert_double_equal(a.torque_ratio, a.power_ratio / a.rotor_speed_ratio, 1e-12);
+  f.m.speed_mode = YS_SPEED_MEASURED;
+  f.m.speed_value = 0.9;
+  a = solve(&f, &p, 5.0, 1.0);
+  assert_double_equal(a.yawed.omega, 0.9, 1e-15);
+  fixture_fini(&f);
+}
+
+static const struct CMUnitTest tests[] = {
+    cmocka_unit_test(identity_k1_builtin),
+    cmocka_unit_test(identity_k1_nrel),
+    cmocka_unit_test(identity_uniform_veer_builtin),
+    cmocka_unit_test(identity_uniform_veer_nrel),
+    cmocka_unit_test(identity_mirror_builtin),
+    cmocka_unit_test(identity_mirror_nrel),
+    cmocka_unit_test(identity_zero_yaw_builtin),
+    cmocka_unit_test(identity_zero_yaw_nrel),
+    cmocka_unit_test(paper_qualitative_nrel),
+    cmocka_unit_test(convergence_builtin),
+    cmocka_unit_test(convergence_nrel),
+    cmocka_unit_test(cp_bem_nrel),
+    cmocka_unit_test(torque_balance_bracket_builtin),
+    cmocka_unit_test(torque_balance_bracket_nrel),
+    cmocka_unit_test(torque_balance_no_root),
+    cmocka_unit_test(prescribed_speeds),
+};
+
+YS_TEST_MAIN(tests)
