@@ -98,6 +98,9 @@ static void parse_induction(const char *s, ys_model *m)
   } else if (strcmp(s, "bem:axial") == 0) {
     m->induction = YS_INDUCTION_BEM;
     m->bem_tangential = 0;
+  } else if (strcmp(s, "constant:1/3") == 0) {
+    m->induction = YS_INDUCTION_CONSTANT;
+    m->induction_a = 1.0 / 3.0;
   } else if (strncmp(s, "constant:", 9) == 0) {
     m->induction = YS_INDUCTION_CONSTANT;
     m->induction_a = parse_num("--induction", s + 9);
@@ -165,7 +168,7 @@ static void usage(FILE *f, const char *verb)
           "                           measured:W (Omega_gamma = W rad/s) [torque]\n"
           "  --induction MODEL        constant:A (a = A), none (a = 0), bem (a(r), a'(r)\n"
           "                           from aligned-rotor BEM), bem:axial (a(r) only)\n"
-          "                           [constant:0.3333333333333333]\n"
+          "                           [constant:1/3]\n"
           "  --wind-speed U           hub-height wind speed, m/s [8]\n"
           "  --pitch DEG              blade pitch [the turbine's]\n"
           "  --radial N               radial elements [%d]\n"
@@ -358,12 +361,12 @@ static const char *csv_header =
     "omega0_rad_s,omega_rad_s,tsr0,tsr,power0_W,power_W,torque0_Nm,torque_Nm,thrust0_N,thrust_N,"
     "cp0,cp,ct0,ct,gain0,gain,n_eval,induction,rotor_speed_mode";
 
-static void print_csv_row(const ys_point *pt, const char *ind, const char *spd)
+static void print_csv_row(double yaw_deg, const ys_point *pt, const char *ind, const char *spd)
 {
   const ys_state *a = &pt->aligned, *y = &pt->yawed;
   printf("%.17g,%.17g,%.17g,%.17g,%.17g,%s,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,"
          "%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%d,%s,%s\n",
-         pt->yaw / DEG, pt->power_ratio, pt->rotor_speed_ratio, pt->torque_ratio,
+         yaw_deg, pt->power_ratio, pt->rotor_speed_ratio, pt->torque_ratio,
          pt->thrust_ratio, status_word(pt->info.status), a->omega, y->omega, a->tsr, y->tsr,
          a->power, y->power, a->torque, y->torque, a->thrust, y->thrust, a->cp, y->cp, a->ct,
          y->ct, a->gain, y->gain, pt->info.n_eval, ind, spd);
@@ -390,9 +393,9 @@ static void print_json_state(const char *name, const ys_state *s)
   printf("}");
 }
 
-static void print_json_point(const ys_point *pt)
+static void print_json_point(double yaw_deg, const ys_point *pt)
 {
-  printf("{\"yaw_deg\": %.17g, \"power_ratio\": ", pt->yaw / DEG);
+  printf("{\"yaw_deg\": %.17g, \"power_ratio\": ", yaw_deg);
   json_num(stdout, pt->power_ratio);
   printf(", \"rotor_speed_ratio\": ");
   json_num(stdout, pt->rotor_speed_ratio);
@@ -409,10 +412,10 @@ static void print_json_point(const ys_point *pt)
   printf("}");
 }
 
-static void print_text_point(const ys_point *pt)
+static void print_text_point(double yaw_deg, const ys_point *pt)
 {
   const ys_state *a = &pt->aligned, *y = &pt->yawed;
-  printf("yaw %+.4g deg: P_r %.6f  Omega_r %.6f  T_r %.6f  F_r %.6f  [%s]\n", pt->yaw / DEG,
+  printf("yaw %+.4g deg: P_r %.6f  Omega_r %.6f  T_r %.6f  F_r %.6f  [%s]\n", yaw_deg,
          pt->power_ratio, pt->rotor_speed_ratio, pt->torque_ratio, pt->thrust_ratio,
          pt->info.reason[0] ? pt->info.reason : status_word(pt->info.status));
   printf("  %-8s %12s %8s %12s %12s %12s %7s %7s\n", "state", "omega rad/s", "tsr", "power W",
@@ -516,17 +519,17 @@ static int cmd_point_curve(int argc, char **argv)
     if (ys_case_point(c, yaw_deg * DEG, gain, &pt) != YS_OK)
       failed++;
     if (o.format == FMT_CSV) {
-      print_csv_row(&pt, ind, spd);
+      print_csv_row(yaw_deg, &pt, ind, spd);
     } else if (o.format == FMT_JSON) {
       if (i)
         printf(", ");
-      print_json_point(&pt);
+      print_json_point(yaw_deg, &pt);
     } else if (curve) {
       printf("%8.3f %10.6f %10.6f %10.6f %10.6f  %s\n", yaw_deg, pt.power_ratio,
              pt.rotor_speed_ratio, pt.torque_ratio, pt.thrust_ratio,
              pt.info.status == YS_OK ? "ok" : pt.info.reason);
     } else {
-      print_text_point(&pt);
+      print_text_point(yaw_deg, &pt);
     }
   }
   if (o.format == FMT_JSON)

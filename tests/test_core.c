@@ -109,8 +109,8 @@ static void check_k1(which_turbine w)
     for (double yaw = -30.0; yaw <= 30.0; yaw += 15.0) {
       ys_point pt = solve(&f, &p, yaw, 1.0);
       const double o = pt.rotor_speed_ratio;
-      assert_double_equal(pt.torque_ratio, o * o, TOL_BALANCE);
-      assert_double_equal(pt.power_ratio, o * o * o, TOL_BALANCE);
+      ys_assert_near(pt.torque_ratio, o * o, TOL_BALANCE);
+      ys_assert_near(pt.power_ratio, o * o * o, TOL_BALANCE);
     }
   }
   fixture_fini(&f);
@@ -138,8 +138,8 @@ static void check_uniform_veer(which_turbine w)
     for (double yaw = 10.0; yaw <= 30.0; yaw += 10.0) {
       for (double k = 0.8; k <= 1.21; k += 0.4) {
         ys_point a = solve(&f, &p, yaw, k), b = solve(&f, &p, -yaw, k);
-        assert_double_equal(a.power_ratio, b.power_ratio, TOL_SYMMETRY);
-        assert_double_equal(a.rotor_speed_ratio, b.rotor_speed_ratio, TOL_SYMMETRY);
+        ys_assert_near(a.power_ratio, b.power_ratio, TOL_SYMMETRY);
+        ys_assert_near(a.rotor_speed_ratio, b.rotor_speed_ratio, TOL_SYMMETRY);
       }
     }
   }
@@ -179,9 +179,9 @@ static void check_mirror(which_turbine w)
   for (double k = 0.9; k <= 1.11; k += 0.2) {
     for (double yaw = -25.0; yaw <= 25.0; yaw += 12.5) {
       ys_point x = solve(&f, &p, yaw, k), y = solve(&f, &q, -yaw, k);
-      assert_double_equal(x.yawed.power / y.yawed.power, 1.0, TOL_SYMMETRY);
-      assert_double_equal(x.power_ratio, y.power_ratio, TOL_SYMMETRY);
-      assert_double_equal(x.thrust_ratio, y.thrust_ratio, TOL_SYMMETRY);
+      ys_assert_near(x.yawed.power / y.yawed.power, 1.0, TOL_SYMMETRY);
+      ys_assert_near(x.power_ratio, y.power_ratio, TOL_SYMMETRY);
+      ys_assert_near(x.thrust_ratio, y.thrust_ratio, TOL_SYMMETRY);
     }
   }
   /* Shear alone (no veer) is not symmetric in yaw in this model. */
@@ -219,10 +219,10 @@ static void check_zero_yaw(which_turbine w)
                      ys_profile_ekman(0.0, NAN), measured(9, z, u, a)};
   for (size_t i = 0; i < 4; i++) {
     ys_point pt = solve(&f, &ps[i], 0.0, 1.0);
-    assert_double_equal(pt.power_ratio, 1.0, TOL_BALANCE);
-    assert_double_equal(pt.rotor_speed_ratio, 1.0, TOL_BALANCE);
-    assert_double_equal(pt.torque_ratio, 1.0, TOL_BALANCE);
-    assert_double_equal(pt.thrust_ratio, 1.0, TOL_BALANCE);
+    ys_assert_near(pt.power_ratio, 1.0, TOL_BALANCE);
+    ys_assert_near(pt.rotor_speed_ratio, 1.0, TOL_BALANCE);
+    ys_assert_near(pt.torque_ratio, 1.0, TOL_BALANCE);
+    ys_assert_near(pt.thrust_ratio, 1.0, TOL_BALANCE);
   }
   ys_profile_free(&ps[3]);
   fixture_fini(&f);
@@ -265,7 +265,7 @@ static void paper_qualitative_nrel(void **s)
     for (double yaw = -30.0; yaw <= 30.0; yaw += 10.0) {
       ys_point pt = solve(&f, &all[i], yaw, 1.0);
       const double c = cos(yaw * DEG);
-      assert_double_equal(pt.power_ratio, c * c * c, 0.03);
+      ys_assert_near(pt.power_ratio, c * c * c, 0.03);
     }
   /* With torque control P_r is no single cos^Pp: the effective exponent
    * ln P_r / ln cos gamma differs between +-20 deg by more than 0.3 under
@@ -351,7 +351,7 @@ static void cp_bem_nrel(void **s)
   }
   print_message("C_p(7.55): at the blade nodes %.4f, converged midpoint (256 elements) %.4f\n",
                 cp[0], cp[1]);
-  assert_double_equal(cp[0], 0.48, 0.01);
+  ys_assert_near(cp[0], 0.48, 0.01);
   ys_turbine_free(&t);
 }
 
@@ -429,16 +429,16 @@ static void prescribed_speeds(void **s)
   ys_profile p = ys_profile_power_law(0.2, 10 * DEG);
   f.m.speed_mode = YS_SPEED_COS;
   ys_point a = solve(&f, &p, 25.0, 1.0);
-  assert_double_equal(a.rotor_speed_ratio, cos(25 * DEG), 1e-15);
+  ys_assert_near(a.rotor_speed_ratio, cos(25 * DEG), 1e-15);
   f.m.speed_mode = YS_SPEED_RATIO;
   f.m.speed_value = 0.93;
   a = solve(&f, &p, -15.0, 1.0);
-  assert_double_equal(a.rotor_speed_ratio, 0.93, 1e-15);
-  assert_double_equal(a.torque_ratio, a.power_ratio / a.rotor_speed_ratio, 1e-12);
+  ys_assert_near(a.rotor_speed_ratio, 0.93, 1e-15);
+  ys_assert_near(a.torque_ratio, a.power_ratio / a.rotor_speed_ratio, 1e-12);
   f.m.speed_mode = YS_SPEED_MEASURED;
   f.m.speed_value = 0.9;
   a = solve(&f, &p, 5.0, 1.0);
-  assert_double_equal(a.yawed.omega, 0.9, 1e-15);
+  ys_assert_near(a.yawed.omega, 0.9, 1e-15);
   fixture_fini(&f);
 }
 

@@ -4,17 +4,29 @@
 #ifndef YS_TEST_H
 #define YS_TEST_H
 
+#include <math.h>
 #include <setjmp.h>
 #include <stdarg.h>
 #include <stddef.h>
 #include <stdint.h>
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 #include <unistd.h>
 
 #include <cmocka.h>
 
 #define YS_SKIP_CODE 77
+
+/* |a - b| <= tol, with both values in the message (cmocka 1.1.5 has no
+ * floating-point assertion). NaN never passes. */
+#define ys_assert_near(a, b, tol)                                                                  \
+  do {                                                                                             \
+    const double ys_a_ = (a), ys_b_ = (b), ys_t_ = (tol);                                          \
+    if (!(fabs(ys_a_ - ys_b_) <= ys_t_))                                                           \
+      fail_msg("%s = %.17g, expected %.17g within %g (off by %.3g)", #a, ys_a_, ys_b_, ys_t_,      \
+               ys_a_ - ys_b_);                                                                     \
+  } while (0)
 
 static inline int ys_test_main(const struct CMUnitTest *tests, size_t n, int argc, char **argv)
 {

@@ -1,1 +1,1058 @@
-/* job.c: being written. */
+/* job.c: sweep jobs. Reads and validates a YAML job file (libyaml document
+ * API) into a ys_job: turbine, model settings and the four grid axes, every
+ * key checked and every error naming its key and line before any work is
+ * sent; also the built-in demo job and the job hash that ties a table to the
+ * inputs that made it. */
+#include <ctype.h>
+#include <errno.h>
+#include <float.h>
+#include <limits.h>
+#include <math.h>
+#include <stddef.h>
+#include <stdint.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <strings.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <yaml.h>
+
+#include "yawsweep/job.h"
+
+/* Valid ranges of the axes in file units (MODEL.md): the shear exponent as
+ * ys_profile_check() accepts it, veer short of a half turn, yaw strictly
+ * inside a quarter turn (the blade-element relations degenerate at 90 deg). */
+#define SHEAR_MAX   2.0
+#define VEER_MAX    180.0
+#define YAW_MAX     90.0
+#define NAME_MAX_LEN 100
+
+/* A FROM:TO:STEP end within this fraction of a step of the grid counts as on
+ * it (floating-point path only; the decimal path is exact). */
+#define RANGE_TOL 1e-9
+
+/* ---- angles ---------------------------------------------------------- */
+
+double ys_angle_rad(double deg)
+{
+  return deg * (M_PI / 180.0);
+}
+
+double ys_angle_deg(double rad)
+{
+  const double raw = rad * (180.0 / M_PI);
+  if (!isfinite(raw))
+    return raw;
+  /* The shortest decimal that maps back to the same radians: that is the
+   * number a person wrote in the job file, and reading the table back gives
+   * the job's bits again. */
+  char buf[40];
+  for (int prec = 1; prec <= 17; prec++) {
+    snprintf(buf, sizeof(buf), "%.*g", prec, raw);
+    const double c = strtod(buf, NULL);
+    if (ys_angle_rad(c) == rad)
+      return c == 0.0 ? 0.0 : c;
+  }
+  /* No decimal up to 17 digits maps back (rad did not come from degrees):
+   * look a few ulps either side, else give the plain product. */
+  double up = raw, down = raw;
+  for (int k = 0; k < 8; k++) {
+    up = nextafter(up, INFINITY);
+    down = nextafter(down, -INFINITY);
+    if (ys_angle_rad(up) == rad)
+      return up;
+    if (ys_angle_rad(down) == rad)
+      return down;
+  }
+  return raw;
+}
+
+/* ---- axes ------------------------------------------------------------ */
+
+void ys_axis_free(ys_axis *a)
+{
+  if (a == NULL)
+    return;
+  free(a->v);
+  a->v = NULL;
+  a->n = 0;
+}
+
+static int axis_copy(ys_axis *dst, const ys_axis *src)
+{
+  dst->n = 0;
+  dst->v = NULL;
+  if (src->n == 0)
+    return YS_OK;
+  dst->v = malloc(src->n * sizeof(double));
+  if (dst->v == NULL)
+    return YS_ERR_NOMEM;
+  memcpy(dst->v, src->v, src->n * sizeof(double));
+  dst->n = src->n;
+  return YS_OK;
+}
+
+/* A plain decimal "[+-]digits[.digits]" as an integer scaled by 10^frac:
+ * returns 1 and the parts, 0 if the text has another form (exponent, hex,
+ * too many digits to be exact in an int64). */
+static int decimal_parts(const char *s, int64_t *mant, int *frac)
+{
+  int neg = 0, nd = 0, nf = 0, seen_point = 0;
+  int64_t m = 0;
+  if (*s == '+' || *s == '-')
+    neg = *s++ == '-';
+  if (!*s)
+    return 0;
+  for (; *s; s++) {
+    if (*s == '.' && !seen_point) {
+      seen_point = 1;
+      continue;
+    }
+    if (!isdigit((unsigned char)*s))
+      return 0;
+    /* 17 significant digits stay well inside int64 and 2^53 after scaling
+     * is checked by the caller. */
+    if (m == 0 && *s == '0' && !seen_point)
+      continue;
+    if (++nd > 17)
+      return 0;
+    m = m * 10 + (*s - '0');
+    if (seen_point)
+      nf++;
+  }
+  *mant = neg ? -m : m;
+  *frac = nf;
+  return 1;
+}
+
+static int64_t pow10_i(int e)
+{
+  int64_t p = 1;
+  while (e-- > 0)
+    p *= 10;
+  return p;
+}
+
+/* Splits "a:b:c" into three trimmed parts in buf; 0 on a malformed string. */
+static int split3(const char *spec, char *buf, size_t n, char *part[3])
+{
+  if (snprintf(buf, n, "%s", spec) >= (int)n)
+    return 0;
+  char *s = buf;
+  for (int i = 0; i < 3; i++) {
+    char *c = i < 2 ? strchr(s, ':') : NULL;
+    if (i < 2 && c == NULL)
+      return 0;
+    if (c)
+      *c = '\0';
+    while (isspace((unsigned char)*s))
+      s++;
+    char *e = s + strlen(s);
+    while (e > s && isspace((unsigned char)e[-1]))
+      *--e = '\0';
+    part[i] = s;
+    if (c)
+      s = c + 1;
+  }
+  return strchr(part[2], ':') == NULL;
+}
+
+static int parse_finite(const char *s, double *v, ys_diag *d, const char *what)
+{
+  char *end;
+  errno = 0;
+  *v = strtod(s, &end);
+  if (end == s || *end != '\0')
+    return ys_diag_set(d, YS_ERR_PARSE, NULL, 0, NULL, "%s '%s' is not a number", what, s);
+  if (!isfinite(*v))
+    return ys_diag_set(d, YS_ERR_NONFINITE, NULL, 0, NULL, "%s '%s' is not finite", what, s);
+  if (errno == ERANGE && fabs(*v) > 1.0)
+    return ys_diag_set(d, YS_ERR_RANGE, NULL, 0, NULL, "%s '%s' is out of range", what, s);
+  return YS_OK;
+}
+
+int ys_axis_parse_range(const char *spec, size_t max_len, ys_axis *out, ys_diag *d)
+{
+  if (spec == NULL || out == NULL)
+    return YS_ERR_INVAL;
+  out->n = 0;
+  out->v = NULL;
+  char buf[256], *part[3];
+  if (!split3(spec, buf, sizeof(buf), part))
+    return ys_diag_set(d, YS_ERR_PARSE, NULL, 0, NULL, "'%s' is not FROM:TO:STEP", spec);
+  static const char *const what[3] = {"FROM", "TO", "STEP"};
+  double x[3];
+  for (int i = 0; i < 3; i++) {
+    int rc = parse_finite(part[i], &x[i], d, what[i]);
+    if (rc != YS_OK)
+      return rc;
+  }
+  if (!(x[2] > 0.0))
+    return ys_diag_set(d, YS_ERR_RANGE, NULL, 0, NULL, "'%s': STEP must be positive", spec);
+  if (x[1] < x[0])
+    return ys_diag_set(d, YS_ERR_RANGE, NULL, 0, NULL, "'%s': TO must not be below FROM", spec);
+
+  /* Exact path: three plain decimals become integers on a common scale, so
+   * the count is an integer division and each value one correctly rounded
+   * division by a power of ten. */
+  int64_t m[3];
+  int f[3], exact = 1, scale = 0;
+  for (int i = 0; i < 3 && exact; i++) {
+    exact = decimal_parts(part[i], &m[i], &f[i]);
+    if (exact && f[i] > scale)
+      scale = f[i];
+  }
+  const int64_t limit = (int64_t)1 << 53;
+  if (exact && scale <= 15) {
+    for (int i = 0; i < 3 && exact; i++) {
+      const int64_t k = pow10_i(scale - f[i]);
+      if (llabs(m[i]) > limit / k)
+        exact = 0;
+      else
+        m[i] *= k;
+    }
+  } else {
+    exact = 0;
+  }
+
+  size_t n;
+  if (exact) {
+    const int64_t steps = (m[1] - m[0]) / m[2];
+    if (steps >= (int64_t)max_len)
+      return ys_diag_set(d, YS_ERR_RANGE, NULL, 0, NULL,
+                         "'%s' gives %lld values, more than the %zu allowed", spec,
+                         (long long)steps + 1, max_len);
+    n = (size_t)steps + 1;
+  } else {
+    const double q = (x[1] - x[0]) / x[2];
+    if (!(q < (double)max_len))
+      return ys_diag_set(d, YS_ERR_RANGE, NULL, 0, NULL,
+                         "'%s' gives %.0f values, more than the %zu allowed", spec,
+                         floor(q) + 1.0, max_len);
+    n = (size_t)floor(q + RANGE_TOL + 4.0 * DBL_EPSILON * q) + 1;
+    if (n > max_len)
+      return ys_diag_set(d, YS_ERR_RANGE, NULL, 0, NULL,
+                         "'%s' gives %zu values, more than the %zu allowed", spec, n, max_len);
+  }
+  out->v = malloc(n * sizeof(double));
+  if (out->v == NULL)
+    return YS_ERR_NOMEM;
+  const double den = (double)pow10_i(exact ? scale : 0);
+  for (size_t i = 0; i < n; i++) {
+    double v;
+    if (exact) {
+      v = (double)(m[0] + (int64_t)i * m[2]) / den;
+    } else {
+      v = x[0] + (double)i * x[2];
+      if (i == n - 1 && fabs(v - x[1]) <= RANGE_TOL * x[2])
+        v = x[1];
+    }
+    out->v[i] = v == 0.0 ? 0.0 : v; /* no -0 in an axis */
+  }
+  out->n = n;
+  return YS_OK;
+}
+
+/* ---- the YAML reader ------------------------------------------------- */
+
+typedef struct jp {
+  const char *path;
+  yaml_document_t *doc;
+  ys_diag *d;
+} jp;
+
+static long line_of(const yaml_node_t *n)
+{
+  return n ? (long)n->start_mark.line + 1 : 0;
+}
+
+static const char *node_kind(const yaml_node_t *n)
+{
+  switch (n->type) {
+  case YAML_SCALAR_NODE: return "a scalar";
+  case YAML_SEQUENCE_NODE: return "a list";
+  case YAML_MAPPING_NODE: return "a mapping";
+  default: return "nothing";
+  }
+}
+
+static const char *scalar(const yaml_node_t *n)
+{
+  return (const char *)n->data.scalar.value;
+}
+
+/* YAML's null: an empty plain value, "~" or "null". */
+static int is_null(const yaml_node_t *n)
+{
+  if (n->type != YAML_SCALAR_NODE || n->data.scalar.style != YAML_PLAIN_SCALAR_STYLE)
+    return 0;
+  const char *s = scalar(n);
+  return !*s || !strcmp(s, "~") || !strcmp(s, "null") || !strcmp(s, "Null") ||
+         !strcmp(s, "NULL");
+}
+
+/* A number is a plain (unquoted) scalar: YAML's "8.0" in quotes is a string.
+ * YAML's own .nan/.inf spellings are named as non-finite, like C's. */
+static int get_number(jp *p, const yaml_node_t *n, const char *field, double *out)
+{
+  if (n->type != YAML_SCALAR_NODE || is_null(n))
+    return ys_diag_set(p->d, YS_ERR_PARSE, p->path, line_of(n), field,
+                       "expected a number, got %s", is_null(n) ? "nothing" : node_kind(n));
+  const char *s = scalar(n);
+  if (n->data.scalar.style != YAML_PLAIN_SCALAR_STYLE)
+    return ys_diag_set(p->d, YS_ERR_PARSE, p->path, line_of(n), field,
+                       "expected a number, got the quoted string '%s'", s);
+  const char *t = (*s == '+' || *s == '-') ? s + 1 : s;
+  if (!strcasecmp(t, ".nan") || !strcasecmp(t, ".inf"))
+    return ys_diag_set(p->d, YS_ERR_NONFINITE, p->path, line_of(n), field,
+                       "'%s' is not a finite number", s);
+  char *end;
+  errno = 0;
+  const double v = strtod(s, &end);
+  if (end == s || *end != '\0')
+    return ys_diag_set(p->d, YS_ERR_PARSE, p->path, line_of(n), field,
+                       "expected a number, got '%s'", s);
+  if (!isfinite(v))
+    return ys_diag_set(p->d, YS_ERR_NONFINITE, p->path, line_of(n), field,
+                       "'%s' is not a finite number", s);
+  if (errno == ERANGE && fabs(v) > 1.0)
+    return ys_diag_set(p->d, YS_ERR_RANGE, p->path, line_of(n), field,
+                       "'%s' is outside the range of a double", s);
+  *out = v == 0.0 ? 0.0 : v;
+  return YS_OK;
+}
+
+static int get_int(jp *p, const yaml_node_t *n, const char *field, long lo, long hi, long *out)
+{
+  if (n->type != YAML_SCALAR_NODE || is_null(n) ||
+      n->data.scalar.style != YAML_PLAIN_SCALAR_STYLE)
+    return ys_diag_set(p->d, YS_ERR_PARSE, p->path, line_of(n), field,
+                       "expected an integer, got %s",
+                       is_null(n) ? "nothing" : n->type == YAML_SCALAR_NODE ? "a quoted string"
+                                                                            : node_kind(n));
+  const char *s = scalar(n);
+  char *end;
+  errno = 0;
+  const long v = strtol(s, &end, 10);
+  if (end == s || *end != '\0')
+    return ys_diag_set(p->d, YS_ERR_PARSE, p->path, line_of(n), field,
+                       "expected an integer, got '%s'", s);
+  if (errno == ERANGE || v < lo || v > hi)
+    return ys_diag_set(p->d, YS_ERR_RANGE, p->path, line_of(n), field,
+                       "%s is outside [%ld, %ld]", s, lo, hi);
+  *out = v;
+  return YS_OK;
+}
+
+static int get_string(jp *p, const yaml_node_t *n, const char *field, char *buf, size_t len)
+{
+  if (n->type != YAML_SCALAR_NODE || is_null(n))
+    return ys_diag_set(p->d, YS_ERR_PARSE, p->path, line_of(n), field,
+                       "expected a string, got %s", is_null(n) ? "nothing" : node_kind(n));
+  if (n->data.scalar.length >= len)
+    return ys_diag_set(p->d, YS_ERR_RANGE, p->path, line_of(n), field,
+                       "longer than %zu characters", len - 1);
+  memcpy(buf, scalar(n), n->data.scalar.length + 1);
+  return YS_OK;
+}
+
+/* The keys a mapping may hold, and where each was found. */
+typedef struct key {
+  const char *name;
+  yaml_node_t *value; /* NULL if absent */
+  long line;          /* line of the key */
+} key;
+
+/* Checks that `n` is a mapping whose keys are all known and unique, and
+ * records each key's value. */
+static int collect(jp *p, yaml_node_t *n, const char *prefix, key *keys, size_t nkeys)
+{
+  if (n->type != YAML_MAPPING_NODE)
+    return ys_diag_set(p->d, YS_ERR_PARSE, p->path, line_of(n), prefix[0] ? prefix : "<job>",
+                       "expected a mapping of keys, got %s",
+                       is_null(n) ? "nothing" : node_kind(n));
+  char field[160];
+  for (yaml_node_pair_t *pr = n->data.mapping.pairs.start; pr < n->data.mapping.pairs.top;
+       pr++) {
+    yaml_node_t *k = yaml_document_get_node(p->doc, pr->key);
+    yaml_node_t *v = yaml_document_get_node(p->doc, pr->value);
+    if (k == NULL || v == NULL || k->type != YAML_SCALAR_NODE)
+      return ys_diag_set(p->d, YS_ERR_PARSE, p->path, line_of(k), prefix,
+                         "a key must be a plain name");
+    snprintf(field, sizeof(field), "%s%s%s", prefix, prefix[0] ? "." : "", scalar(k));
+    size_t i;
+    for (i = 0; i < nkeys; i++)
+      if (strcmp(keys[i].name, scalar(k)) == 0)
+        break;
+    if (i == nkeys)
+      return ys_diag_set(p->d, YS_ERR_PARSE, p->path, line_of(k), field, "unknown key");
+    if (keys[i].value)
+      return ys_diag_set(p->d, YS_ERR_PARSE, p->path, line_of(k), field,
+                         "duplicate key (first on line %ld)", keys[i].line);
+    keys[i].value = v;
+    keys[i].line = line_of(k);
+  }
+  return YS_OK;
+}
+
+/* Where each model setting was given, to point ys_model_check()'s findings
+ * back at the job file. */
+typedef struct model_lines {
+  long model, induction, rotor_speed, wind_speed, radial, azimuth, pitch, xtol_rel, maxeval;
+} model_lines;
+
+static int parse_ratio_suffix(jp *p, const yaml_node_t *n, const char *field, const char *s,
+                              double *v)
+{
+  char *end;
+  errno = 0;
+  *v = strtod(s, &end);
+  if (end == s || *end != '\0')
+    return ys_diag_set(p->d, YS_ERR_PARSE, p->path, line_of(n), field,
+                       "'%s' after the colon is not a number", s);
+  if (!isfinite(*v))
+    return ys_diag_set(p->d, YS_ERR_NONFINITE, p->path, line_of(n), field,
+                       "'%s' is not a finite number", s);
+  return YS_OK;
+}
+
+static int parse_induction(jp *p, const yaml_node_t *n, ys_model *m)
+{
+  static const char *const field = "model.induction";
+  char s[128];
+  int rc = get_string(p, n, field, s, sizeof(s));
+  if (rc != YS_OK)
+    return rc;
+  if (strcmp(s, "none") == 0) {
+    m->induction = YS_INDUCTION_CONSTANT;
+    m->induction_a = 0.0;
+  } else if (strcmp(s, "constant") == 0) {
+    m->induction = YS_INDUCTION_CONSTANT;
+    m->induction_a = 1.0 / 3.0;
+  } else if (strncmp(s, "constant:", 9) == 0) {
+    m->induction = YS_INDUCTION_CONSTANT;
+    return parse_ratio_suffix(p, n, field, s + 9, &m->induction_a);
+  } else if (strcmp(s, "bem") == 0) {
+    m->induction = YS_INDUCTION_BEM;
+    m->bem_tangential = 1;
+  } else if (strcmp(s, "bem:axial") == 0) {
+    m->induction = YS_INDUCTION_BEM;
+    m->bem_tangential = 0;
+  } else {
+    return ys_diag_set(p->d, YS_ERR_PARSE, p->path, line_of(n), field,
+                       "'%s' is not one of constant:A, constant, none, bem, bem:axial", s);
+  }
+  return YS_OK;
+}
+
+static int parse_rotor_speed(jp *p, const yaml_node_t *n, ys_model *m)
+{
+  static const char *const field = "model.rotor_speed";
+  char s[128];
+  int rc = get_string(p, n, field, s, sizeof(s));
+  if (rc != YS_OK)
+    return rc;
+  if (strcmp(s, "torque") == 0) {
+    m->speed_mode = YS_SPEED_TORQUE;
+  } else if (strcmp(s, "cos") == 0) {
+    m->speed_mode = YS_SPEED_COS;
+  } else if (strncmp(s, "ratio:", 6) == 0) {
+    m->speed_mode = YS_SPEED_RATIO;
+    return parse_ratio_suffix(p, n, field, s + 6, &m->speed_value);
+  } else if (strncmp(s, "measured:", 9) == 0) {
+    m->speed_mode = YS_SPEED_MEASURED;
+    return parse_ratio_suffix(p, n, field, s + 9, &m->speed_value);
+  } else {
+    return ys_diag_set(p->d, YS_ERR_PARSE, p->path, line_of(n), field,
+                       "'%s' is not one of torque, cos, ratio:X, measured:RAD_S", s);
+  }
+  return YS_OK;
+}
+
+static int parse_model(jp *p, yaml_node_t *n, ys_model *m, model_lines *ml)
+{
+  key k[] = {{.name = "induction"}, {.name = "rotor_speed"}, {.name = "wind_speed"}, {.name = "resolution"},
+             {.name = "pitch_deg"}, {.name = "solver"}};
+  int rc = collect(p, n, "model", k, sizeof(k) / sizeof(k[0]));
+  if (rc != YS_OK)
+    return rc;
+  if (k[0].value) {
+    ml->induction = line_of(k[0].value);
+    if ((rc = parse_induction(p, k[0].value, m)) != YS_OK)
+      return rc;
+  }
+  if (k[1].value) {
+    ml->rotor_speed = line_of(k[1].value);
+    if ((rc = parse_rotor_speed(p, k[1].value, m)) != YS_OK)
+      return rc;
+  }
+  if (k[2].value) {
+    ml->wind_speed = line_of(k[2].value);
+    if ((rc = get_number(p, k[2].value, "model.wind_speed", &m->u_hub)) != YS_OK)
+      return rc;
+  }
+  if (k[3].value) {
+    key r[] = {{.name = "radial"}, {.name = "azimuth"}};
+    if ((rc = collect(p, k[3].value, "model.resolution", r, 2)) != YS_OK)
+      return rc;
+    long v;
+    if (r[0].value) {
+      ml->radial = line_of(r[0].value);
+      if ((rc = get_int(p, r[0].value, "model.resolution.radial", 1, YS_MAX_N_RADIAL, &v)))
+        return rc;
+      m->n_radial = (size_t)v;
+    }
+    if (r[1].value) {
+      ml->azimuth = line_of(r[1].value);
+      if ((rc = get_int(p, r[1].value, "model.resolution.azimuth", 1, YS_MAX_N_AZIMUTH, &v)))
+        return rc;
+      m->n_azimuth = (size_t)v;
+    }
+  }
+  if (k[4].value) {
+    ml->pitch = line_of(k[4].value);
+    double deg;
+    if ((rc = get_number(p, k[4].value, "model.pitch_deg", &deg)) != YS_OK)
+      return rc;
+    m->pitch = ys_angle_rad(deg);
+  }
+  if (k[5].value) {
+    key s[] = {{.name = "xtol_rel"}, {.name = "maxeval"}};
+    if ((rc = collect(p, k[5].value, "model.solver", s, 2)) != YS_OK)
+      return rc;
+    if (s[0].value) {
+      ml->xtol_rel = line_of(s[0].value);
+      if ((rc = get_number(p, s[0].value, "model.solver.xtol_rel", &m->xtol_rel)) != YS_OK)
+        return rc;
+    }
+    if (s[1].value) {
+      long v;
+      ml->maxeval = line_of(s[1].value);
+      if ((rc = get_int(p, s[1].value, "model.solver.maxeval", 1, INT_MAX, &v)) != YS_OK)
+        return rc;
+      m->maxeval = (int)v;
+    }
+  }
+  return YS_OK;
+}
+
+/* ys_model_check() names its own fields without lines; say them as the job
+ * file spells them, on the line where the value was given. */
+static void remap_model_diag(ys_diag *d, const char *path, const model_lines *ml)
+{
+  if (d == NULL)
+    return;
+  static const struct {
+    const char *check, *job;
+    size_t off;
+  } map[] = {
+      {"n_radial", "model.resolution.radial", offsetof(model_lines, radial)},
+      {"n_azimuth", "model.resolution.azimuth", offsetof(model_lines, azimuth)},
+      {"induction", "model.induction", offsetof(model_lines, induction)},
+      {"wind_speed", "model.wind_speed", offsetof(model_lines, wind_speed)},
+      {"pitch", "model.pitch_deg", offsetof(model_lines, pitch)},
+      {"rotor_speed", "model.rotor_speed", offsetof(model_lines, rotor_speed)},
+      {"xtol_rel", "model.solver.xtol_rel", offsetof(model_lines, xtol_rel)},
+      {"maxeval", "model.solver.maxeval", offsetof(model_lines, maxeval)},
+  };
+  long line = ml->model;
+  for (size_t i = 0; i < sizeof(map) / sizeof(map[0]); i++)
+    if (strcmp(d->field, map[i].check) == 0) {
+      const long l = *(const long *)((const char *)ml + map[i].off);
+      if (l > 0)
+        line = l;
+      snprintf(d->field, sizeof(d->field), "%s", map[i].job);
+      break;
+    }
+  snprintf(d->file, sizeof(d->file), "%s", path);
+  d->line = line;
+}
+
+/* Rules for one axis in file units. */
+typedef struct axis_rule {
+  const char *field;
+  double lo, hi;    /* valid interval */
+  int lo_in, hi_in; /* 1: the bound itself is valid */
+  int angle;        /* degrees in the file, radians inside */
+} axis_rule;
+
+static int in_rule(const axis_rule *r, double v)
+{
+  return (r->lo_in ? v >= r->lo : v > r->lo) && (r->hi_in ? v <= r->hi : v < r->hi);
+}
+
+static void rule_text(const axis_rule *r, char *buf, size_t n)
+{
+  if (isinf(r->hi))
+    snprintf(buf, n, "%s %g", r->lo_in ? ">=" : ">", r->lo);
+  else
+    snprintf(buf, n, "%c%g, %g%c", r->lo_in ? '[' : '(', r->lo, r->hi, r->hi_in ? ']' : ')');
+}
+
+/* An axis: a list of numbers or a FROM:TO:STEP string, each value finite and
+ * within the rule, strictly increasing, at most YS_MAX_AXIS_LEN values. */
+static int parse_axis(jp *p, const yaml_node_t *n, const axis_rule *r, ys_axis *ax)
+{
+  ax->n = 0;
+  ax->v = NULL;
+  int rc;
+  char rt[64];
+  rule_text(r, rt, sizeof(rt));
+  if (n->type == YAML_SCALAR_NODE && !is_null(n) && strchr(scalar(n), ':')) {
+    ys_diag tmp;
+    ys_diag_clear(&tmp);
+    rc = ys_axis_parse_range(scalar(n), YS_MAX_AXIS_LEN, ax, &tmp);
+    if (rc == YS_ERR_NOMEM)
+      return rc;
+    if (rc != YS_OK)
+      return ys_diag_set(p->d, rc, p->path, line_of(n), r->field, "%s", tmp.msg);
+    if (!in_rule(r, ax->v[0]) || !in_rule(r, ax->v[ax->n - 1])) {
+      const double bad = in_rule(r, ax->v[0]) ? ax->v[ax->n - 1] : ax->v[0];
+      rc = ys_diag_set(p->d, YS_ERR_RANGE, p->path, line_of(n), r->field,
+                       "'%s' reaches %.17g, outside %s", scalar(n), bad, rt);
+      goto fail;
+    }
+  } else if (n->type == YAML_SEQUENCE_NODE) {
+    const size_t len = (size_t)(n->data.sequence.items.top - n->data.sequence.items.start);
+    if (len == 0)
+      return ys_diag_set(p->d, YS_ERR_RANGE, p->path, line_of(n), r->field,
+                         "the axis is empty");
+    if (len > YS_MAX_AXIS_LEN)
+      return ys_diag_set(p->d, YS_ERR_RANGE, p->path, line_of(n), r->field,
+                         "%zu values, more than the %d allowed", len, YS_MAX_AXIS_LEN);
+    ax->v = malloc(len * sizeof(double));
+    if (ax->v == NULL)
+      return YS_ERR_NOMEM;
+    for (size_t i = 0; i < len; i++) {
+      const yaml_node_t *e = yaml_document_get_node(p->doc, n->data.sequence.items.start[i]);
+      double v;
+      if ((rc = get_number(p, e, r->field, &v)) != YS_OK)
+        goto fail;
+      if (!in_rule(r, v)) {
+        rc = ys_diag_set(p->d, YS_ERR_RANGE, p->path, line_of(e), r->field,
+                         "value %zu (%.17g) is outside %s", i + 1, v, rt);
+        goto fail;
+      }
+      if (i > 0 && !(v > ax->v[i - 1])) {
+        rc = ys_diag_set(p->d, YS_ERR_RANGE, p->path, line_of(e), r->field,
+                         v == ax->v[i - 1] ? "value %zu (%.17g) duplicates the one before it"
+                                           : "value %zu (%.17g) is below the one before it; "
+                                             "axes must be strictly increasing",
+                         i + 1, v);
+        goto fail;
+      }
+      ax->v[i] = v;
+      ax->n = i + 1;
+    }
+  } else {
+    return ys_diag_set(p->d, YS_ERR_PARSE, p->path, line_of(n), r->field,
+                       "expected a list of numbers or a \"FROM:TO:STEP\" string, got %s",
+                       is_null(n) ? "nothing" : node_kind(n));
+  }
+  if (r->angle) {
+    for (size_t i = 0; i < ax->n; i++) {
+      ax->v[i] = ys_angle_rad(ax->v[i]);
+      /* Two values a few ulps apart in degrees can meet in radians. */
+      if (i > 0 && !(ax->v[i] > ax->v[i - 1])) {
+        rc = ys_diag_set(p->d, YS_ERR_RANGE, p->path, line_of(n), r->field,
+                         "values %zu and %zu are the same angle in radians", i, i + 1);
+        goto fail;
+      }
+    }
+  }
+  return YS_OK;
+
+fail:
+  ys_axis_free(ax);
+  return rc;
+}
+
+static int valid_name(const char *s)
+{
+  size_t n = 0;
+  for (; s[n]; n++)
+    if (!isalnum((unsigned char)s[n]) && s[n] != '_' && s[n] != '.' && s[n] != '-')
+      return 0;
+  return n >= 1 && n <= NAME_MAX_LEN;
+}
+
+/* `rel` resolved against the folder of the job file. */
+static int resolve(const char *job_path, const char *rel, char *out, size_t n)
+{
+  const char *slash = strrchr(job_path, '/');
+  int w;
+  if (rel[0] == '/' || slash == NULL)
+    w = snprintf(out, n, "%s", rel);
+  else
+    w = snprintf(out, n, "%.*s/%s", (int)(slash - job_path), job_path, rel);
+  return w >= 0 && (size_t)w < n;
+}
+
+/* The output's folder must exist and be writable now, not after hours of
+ * computing; and the name itself must not be a folder. */
+static int check_output(jp *p, const char *path, const char *field, long line)
+{
+  char dir[1024];
+  const char *slash = strrchr(path, '/');
+  if (slash == NULL)
+    snprintf(dir, sizeof(dir), ".");
+  else if (slash == path)
+    snprintf(dir, sizeof(dir), "/");
+  else
+    snprintf(dir, sizeof(dir), "%.*s", (int)(slash - path), path);
+  const size_t len = strlen(path);
+  if (len == 0 || path[len - 1] == '/')
+    return ys_diag_set(p->d, YS_ERR_IO, p->path, line, field, "'%s' names a folder, not a file",
+                       path);
+  if (access(dir, W_OK) != 0)
+    return ys_diag_set(p->d, YS_ERR_IO, p->path, line, field,
+                       "output folder '%s' is not writable: %s", dir, strerror(errno));
+  struct stat st;
+  if (stat(path, &st) == 0 && S_ISDIR(st.st_mode))
+    return ys_diag_set(p->d, YS_ERR_IO, p->path, line, field, "'%s' is a folder", path);
+  return YS_OK;
+}
+
+static int fill_job(jp *p, yaml_node_t *root, ys_job *job)
+{
+  ys_diag *d = p->d;
+  key top[] = {{.name = "name"}, {.name = "turbine"}, {.name = "model"}, {.name = "grid"}, {.name = "output"}};
+  int rc = collect(p, root, "", top, sizeof(top) / sizeof(top[0]));
+  if (rc != YS_OK)
+    return rc;
+  const long root_line = line_of(root);
+  for (size_t i = 0; i < 4; i++)
+    if (i != 2 && top[i].value == NULL)
+      return ys_diag_set(d, YS_ERR_PARSE, p->path, root_line, top[i].name, "missing key");
+
+  /* name */
+  if ((rc = get_string(p, top[0].value, "name", job->name, sizeof(job->name))) != YS_OK)
+    return rc;
+  if (!valid_name(job->name))
+    return ys_diag_set(d, YS_ERR_PARSE, p->path, line_of(top[0].value), "name",
+                       "'%s' must be 1 to %d characters of A-Z a-z 0-9 _ . -", job->name,
+                       NAME_MAX_LEN);
+
+  /* turbine: read now, loaded after the rest has been checked */
+  char spec[1024];
+  if ((rc = get_string(p, top[1].value, "turbine", spec, sizeof(spec))) != YS_OK)
+    return rc;
+  if (spec[0] == '\0')
+    return ys_diag_set(d, YS_ERR_PARSE, p->path, line_of(top[1].value), "turbine",
+                       "empty; give builtin or a turbine YAML path");
+  if (strcmp(spec, "builtin") == 0)
+    snprintf(job->turbine_spec, sizeof(job->turbine_spec), "builtin");
+  else if (!resolve(p->path, spec, job->turbine_spec, sizeof(job->turbine_spec)))
+    return ys_diag_set(d, YS_ERR_RANGE, p->path, line_of(top[1].value), "turbine",
+                       "path too long");
+
+  /* model */
+  model_lines ml = {0};
+  ys_model_default(&job->model);
+  if (top[2].value) {
+    ml.model = top[2].line;
+    if ((rc = parse_model(p, top[2].value, &job->model, &ml)) != YS_OK)
+      return rc;
+  }
+  if ((rc = ys_model_check(&job->model, p->path, d)) != YS_OK) {
+    remap_model_diag(d, p->path, &ml);
+    return rc;
+  }
+
+  /* grid */
+  key g[] = {{.name = "shear"}, {.name = "veer_deg"}, {.name = "yaw_deg"}, {.name = "gain"}, {.name = "gain_abs"}};
+  if ((rc = collect(p, top[3].value, "grid", g, sizeof(g) / sizeof(g[0]))) != YS_OK)
+    return rc;
+  const long grid_line = top[3].line;
+  for (size_t i = 0; i < 3; i++)
+    if (g[i].value == NULL) {
+      char f[32];
+      snprintf(f, sizeof(f), "grid.%s", g[i].name);
+      return ys_diag_set(d, YS_ERR_PARSE, p->path, grid_line, f, "missing key");
+    }
+  if (g[3].value && g[4].value)
+    return ys_diag_set(d, YS_ERR_PARSE, p->path, g[4].line, "grid.gain_abs",
+                       "give exactly one of gain (relative) and gain_abs (absolute), not both");
+  if (!g[3].value && !g[4].value)
+    return ys_diag_set(d, YS_ERR_PARSE, p->path, grid_line, "grid.gain",
+                       "missing key: give gain (relative k = K_gamma/K_0) or gain_abs "
+                       "(N m/(rad/s)^2)");
+  const axis_rule rules[] = {
+      {"grid.shear", -SHEAR_MAX, SHEAR_MAX, 1, 1, 0},
+      {"grid.veer_deg", -VEER_MAX, VEER_MAX, 0, 0, 1},
+      {"grid.yaw_deg", -YAW_MAX, YAW_MAX, 0, 0, 1},
+      {"grid.gain", 0.0, INFINITY, 0, 0, 0},
+      {"grid.gain_abs", 0.0, INFINITY, 0, 0, 0},
+  };
+  ys_axis *axes[] = {&job->shear, &job->veer, &job->yaw, &job->gain};
+  const size_t gi = g[3].value ? 3 : 4;
+  job->gain_relative = gi == 3;
+  for (size_t i = 0; i < 4; i++) {
+    const size_t k = i < 3 ? i : gi;
+    if ((rc = parse_axis(p, g[k].value, &rules[k], axes[i])) != YS_OK)
+      return rc;
+  }
+  /* A prescribed rotor speed does not read the gain: several gains would be
+   * the same table repeated. */
+  if (job->model.speed_mode != YS_SPEED_TORQUE && job->gain.n > 1)
+    return ys_diag_set(d, YS_ERR_RANGE, p->path, line_of(g[gi].value), rules[gi].field,
+                       "%zu gains given, but rotor_speed '%s' does not use the gain; give one",
+                       job->gain.n,
+                       job->model.speed_mode == YS_SPEED_COS ? "cos" : "ratio/measured");
+  size_t points = 1;
+  for (size_t i = 0; i < 4; i++) {
+    if (points > YS_JOB_MAX_POINTS / axes[i]->n) {
+      points = SIZE_MAX;
+      break;
+    }
+    points *= axes[i]->n;
+  }
+  if (points > YS_JOB_MAX_POINTS)
+    return ys_diag_set(d, YS_ERR_RANGE, p->path, grid_line, "grid",
+                       "%zu x %zu x %zu x %zu points is more than the %d allowed per job; "
+                       "split the sweep into several jobs",
+                       job->shear.n, job->veer.n, job->yaw.n, job->gain.n, YS_JOB_MAX_POINTS);
+
+  /* output */
+  long table_line = 0, csv_line = 0;
+  if (top[4].value) {
+    key o[] = {{.name = "table"}, {.name = "csv"}};
+    if ((rc = collect(p, top[4].value, "output", o, 2)) != YS_OK)
+      return rc;
+    char rel[1024];
+    if (o[0].value) {
+      table_line = line_of(o[0].value);
+      if ((rc = get_string(p, o[0].value, "output.table", rel, sizeof(rel))) != YS_OK)
+        return rc;
+      if (!resolve(p->path, rel, job->output, sizeof(job->output)))
+        return ys_diag_set(d, YS_ERR_RANGE, p->path, table_line, "output.table",
+                           "path too long");
+    }
+    if (o[1].value) {
+      csv_line = line_of(o[1].value);
+      if ((rc = get_string(p, o[1].value, "output.csv", rel, sizeof(rel))) != YS_OK)
+        return rc;
+      if (!resolve(p->path, rel, job->csv_output, sizeof(job->csv_output)))
+        return ys_diag_set(d, YS_ERR_RANGE, p->path, csv_line, "output.csv", "path too long");
+    }
+  }
+  if (!job->output[0]) {
+    snprintf(job->output, sizeof(job->output), "%s.nc", job->name);
+    table_line = top[4].value ? top[4].line : line_of(top[0].value);
+  }
+  if ((rc = check_output(p, job->output, "output.table", table_line)) != YS_OK)
+    return rc;
+  if (job->csv_output[0]) {
+    if ((rc = check_output(p, job->csv_output, "output.csv", csv_line)) != YS_OK)
+      return rc;
+    if (strcmp(job->csv_output, job->output) == 0)
+      return ys_diag_set(d, YS_ERR_RANGE, p->path, csv_line, "output.csv",
+                         "the CSV export and the table would be the same file");
+  }
+
+  /* The turbine last: its diagnostic names its own file, line and key. */
+  return ys_turbine_load(job->turbine_spec, &job->turbine, d);
+}
+
+int ys_job_load_yaml(const char *path, ys_job *out, ys_diag *d)
+{
+  if (path == NULL || out == NULL)
+    return YS_ERR_INVAL;
+  memset(out, 0, sizeof(*out));
+  ys_diag_clear(d);
+  int rc;
+  FILE *f = fopen(path, "rb");
+  if (f == NULL)
+    return ys_diag_set(d, YS_ERR_IO, path, 0, "", "cannot open: %s", strerror(errno));
+  yaml_parser_t parser;
+  yaml_document_t doc;
+  if (!yaml_parser_initialize(&parser)) {
+    rc = YS_ERR_NOMEM;
+    goto fail_parser;
+  }
+  yaml_parser_set_input_file(&parser, f);
+  if (!yaml_parser_load(&parser, &doc)) {
+    rc = ys_diag_set(d, parser.error == YAML_MEMORY_ERROR ? YS_ERR_NOMEM : YS_ERR_PARSE, path,
+                     (long)parser.problem_mark.line + 1, "", "YAML: %s%s%s",
+                     parser.problem ? parser.problem : "syntax error",
+                     parser.context ? " " : "", parser.context ? parser.context : "");
+    goto fail_load;
+  }
+  yaml_node_t *root = yaml_document_get_root_node(&doc);
+  if (root == NULL) {
+    rc = ys_diag_set(d, YS_ERR_PARSE, path, 0, "", "the file holds no YAML document");
+    goto fail_doc;
+  }
+  /* One document per job file: a second one would be silently ignored. */
+  yaml_document_t extra;
+  if (!yaml_parser_load(&parser, &extra)) {
+    rc = ys_diag_set(d, YS_ERR_PARSE, path, (long)parser.problem_mark.line + 1, "",
+                     "YAML: %s", parser.problem ? parser.problem : "syntax error");
+    goto fail_doc;
+  }
+  const yaml_node_t *extra_root = yaml_document_get_root_node(&extra);
+  const long extra_line = extra_root ? line_of(extra_root) : 0;
+  yaml_document_delete(&extra);
+  if (extra_root != NULL) {
+    rc = ys_diag_set(d, YS_ERR_PARSE, path, extra_line, "",
+                     "a second YAML document; a job file holds one");
+    goto fail_doc;
+  }
+
+  jp p = {.path = path, .doc = &doc, .d = d};
+  if ((rc = fill_job(&p, root, out)) != YS_OK)
+    goto fail_job;
+  yaml_document_delete(&doc);
+  yaml_parser_delete(&parser);
+  fclose(f);
+  return YS_OK;
+
+fail_job:
+  ys_job_free(out);
+fail_doc:
+  yaml_document_delete(&doc);
+fail_load:
+  yaml_parser_delete(&parser);
+fail_parser:
+  fclose(f);
+  return rc;
+}
+
+/* ---- the demo job, and the rest -------------------------------------- */
+
+static int axis_set(ys_axis *a, size_t n, const double *v, int angle)
+{
+  a->v = malloc(n * sizeof(double));
+  if (a->v == NULL)
+    return YS_ERR_NOMEM;
+  for (size_t i = 0; i < n; i++)
+    a->v[i] = angle ? ys_angle_rad(v[i]) : v[i];
+  a->n = n;
+  return YS_OK;
+}
+
+int ys_job_demo(ys_job *out)
+{
+  if (out == NULL)
+    return YS_ERR_INVAL;
+  memset(out, 0, sizeof(*out));
+  snprintf(out->name, sizeof(out->name), "demo");
+  snprintf(out->turbine_spec, sizeof(out->turbine_spec), "builtin");
+  snprintf(out->output, sizeof(out->output), "demo.nc");
+  ys_model_default(&out->model);
+  out->gain_relative = 1;
+  static const double shear[] = {0.0, 0.15, 0.3};
+  static const double veer[] = {0.0, 10.0, 20.0};
+  static const double gain[] = {0.8, 1.0, 1.2};
+  double yaw[31];
+  for (int i = 0; i < 31; i++)
+    yaw[i] = -30.0 + 2.0 * i;
+  int rc;
+  if ((rc = axis_set(&out->shear, 3, shear, 0)) != YS_OK ||
+      (rc = axis_set(&out->veer, 3, veer, 1)) != YS_OK ||
+      (rc = axis_set(&out->yaw, 31, yaw, 1)) != YS_OK ||
+      (rc = axis_set(&out->gain, 3, gain, 0)) != YS_OK ||
+      (rc = ys_turbine_builtin(&out->turbine)) != YS_OK) {
+    ys_job_free(out);
+    return rc;
+  }
+  return YS_OK;
+}
+
+void ys_job_free(ys_job *job)
+{
+  if (job == NULL)
+    return;
+  ys_axis_free(&job->shear);
+  ys_axis_free(&job->veer);
+  ys_axis_free(&job->yaw);
+  ys_axis_free(&job->gain);
+  ys_turbine_free(&job->turbine);
+  memset(job, 0, sizeof(*job));
+}
+
+int ys_job_copy(ys_job *dst, const ys_job *src)
+{
+  if (dst == NULL || src == NULL || dst == src)
+    return YS_ERR_INVAL;
+  *dst = *src;
+  dst->shear.v = dst->veer.v = dst->yaw.v = dst->gain.v = NULL;
+  memset(&dst->turbine, 0, sizeof(dst->turbine));
+  if (axis_copy(&dst->shear, &src->shear) != YS_OK ||
+      axis_copy(&dst->veer, &src->veer) != YS_OK || axis_copy(&dst->yaw, &src->yaw) != YS_OK ||
+      axis_copy(&dst->gain, &src->gain) != YS_OK ||
+      ys_turbine_copy(&dst->turbine, &src->turbine) != YS_OK) {
+    ys_job_free(dst);
+    return YS_ERR_NOMEM;
+  }
+  return YS_OK;
+}
+
+size_t ys_job_points(const ys_job *job)
+{
+  return job->shear.n * job->veer.n * job->yaw.n * job->gain.n;
+}
+
+double ys_job_gain_abs(const ys_job *job, size_t ig)
+{
+  return job->gain_relative ? job->gain.v[ig] * job->turbine.k0 : job->gain.v[ig];
+}
+
+/* FNV-1a 64, as ys_turbine_hash(). */
+static uint64_t fnv(uint64_t h, const void *p, size_t n)
+{
+  const unsigned char *b = p;
+  for (size_t i = 0; i < n; i++) {
+    h ^= b[i];
+    h *= 1099511628211ULL;
+  }
+  return h;
+}
+
+static uint64_t fnv_i64(uint64_t h, int64_t v)
+{
+  return fnv(h, &v, sizeof(v));
+}
+
+static uint64_t fnv_f64(uint64_t h, double v)
+{
+  return fnv(h, &v, sizeof(v));
+}
+
+/* Bumped whenever what the hash covers changes, so old and new hashes never
+ * collide by accident. */
+#define JOB_HASH_FORMAT 1
+
+uint64_t ys_job_hash(const ys_job *job)
+{
+  const ys_model *m = &job->model;
+  uint64_t h = 14695981039346656037ULL;
+  h = fnv_i64(h, JOB_HASH_FORMAT);
+  h = fnv_i64(h, (int64_t)ys_turbine_hash(&job->turbine));
+  /* Only the settings that change values: a field a mode does not read is
+   * left out, so e.g. "cos" with a stale speed_value hashes as plain "cos". */
+  h = fnv_i64(h, m->induction);
+  if (m->induction == YS_INDUCTION_CONSTANT)
+    h = fnv_f64(h, m->induction_a);
+  else
+    h = fnv_i64(h, m->bem_tangential);
+  h = fnv_i64(h, (int64_t)m->n_radial);
+  h = fnv_i64(h, (int64_t)m->n_azimuth);
+  h = fnv_i64(h, m->speed_mode);
+  if (m->speed_mode == YS_SPEED_RATIO || m->speed_mode == YS_SPEED_MEASURED)
+    h = fnv_f64(h, m->speed_value);
+  h = fnv_f64(h, m->u_hub);
+  h = fnv_f64(h, isnan(m->pitch) ? job->turbine.pitch : m->pitch);
+  h = fnv_f64(h, m->xtol_rel);
+  h = fnv_i64(h, m->maxeval);
+  h = fnv_i64(h, job->gain_relative);
+  const ys_axis *axes[] = {&job->shear, &job->veer, &job->yaw, &job->gain};
+  for (size_t i = 0; i < 4; i++) {
+    h = fnv_i64(h, (int64_t)axes[i]->n);
+    if (axes[i]->n)
+      h = fnv(h, axes[i]->v, axes[i]->n * sizeof(double));
+  }
+  return h;
+}

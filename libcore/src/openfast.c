@@ -26,7 +26,7 @@
 
 /* ---------------------------------------------------------------- lines */
 
-static int io_error(const char *path, const ys__ref *ref, int err, const char *what, ys_diag *d)
+int ys__io_error(const char *path, const ys__ref *ref, int err, const char *what, ys_diag *d)
 {
   char ebuf[128];
   if (strerror_r(err, ebuf, sizeof(ebuf)) != 0)
@@ -96,7 +96,7 @@ int ys__lines_read(const char *path, const ys__ref *ref, ys__lines *out, ys_diag
   memset(out, 0, sizeof(*out));
   FILE *f = fopen(path, "rb");
   if (!f)
-    return io_error(path, ref, errno, "cannot open", d);
+    return ys__io_error(path, ref, errno, "cannot open", d);
   size_t cap = 16384, n = 0;
   char *buf = malloc(cap);
   if (!buf) {
@@ -124,7 +124,7 @@ int ys__lines_read(const char *path, const ys__ref *ref, ys__lines *out, ys_diag
       break;
   }
   if (ferror(f)) {
-    rc = io_error(path, ref, errno, "cannot read", d);
+    rc = ys__io_error(path, ref, errno, "cannot read", d);
     goto fail_read;
   }
   fclose(f);
@@ -375,8 +375,7 @@ static int need_key(const ys__lines *l, const char *path, const char *key, tok *
    * compiler cannot see that ys_diag_set() never returns YS_OK here. */
   *line = 0;
   if (i < 0)
-    return ys_diag_set(d, YS_ERR_PARSE, path, 0, key,
-                       "no line 'value  %s  - description' in the file", key);
+    return ys_diag_set(d, YS_ERR_PARSE, path, 0, key, "no line with the key '%s'", key);
   *line = i + 1;
   return YS_OK;
 }
@@ -405,7 +404,7 @@ static int read_keys(const ys__lines *l, const char *path, key_finder find, cons
     if (i < 0) {
       if (ks->flags & KS_OPTIONAL)
         continue;
-      return ys_diag_set(d, YS_ERR_PARSE, path, 0, ks->key, "no '%s' line in the file", ks->key);
+      return ys_diag_set(d, YS_ERR_PARSE, path, 0, ks->key, "no line with the key '%s'", ks->key);
     }
     const long line = i + 1;
     if (nval != 1)
@@ -638,18 +637,23 @@ int ys__blade_parse(const ys__lines *l, const char *path, size_t n_af, ys__blade
   for (int h = 0; h < 2; h++, i++) {
     while (i < l->n && (is_comment(l->line[i]) || is_blank(l->line[i])))
       i++;
-    tok t;
     if (i >= l->n) {
       rc = ys_diag_set(d, YS_ERR_PARSE, path, count_line, "NumBlNds",
                        "the file ends before the table's two header lines");
       goto fail_table;
     }
-    if (h == 0 && (split(l->line[i], &t, 1) != 1 || !tok_is(&t, "BlSpn"))) {
-      rc = ys_diag_set(d, YS_ERR_PARSE, path, (long)i + 1, "BlSpn",
-                       "expected the column names 'BlSpn BlCrvAC BlSwpAC BlCrvAng BlTwist "
-                       "BlChord BlAFID' after NumBlNds");
-      goto fail_table;
-    }
+    if (h > 0)
+      continue;
+    tok t[B_NCOL];
+    const size_t nt = split(l->line[i], t, B_NCOL);
+    for (size_t c = 0; c < B_NCOL; c++)
+      if (c >= nt || !tok_is(&t[c], blade_cols[c])) {
+        rc = ys_diag_set(d, YS_ERR_PARSE, path, (long)i + 1, blade_cols[c],
+                         "expected the column names 'BlSpn BlCrvAC BlSwpAC BlCrvAng BlTwist "
+                         "BlChord BlAFID' after NumBlNds; column %zu is not %s",
+                         c + 1, blade_cols[c]);
+        goto fail_table;
+      }
   }
 
   /* Exactly NumBlNds rows: what follows is not ours (the NREL 5 MW file has a

@@ -100,6 +100,8 @@ const char *ys_induction_describe(const ys_model *m, char *buf, size_t n)
     snprintf(buf, n, "bem%s", m->bem_tangential ? "" : ":axial");
   else if (m->induction_a == 0.0)
     snprintf(buf, n, "none");
+  else if (m->induction_a == 1.0 / 3.0)
+    snprintf(buf, n, "constant:1/3");
   else
     snprintf(buf, n, "constant:%.17g", m->induction_a);
   return buf;

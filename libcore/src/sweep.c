@@ -1,1 +1,104 @@
-/* sweep.c: being written. */
+/* sweep.c: computing table cells with libcore. The unit of work is one
+ * (shear, veer) pair: its aligned reference is solved once, each yaw's
+ * inflow field once for all gains, and nothing carries over from one pair to
+ * the next, so a cell's bits do not depend on which process computed it or
+ * in which order (issue 3, point 9). */
+#include <math.h>
+#include <string.h>
+
+#include "yawsweep/table.h"
+
+/* Zeroed first so that padding is the same in every process: tables and
+ * tests compare cells as bytes. */
+static void cell_failed(ys_cell *c, int status)
+{
+  memset(c, 0, sizeof(*c));
+  c->power_ratio = c->rotor_speed_ratio = c->torque_ratio = c->thrust_ratio = NAN;
+  c->omega = c->power = c->torque = c->thrust = NAN;
+  c->status = status;
+}
+
+static void cell_state(ys_cell *c, const ys_state *s)
+{
+  c->omega = s->omega;
+  c->power = s->power;
+  c->torque = s->torque;
+  c->thrust = s->thrust;
+}
+
+int ys_sweep_pair(const ys_rotor *rotor, const ys_job *job, size_t is, size_t iv,
+                  ys_cell *cells, ys_cell *ref)
+{
+  if (rotor == NULL || job == NULL || cells == NULL || ref == NULL)
+    return YS_ERR_INVAL;
+  if (is >= job->shear.n || iv >= job->veer.n)
+    return YS_ERR_RANGE;
+  const size_t ny = job->yaw.n, ng = job->gain.n;
+  const ys_profile p = ys_profile_power_law(job->shear.v[is], job->veer.v[iv]);
+  ys_case *c = NULL;
+  /* A worker gets its job over the bus, not from ys_job_load_yaml(), so the
+   * profile is checked here too; the case checks the model. */
+  int rc = ys_profile_check(&p, NULL, NULL);
+  if (rc == YS_OK)
+    rc = ys_case_create(rotor, job->turbine.k0, &job->model, &p, &c, NULL);
+  if (rc != YS_OK) {
+    cell_failed(ref, rc);
+    for (size_t i = 0; i < ny * ng; i++)
+      cell_failed(&cells[i], rc);
+    return rc;
+  }
+
+  const ys_state *a = ys_case_aligned(c);
+  cell_failed(ref, YS_OK);
+  ref->power_ratio = ref->rotor_speed_ratio = ref->torque_ratio = ref->thrust_ratio = 1.0;
+  cell_state(ref, a);
+
+  /* Yaw outer, gain inner: the case keeps the last yaw's inflow field, so
+   * each field is computed once per yaw. */
+  for (size_t iy = 0; iy < ny; iy++)
+    for (size_t ig = 0; ig < ng; ig++) {
+      ys_cell *cell = &cells[iy * ng + ig];
+      ys_point pt;
+      const int st = ys_case_point(c, job->yaw.v[iy], ys_job_gain_abs(job, ig), &pt);
+      cell_failed(cell, st);
+      if (st != YS_OK)
+        continue;
+      cell->power_ratio = pt.power_ratio;
+      cell->rotor_speed_ratio = pt.rotor_speed_ratio;
+      cell->torque_ratio = pt.torque_ratio;
+      cell->thrust_ratio = pt.thrust_ratio;
+      cell_state(cell, &pt.yawed);
+    }
+  ys_case_destroy(c);
+  return YS_OK;
+}
+
+int ys_table_compute_local(ys_table *t, const ys_job *job)
+{
+  if (t == NULL || job == NULL || t->cells == NULL)
+    return YS_ERR_INVAL;
+  if (t->n_shear != job->shear.n || t->n_veer != job->veer.n || t->n_yaw != job->yaw.n ||
+      t->n_gain != job->gain.n)
+    return YS_ERR_MISMATCH;
+  ys_rotor *rotor;
+  int rc = ys_rotor_create(&job->turbine, job->model.n_radial, job->model.n_azimuth, &rotor);
+  if (rc != YS_OK)
+    return rc;
+  for (size_t is = 0; is < t->n_shear; is++)
+    for (size_t iv = 0; iv < t->n_veer; iv++) {
+      const size_t i0 = ys_table_index(t, is, iv, 0, 0);
+      ys_cell ref;
+      rc = ys_sweep_pair(rotor, job, is, iv, &t->cells[i0], &ref);
+      /* A failed reference is a property of the inflow, kept in the cells;
+       * running out of memory is a failure of this run. */
+      if (rc == YS_ERR_NOMEM || rc == YS_ERR_INVAL)
+        goto out;
+      rc = ys_table_set_pair(t, is, iv, &t->cells[i0], &ref);
+      if (rc != YS_OK)
+        goto out;
+    }
+  rc = YS_OK;
+out:
+  ys_rotor_destroy(rotor);
+  return rc;
+}

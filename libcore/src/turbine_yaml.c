@@ -254,9 +254,7 @@ static int read_files(loader *L)
 
 /* -------------------------------------------------------------- scalars */
 
-/* One turbine number: the inline key if given, else the first file value
- * present (ys__value.line > 0), else a default, else an error. `scale`
- * converts the inline value (degrees) to the turbine's units. */
+/* An inline number (times `scale`, for degrees), recorded as from the YAML. */
 static int take_inline(loader *L, int id, double scale, double *out, int *set)
 {
   if (!L->val[id])
@@ -269,16 +267,6 @@ static int take_inline(loader *L, int id, double scale, double *out, int *set)
   *set = 1;
   L->from[id] = (origin){L->path, L->line[id], key_name[id]};
   return YS_OK;
-}
-
-static void take_file(loader *L, int id, const ys__value *fv, double v, const char *file,
-                      const char *key, double *out, int *set)
-{
-  if (*set || fv->line == 0)
-    return;
-  *out = v;
-  *set = 1;
-  L->from[id] = (origin){file, fv->line, key};
 }
 
 static int need(const loader *L, int id, int set, const char *how)
@@ -339,81 +327,106 @@ static int take_gain(loader *L, ys_turbine *t, int gb_set)
   return YS_OK;
 }
 
+/* Where a file gives a turbine number: `fv` tells whether it is present
+ * (line > 0) and where, `v` is the value in the turbine's units. */
+typedef struct file_value {
+  const ys__value *fv;
+  double v;
+  const char *file, *key;
+} file_value;
+
+/* One turbine number: the inline key if given, else the first file value
+ * present, else an error saying `how` to give it (NULL: optional, 0). */
+typedef struct scalar_rule {
+  int id;
+  double *out;
+  double scale; /* inline units to turbine units */
+  file_value src[2];
+  const char *how;
+} scalar_rule;
+
+static int take_scalar(loader *L, const scalar_rule *r, int *set)
+{
+  *set = 0;
+  int rc = take_inline(L, r->id, r->scale, r->out, set);
+  for (size_t i = 0; rc == YS_OK && !*set && i < 2; i++) {
+    const file_value *s = &r->src[i];
+    if (s->fv && s->fv->line > 0) {
+      *r->out = s->v;
+      *set = 1;
+      L->from[r->id] = (origin){s->file, s->fv->line, s->key};
+    }
+  }
+  if (rc == YS_OK && !*set && r->how)
+    rc = need(L, r->id, 0, r->how);
+  return rc;
+}
+
 static int take_scalars(loader *L, ys_turbine *t)
 {
-  int rc;
+  int rc, set;
   const ys__elastodyn *ed = &L->ed;
   const char *edp = L->ed_path;
-  int set;
-
   double blades = 0.0;
-  set = 0;
-  if ((rc = take_inline(L, K_BLADES, 1.0, &blades, &set)) != YS_OK)
-    return rc;
-  if (set && (blades != floor(blades) || blades < 1.0 || blades > 20.0))
+  const scalar_rule rules[] = {
+      {K_BLADES,
+       &blades,
+       1.0,
+       {{&ed->num_bl, ed->num_bl.v, edp, "NumBl"}},
+       "blades: or elastodyn:"},
+      {K_TIP_RADIUS,
+       &t->r_tip,
+       1.0,
+       {{&ed->tip_rad, ed->tip_rad.v, edp, "TipRad"}},
+       "tip_radius: or elastodyn:"},
+      {K_HUB_RADIUS,
+       &t->r_hub,
+       1.0,
+       {{&ed->hub_rad, ed->hub_rad.v, edp, "HubRad"}},
+       "hub_radius: or elastodyn:"},
+      {K_HUB_HEIGHT,
+       &t->z_hub,
+       1.0,
+       {{&ed->tower_ht, ed->z_hub, edp, "TowerHt + Twr2Shft + OverHang sin(ShftTilt)"}},
+       "hub_height: or elastodyn:"},
+      {K_AIR_DENSITY,
+       &t->rho,
+       1.0,
+       {{&L->ad.air_dens, L->ad.air_dens.v, L->ad_path, "AirDens"}},
+       "air_density: or aerodyn: (with a numeric AirDens)"},
+      {K_PITCH_DEG, &t->pitch, DEG_TO_RAD, {{NULL, 0.0, NULL, NULL}}, NULL},
+      {K_PRECONE_DEG,
+       &t->precone,
+       DEG_TO_RAD,
+       {{&ed->precone, ed->precone.v, edp, "PreCone(1)"}},
+       NULL},
+      {K_TILT_DEG,
+       &t->tilt,
+       DEG_TO_RAD,
+       {{&ed->shft_tilt, ed->shft_tilt.v, edp, "ShftTilt"}},
+       NULL},
+  };
+  for (size_t i = 0; i < sizeof(rules) / sizeof(rules[0]); i++)
+    if ((rc = take_scalar(L, &rules[i], &set)) != YS_OK)
+      return rc;
+  if (blades != floor(blades) || blades < 1.0 || blades > 20.0)
     return y_error(L, YS_ERR_RANGE, L->val[K_BLADES], "blades",
                    "%g is not a blade count in [1, 20]", blades);
-  take_file(L, K_BLADES, &ed->num_bl, ed->num_bl.v, edp, "NumBl", &blades, &set);
-  if ((rc = need(L, K_BLADES, set, "blades: or elastodyn:")) != YS_OK)
-    return rc;
   t->n_blades = (int)blades;
 
-  set = 0;
-  if ((rc = take_inline(L, K_TIP_RADIUS, 1.0, &t->r_tip, &set)) != YS_OK)
+  /* The gearbox ratio before the gain, which may need its cube. */
+  const scalar_rule gb = {K_GEARBOX_RATIO,
+                          &t->gearbox_ratio,
+                          1.0,
+                          {{&ed->gb_ratio, ed->gb_ratio.v, edp, "GBRatio"},
+                           {&L->dc.gb_ratio, L->dc.gb_ratio.v, L->dc_path, "WE_GearboxRatio"}},
+                          NULL};
+  if ((rc = take_scalar(L, &gb, &set)) != YS_OK || (rc = take_gain(L, t, set)) != YS_OK)
     return rc;
-  take_file(L, K_TIP_RADIUS, &ed->tip_rad, ed->tip_rad.v, edp, "TipRad", &t->r_tip, &set);
-  if ((rc = need(L, K_TIP_RADIUS, set, "tip_radius: or elastodyn:")) != YS_OK)
-    return rc;
-
-  set = 0;
-  if ((rc = take_inline(L, K_HUB_RADIUS, 1.0, &t->r_hub, &set)) != YS_OK)
-    return rc;
-  take_file(L, K_HUB_RADIUS, &ed->hub_rad, ed->hub_rad.v, edp, "HubRad", &t->r_hub, &set);
-  if ((rc = need(L, K_HUB_RADIUS, set, "hub_radius: or elastodyn:")) != YS_OK)
-    return rc;
-
-  set = 0;
-  if ((rc = take_inline(L, K_HUB_HEIGHT, 1.0, &t->z_hub, &set)) != YS_OK)
-    return rc;
-  take_file(L, K_HUB_HEIGHT, &ed->tower_ht, ed->z_hub, edp,
-            "TowerHt + Twr2Shft + OverHang sin(ShftTilt)", &t->z_hub, &set);
-  if ((rc = need(L, K_HUB_HEIGHT, set, "hub_height: or elastodyn:")) != YS_OK)
-    return rc;
-
-  set = 0;
-  if ((rc = take_inline(L, K_AIR_DENSITY, 1.0, &t->rho, &set)) != YS_OK)
-    return rc;
-  take_file(L, K_AIR_DENSITY, &L->ad.air_dens, L->ad.air_dens.v, L->ad_path, "AirDens", &t->rho,
-            &set);
-  if ((rc = need(L, K_AIR_DENSITY, set, "air_density: or aerodyn: (with a numeric AirDens)")) !=
-      YS_OK)
-    return rc;
-
-  set = 0;
-  if ((rc = take_inline(L, K_GEARBOX_RATIO, 1.0, &t->gearbox_ratio, &set)) != YS_OK)
-    return rc;
-  take_file(L, K_GEARBOX_RATIO, &ed->gb_ratio, ed->gb_ratio.v, edp, "GBRatio", &t->gearbox_ratio,
-            &set);
-  take_file(L, K_GEARBOX_RATIO, &L->dc.gb_ratio, L->dc.gb_ratio.v, L->dc_path, "WE_GearboxRatio",
-            &t->gearbox_ratio, &set);
-  if ((rc = take_gain(L, t, set)) != YS_OK)
-    return rc;
-  /* Only a low-speed-shaft gain can get here without a ratio; N is then
+  /* Only a low-speed-shaft gain gets here without a ratio; N is then
    * informational and 1 (direct drive) is the honest default. */
   if (!set)
     t->gearbox_ratio = 1.0;
-
-  set = 0;
-  if ((rc = take_inline(L, K_PITCH_DEG, DEG_TO_RAD, &t->pitch, &set)) != YS_OK)
-    return rc;
-  set = 0;
-  if ((rc = take_inline(L, K_PRECONE_DEG, DEG_TO_RAD, &t->precone, &set)) != YS_OK)
-    return rc;
-  take_file(L, K_PRECONE_DEG, &ed->precone, ed->precone.v, edp, "PreCone(1)", &t->precone, &set);
-  set = 0;
-  if ((rc = take_inline(L, K_TILT_DEG, DEG_TO_RAD, &t->tilt, &set)) != YS_OK)
-    return rc;
-  take_file(L, K_TILT_DEG, &ed->shft_tilt, ed->shft_tilt.v, edp, "ShftTilt", &t->tilt, &set);
   return YS_OK;
 }
 
@@ -472,31 +485,47 @@ static int inline_airfoil(const loader *L, const yaml_node_t *item, size_t k, ys
     return y_error(L, YS_ERR_PARSE, item, "airfoils",
                    "entry %zu is %s; expected a mapping with name: and file: or table:", k + 1,
                    node_kind(item));
-  const yaml_node_t *name = NULL, *file = NULL, *table = NULL;
+  enum { E_NAME, E_FILE, E_TABLE, E_COUNT };
+  static const char *const entry_key[E_COUNT] = {"name", "file", "table"};
+  static const char *const entry_field[E_COUNT] = {"airfoils.name", "airfoils.file",
+                                                   "airfoils.table"};
+  const yaml_node_t *val[E_COUNT] = {NULL, NULL, NULL};
   for (const yaml_node_pair_t *q = item->data.mapping.pairs.start; q < item->data.mapping.pairs.top;
        q++) {
-    const yaml_node_t *kn = node(L, q->key), **slot;
+    const yaml_node_t *kn = node(L, q->key);
     const char *ks;
     if ((rc = y_scalar(L, kn, "airfoils", &ks)) != YS_OK)
       return rc;
-    if (strcmp(ks, "name") == 0)
-      slot = &name;
-    else if (strcmp(ks, "file") == 0)
-      slot = &file;
-    else if (strcmp(ks, "table") == 0)
-      slot = &table;
-    else
-      return y_error(L, YS_ERR_PARSE, kn, ks,
-                     "unknown key in airfoils entry %zu (known: name, "
-                     "file, table)",
+    int e = 0;
+    while (e < E_COUNT && strcmp(ks, entry_key[e]) != 0)
+      e++;
+    if (e == E_COUNT) {
+      char field[128];
+      snprintf(field, sizeof(field), "airfoils.%s", ks);
+      return y_error(L, YS_ERR_PARSE, kn, field,
+                     "unknown key in airfoils entry %zu (known: name, file, table)", k + 1);
+    }
+    if (val[e])
+      return y_error(L, YS_ERR_PARSE, kn, entry_field[e], "given twice in airfoils entry %zu",
                      k + 1);
-    if (*slot)
-      return y_error(L, YS_ERR_PARSE, kn, ks, "given twice in airfoils entry %zu", k + 1);
-    *slot = node(L, q->value);
+    val[e] = node(L, q->value);
   }
+  const yaml_node_t *name = val[E_NAME], *file = val[E_FILE], *table = val[E_TABLE];
   if ((file != NULL) == (table != NULL))
     return y_error(L, YS_ERR_PARSE, item, "airfoils",
                    "entry %zu needs exactly one of file: (an AirfoilInfo file) or table:", k + 1);
+  /* The name first, so that a table's diagnostics can use it. */
+  char pname[sizeof(p->name)];
+  snprintf(pname, sizeof(pname), "airfoil%zu", k + 1);
+  if (name) {
+    const char *s;
+    if ((rc = y_scalar(L, name, "airfoils.name", &s)) != YS_OK)
+      return rc;
+    if (*s == '\0' || strlen(s) >= sizeof(p->name))
+      return y_error(L, YS_ERR_RANGE, name, "airfoils.name", "needs 1 to %zu characters",
+                     sizeof(p->name) - 1);
+    snprintf(pname, sizeof(pname), "%s", s);
+  }
   if (file) {
     const char *rel;
     if ((rc = y_scalar(L, file, "airfoils.file", &rel)) != YS_OK)
@@ -507,22 +536,13 @@ static int inline_airfoil(const loader *L, const yaml_node_t *item, size_t k, ys
     const ys__ref ref = {L->path, node_line(file), "airfoils.file"};
     rc = ys__airfoilinfo_read(path, &ref, p, L->d);
     free(path);
-  } else {
-    rc = inline_table(L, table, p);
-    snprintf(p->name, sizeof(p->name), "airfoil%zu", k + 1);
-  }
-  if (rc != YS_OK)
+    /* A file's airfoil keeps its file stem unless named. */
+    if (rc == YS_OK && name)
+      memcpy(p->name, pname, sizeof(p->name));
     return rc;
-  if (name) {
-    const char *s;
-    if ((rc = y_scalar(L, name, "airfoils.name", &s)) != YS_OK)
-      return rc;
-    if (*s == '\0' || strlen(s) >= sizeof(p->name))
-      return y_error(L, YS_ERR_RANGE, name, "airfoils.name", "needs 1 to %zu characters",
-                     sizeof(p->name) - 1);
-    snprintf(p->name, sizeof(p->name), "%s", s);
   }
-  return YS_OK;
+  memcpy(p->name, pname, sizeof(p->name));
+  return inline_table(L, table, p);
 }
 
 static void polars_free(ys_polar *pol, size_t n)
@@ -791,12 +811,8 @@ int ys_turbine_load_yaml(const char *path, ys_turbine *out, ys_diag *d)
     return ys_diag_set(d, YS_ERR_RANGE, path, 0, "", "the path is longer than %zu bytes",
                        sizeof(out->source) - 1);
   FILE *f = fopen(path, "rb");
-  if (!f) {
-    char ebuf[128];
-    if (strerror_r(errno, ebuf, sizeof(ebuf)) != 0)
-      snprintf(ebuf, sizeof(ebuf), "error %d", errno);
-    return ys_diag_set(d, YS_ERR_IO, path, 0, "", "cannot open: %s", ebuf);
-  }
+  if (!f)
+    return ys__io_error(path, NULL, errno, "cannot open", d);
   yaml_parser_t parser;
   yaml_document_t doc, extra;
   if (!yaml_parser_initialize(&parser)) {

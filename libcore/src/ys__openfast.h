@@ -19,6 +19,10 @@ typedef struct ys__ref {
   const char *key;  /* the key that holds the path, e.g. "aerodyn", "AFNames" */
 } ys__ref;
 
+/* Records "cannot <what> 'path': strerror(err)" as YS_ERR_IO, at the
+ * reference when `ref` is not NULL, else at `path`; returns YS_ERR_IO. */
+int ys__io_error(const char *path, const ys__ref *ref, int err, const char *what, ys_diag *d);
+
 /* A text file split into lines in place. */
 typedef struct ys__lines {
   char *buf;   /* the file's bytes, each line NUL-terminated, "\r\n" cut */

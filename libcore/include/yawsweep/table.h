@@ -15,8 +15,13 @@
 extern "C" {
 #endif
 
+/* Status of a cell nobody has computed yet (in memory and in the file's
+ * status variable); positive so that it can never be mistaken for a
+ * ys_status, which is 0 or negative. */
+#define YS_CELL_NOT_COMPUTED 1
+
 /* Values of one grid point. status is a ys_status: YS_OK or why the solve
- * failed (the ratios are NAN then). */
+ * failed (the ratios are NAN then), or YS_CELL_NOT_COMPUTED. */
 typedef struct ys_cell {
   double power_ratio, rotor_speed_ratio, torque_ratio, thrust_ratio;
   double omega, power, torque, thrust; /* yawed state, SI */
@@ -40,6 +45,13 @@ typedef struct ys_table {
   char induction[64], rotor_speed[64];
   size_t n_radial, n_azimuth;
   double u_hub;
+  /* added after the first draft: more of the model, for the attributes */
+  double k0;             /* turbine's nominal gain K_0, N m/(rad/s)^2 */
+  double pitch;          /* blade pitch used, rad (the model's or the turbine's) */
+  double xtol_rel;       /* torque-balance tolerance */
+  int maxeval;           /* torque-balance evaluation limit */
+  char created[32];      /* ISO 8601 UTC; set by read, "" for a table in memory */
+  char software_version[32]; /* yawsweep version that wrote it; set by read */
 } ys_table;
 
 static inline size_t ys_table_index(const ys_table *t, size_t is, size_t iv, size_t iy, size_t ig)
@@ -47,11 +59,23 @@ static inline size_t ys_table_index(const ys_table *t, size_t is, size_t iv, siz
   return ((is * t->n_veer + iv) * t->n_yaw + iy) * t->n_gain + ig;
 }
 
-/* Allocates an empty table shaped and labelled after the job.
- * @retval YS_OK, YS_ERR_NOMEM */
+/* Allocates an empty table shaped and labelled after the job: every cell
+ * NAN with status YS_CELL_NOT_COMPUTED and filled 0, every reference NAN
+ * with status YS_CELL_NOT_COMPUTED. On failure *t owns nothing.
+ * @retval YS_OK, YS_ERR_NOMEM, YS_ERR_INVAL (NULL or an axis empty) */
 int ys_table_init(ys_table *t, const ys_job *job);
+/* Frees the arrays and zeroes the struct; NULL allowed. */
 void ys_table_free(ys_table *t);
 size_t ys_table_points(const ys_table *t);
+
+/* Stores one (shear, veer) pair as ys_sweep_pair() made it: n_yaw * n_gain
+ * cells, yaw-major, and the aligned reference; marks the cells filled.
+ * @retval YS_OK, YS_ERR_RANGE (index outside the table), YS_ERR_INVAL */
+int ys_table_set_pair(ys_table *t, size_t is, size_t iv, const ys_cell *cells /* n_yaw*n_gain */,
+                      const ys_cell *ref);
+
+/* Number of cells with filled set. */
+size_t ys_table_filled_count(const ys_table *t);
 
 /* Computes the cells of one (shear, veer) pair, every yaw and gain, with
  * libcore: the aligned reference once, then each yaw's inflow once for all
@@ -64,7 +88,11 @@ int ys_sweep_pair(const ys_rotor *rotor, const ys_job *job, size_t is, size_t iv
                   ys_cell *cells /* out, n_yaw * n_gain */, ys_cell *ref /* out */);
 
 /* Fills the whole table in this process (no DDS): the reference for the
- * determinism tests and `yawsweep sweep --local`. */
+ * determinism tests and `yawsweep sweep --local`. `t` must come from
+ * ys_table_init(t, job). A pair whose reference fails is not an error of the
+ * table: its cells carry the status.
+ * @retval YS_OK, YS_ERR_NOMEM, YS_ERR_INVAL, YS_ERR_MISMATCH (t is not
+ *         shaped like the job), or ys_rotor_create()'s failure */
 int ys_table_compute_local(ys_table *t, const ys_job *job);
 
 /* Writes NetCDF-4 (dimensions shear, veer, yaw, gain; variables power_ratio,
@@ -73,8 +101,22 @@ int ys_table_compute_local(ys_table *t, const ys_job *job);
  * name beside `path` and renames it into place.
  * @retval YS_OK, YS_ERR_IO (d names the path and NetCDF's message) */
 int ys_table_write_netcdf(const ys_table *t, const char *path, ys_diag *d);
+
+/* Reads a table written by ys_table_write_netcdf(): checks that the four
+ * dimensions and every variable exist with the right dimensions (d names the
+ * missing or wrong one in `field`), that the axes are finite and strictly
+ * increasing, and reads the identifying attributes back. Cells whose status
+ * is YS_CELL_NOT_COMPUTED come back with filled 0. On failure *t owns
+ * nothing. @retval YS_OK, YS_ERR_IO (cannot open or read), YS_ERR_PARSE
+ * (dimension, variable or attribute missing or misshapen), YS_ERR_RANGE
+ * (axis not increasing, table too large), YS_ERR_NONFINITE, YS_ERR_NOMEM */
 int ys_table_read_netcdf(const char *path, ys_table *t, ys_diag *d);
-/* One row per point: shear,veer_deg,yaw_deg,gain,power_ratio,...,status. */
+
+/* One row per point, shear-major like the table, with the header
+ * shear,veer_deg,yaw_deg,gain,power_ratio,rotor_speed_ratio,torque_ratio,
+ * thrust_ratio,omega,power,status; numbers as %.17g (NaN as "nan"), angles
+ * in degrees. Written beside `path` and renamed into place like the NetCDF.
+ * @retval YS_OK, YS_ERR_IO */
 int ys_table_write_csv(const ys_table *t, const char *path, ys_diag *d);
 
 #ifdef __cplusplus

@@ -1,0 +1,221 @@
+/* bus.c: joining the DDS bus the way every yawsweep process does: which
+ * Cyclone configuration (never Cyclone's own default, which would pick a real
+ * interface and multicast on it), the participant and topics, and the QoS of
+ * each topic's readers and writers as documented in docs/dds.md. */
+#include <errno.h>
+#include <limits.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <unistd.h>
+
+#include "ys__service.h"
+#include "ys_loopback_xml.h" /* generated from deploy/cyclonedds-loopback.xml */
+
+void ys__dds_opts_init(ys__dds_opts *o)
+{
+  memset(o, 0, sizeof(*o));
+  o->domain = -1;
+}
+
+static int readable(const char *path)
+{
+  return path != NULL && path[0] != '\0' && access(path, R_OK) == 0;
+}
+
+/* Directory holding the running executable, "" if unknown. */
+static void exe_dir(char *buf, size_t n)
+{
+  char tmp[PATH_MAX];
+  ssize_t len = readlink("/proc/self/exe", tmp, sizeof(tmp) - 1);
+  buf[0] = '\0';
+  if (len <= 0)
+    return;
+  tmp[len] = '\0';
+  char *slash = strrchr(tmp, '/');
+  if (slash == NULL)
+    return;
+  *slash = '\0';
+  ys__strlcpy(buf, tmp, n);
+}
+
+const char *ys__loopback_config_file(char *buf, size_t n)
+{
+  static const char name[] = "cyclonedds-loopback.xml";
+  char dir[PATH_MAX], cand[PATH_MAX + 64];
+  buf[0] = '\0';
+  exe_dir(dir, sizeof(dir));
+  /* Installed beside the binary (bin/../share/yawsweep), then the configured
+   * install prefix, then the source tree this binary was built from. */
+  if (dir[0] != '\0') {
+    snprintf(cand, sizeof(cand), "%s/../share/yawsweep/%s", dir, name);
+    if (readable(cand) && realpath(cand, buf) != NULL)
+      return buf;
+  }
+  snprintf(cand, sizeof(cand), "%s/%s", YS_INSTALL_DATADIR, name);
+  if (readable(cand) && realpath(cand, buf) != NULL)
+    return buf;
+  snprintf(cand, sizeof(cand), "%s/%s", YS_SOURCE_DEPLOY_DIR, name);
+  if (readable(cand) && realpath(cand, buf) != NULL)
+    return buf;
+  buf[0] = '\0';
+  return buf;
+}
+
+int ys__dds_configure(const ys__dds_opts *o, char *desc, size_t n_desc, char *file,
+                      size_t n_file)
+{
+  char path[PATH_MAX];
+  char *uri = NULL;
+  const char *what;
+  size_t len;
+
+  if (file != NULL && n_file > 0)
+    file[0] = '\0';
+  if (o->config != NULL) {
+    if (!readable(o->config) || realpath(o->config, path) == NULL) {
+      ys__err(NULL, "--dds-config %s: %s", o->config, strerror(errno ? errno : ENOENT));
+      return YS_ERR_IO;
+    }
+    what = path;
+  } else if (!o->ignore_env && getenv("CYCLONEDDS_URI") != NULL &&
+             getenv("CYCLONEDDS_URI")[0] != '\0') {
+    /* A deployment's own configuration, e.g. set by the systemd unit. */
+    what = NULL;
+  } else {
+    what = ys__loopback_config_file(path, sizeof(path));
+    if (what[0] == '\0')
+      what = ""; /* the compiled-in copy */
+  }
+
+  const char *base_env = what == NULL ? getenv("CYCLONEDDS_URI") : NULL;
+  const char *tag = o->tag != NULL && o->tag[0] != '\0' ? o->tag : NULL;
+  len = 64 + (base_env ? strlen(base_env) : 0) + (what ? strlen(what) : 0) +
+        sizeof(YS_LOOPBACK_XML) + (tag ? strlen(tag) : 0);
+  uri = malloc(len);
+  if (uri == NULL)
+    return YS_ERR_NOMEM;
+  if (what == NULL)
+    snprintf(uri, len, "%s", base_env);
+  else if (what[0] != '\0')
+    snprintf(uri, len, "file://%s", what);
+  else
+    snprintf(uri, len, "%s", YS_LOOPBACK_XML);
+  if (tag != NULL) {
+    /* Cyclone's discovery tag: participants with another tag, on the same
+     * domain id, never match. Keeps concurrent runs and tests apart. */
+    size_t used = strlen(uri);
+    snprintf(uri + used, len - used, ",<Discovery><Tag>%s</Tag></Discovery>", tag);
+  }
+  setenv("CYCLONEDDS_URI", uri, 1);
+  free(uri);
+
+  if (desc != NULL && n_desc > 0) {
+    if (what == NULL)
+      snprintf(desc, n_desc, "$CYCLONEDDS_URI");
+    else if (what[0] != '\0')
+      snprintf(desc, n_desc, "%s", what);
+    else
+      snprintf(desc, n_desc, "built-in loopback configuration");
+  }
+  if (file != NULL && n_file > 0 && what != NULL && what[0] != '\0')
+    ys__strlcpy(file, what, n_file);
+  return YS_OK;
+}
+
+static const char *const topic_names[YS__T_COUNT] = {
+  YS_TOPIC_JOB, YS_TOPIC_STATUS, YS_TOPIC_ASSIGN, YS_TOPIC_RESULT, YS_TOPIC_PROGRESS, YS_TOPIC_TABLE,
+};
+
+static const dds_topic_descriptor_t *const topic_types[YS__T_COUNT] = {
+  &yawsweep_Job_desc,    &yawsweep_WorkerStatus_desc, &yawsweep_Assignment_desc,
+  &yawsweep_Result_desc, &yawsweep_Progress_desc,     &yawsweep_Table_desc,
+};
+
+int ys__bus_open(ys__bus *b, const ys__dds_opts *o, const char *name, ys_diag *d)
+{
+  char desc[PATH_MAX + 64];
+  int rc;
+
+  memset(b, 0, sizeof(*b));
+  rc = ys__dds_configure(o, desc, sizeof(desc), NULL, 0);
+  if (rc != YS_OK)
+    return ys_diag_set(d, rc, "--dds-config", 0, "", "cannot use the DDS configuration");
+
+  dds_qos_t *pq = dds_create_qos();
+  if (name != NULL)
+    dds_qset_entity_name(pq, name);
+  b->domain = o->domain < 0 ? (int)DDS_DOMAIN_DEFAULT : o->domain;
+  b->participant = dds_create_participant(o->domain < 0 ? DDS_DOMAIN_DEFAULT : (dds_domainid_t)o->domain,
+                                          pq, NULL);
+  dds_delete_qos(pq);
+  if (b->participant < 0)
+    return ys_diag_set(d, YS_ERR_DDS, desc, 0, "participant",
+                       "cannot join DDS domain %d: %s (is the configuration valid?)",
+                       o->domain, dds_strretcode(b->participant));
+  ys__log(2, NULL, "DDS domain %d, configuration %s%s%s", o->domain, desc, o->tag ? ", tag " : "",
+          o->tag ? o->tag : "");
+
+  for (int t = 0; t < YS__T_COUNT; t++) {
+    b->topic[t] = dds_create_topic(b->participant, topic_types[t], topic_names[t], NULL, NULL);
+    if (b->topic[t] < 0) {
+      rc = ys_diag_set(d, YS_ERR_DDS, topic_names[t], 0, "topic", "cannot create topic: %s",
+                       dds_strretcode(b->topic[t]));
+      ys__bus_close(b);
+      return rc;
+    }
+  }
+  return YS_OK;
+}
+
+void ys__bus_close(ys__bus *b)
+{
+  if (b->participant > 0)
+    dds_delete(b->participant);
+  memset(b, 0, sizeof(*b));
+}
+
+/* The QoS of a topic (docs/dds.md has the reasons). Every topic is RELIABLE
+ * (readers default to best effort, so both sides set it), TRANSIENT_LOCAL
+ * (a late joiner gets what the live writer holds: the job for a new worker,
+ * an assignment written before the worker's reader matched, a result written
+ * before a restarted coordinator matched, the table for a late controller)
+ * and KEEP_LAST 1 per instance (each instance is a fact with one current
+ * value). Writers do not dispose their instances when they go away, so a
+ * crash shows as NOT_ALIVE_NO_WRITERS and a deliberate end as DISPOSED. */
+static dds_qos_t *topic_qos(ys__topic t, int writer)
+{
+  dds_qos_t *q = dds_create_qos();
+  /* max_blocking_time bounds how long a write may wait for acknowledgements
+   * when Cyclone's writer history is over its high-water mark; tables are
+   * large, so they may wait longer. */
+  dds_qset_reliability(q, DDS_RELIABILITY_RELIABLE, t == YS__T_TABLE ? DDS_SECS(30) : DDS_SECS(5));
+  dds_qset_durability(q, DDS_DURABILITY_TRANSIENT_LOCAL);
+  dds_qset_history(q, DDS_HISTORY_KEEP_LAST, 1);
+  if (writer) {
+    dds_qset_writer_data_lifecycle(q, false);
+    if (t == YS__T_STATUS) {
+      /* The participant lease (Discovery/LeaseDuration) covers a dead host;
+       * this covers a dead process quickly on any configuration. Readers
+       * keep the default (infinite) request, so any reader matches. */
+      dds_qset_liveliness(q, DDS_LIVELINESS_AUTOMATIC, DDS_SECS(2));
+    }
+  }
+  return q;
+}
+
+dds_entity_t ys__writer(const ys__bus *b, ys__topic t)
+{
+  dds_qos_t *q = topic_qos(t, 1);
+  dds_entity_t w = dds_create_writer(b->participant, b->topic[t], q, NULL);
+  dds_delete_qos(q);
+  return w;
+}
+
+dds_entity_t ys__reader(const ys__bus *b, ys__topic t, dds_entity_t topic)
+{
+  dds_qos_t *q = topic_qos(t, 0);
+  dds_entity_t r = dds_create_reader(b->participant, topic > 0 ? topic : b->topic[t], q, NULL);
+  dds_delete_qos(q);
+  return r;
+}

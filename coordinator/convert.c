@@ -1,0 +1,473 @@
+/* convert.c: libcore structs to and from the IDL samples. Doubles travel
+ * bit for bit (CDR keeps IEEE 754), so a job rebuilt from its sample computes
+ * the same table as the original; the job hash checks that it did. */
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "ys__service.h"
+
+#define SEQ_REF(seq, buf, n)                                                                       \
+  do {                                                                                             \
+    (seq)._buffer = (buf);                                                                         \
+    (seq)._length = (seq)._maximum = (uint32_t)(n);                                                \
+    (seq)._release = false;                                                                        \
+  } while (0)
+
+uint32_t ys__job_items(const ys_job *job, uint32_t pairs_per_item)
+{
+  size_t pairs = job->shear.n * job->veer.n;
+  if (pairs_per_item == 0)
+    pairs_per_item = 1;
+  return (uint32_t)((pairs + pairs_per_item - 1) / pairs_per_item);
+}
+
+int ys__job_to_sample(const ys_job *job, const char *coordinator_id, uint32_t pairs_per_item,
+                      yawsweep_Job *s)
+{
+  const ys_turbine *t = &job->turbine;
+  memset(s, 0, sizeof(*s));
+  if (job->shear.n * job->veer.n > UINT32_MAX / 2 || t->n_nodes > UINT32_MAX ||
+      t->n_polars > UINT32_MAX)
+    return YS_ERR_RANGE;
+  ys__strlcpy(s->job_id, job->name, sizeof(s->job_id));
+  s->protocol = yawsweep_PROTOCOL_VERSION;
+  s->job_hash = ys_job_hash(job);
+  ys__strlcpy(s->coordinator_id, coordinator_id, sizeof(s->coordinator_id));
+  s->state = yawsweep_JOB_RUNNING;
+
+  yawsweep_Turbine *st = &s->turbine;
+  ys__strlcpy(st->name, t->name, sizeof(st->name));
+  ys__strlcpy(st->source, t->source, sizeof(st->source));
+  st->n_blades = t->n_blades;
+  st->r_tip = t->r_tip;
+  st->r_hub = t->r_hub;
+  st->z_hub = t->z_hub;
+  st->rho = t->rho;
+  st->gearbox_ratio = t->gearbox_ratio;
+  st->k0 = t->k0;
+  st->pitch = t->pitch;
+  st->precone = t->precone;
+  st->tilt = t->tilt;
+  SEQ_REF(st->node_r, t->node_r, t->n_nodes);
+  SEQ_REF(st->node_chord, t->node_chord, t->n_nodes);
+  SEQ_REF(st->node_twist, t->node_twist, t->n_nodes);
+  uint32_t *np = calloc(t->n_nodes ? t->n_nodes : 1, sizeof(*np));
+  yawsweep_Polar *pol = calloc(t->n_polars ? t->n_polars : 1, sizeof(*pol));
+  if (np == NULL || pol == NULL) {
+    free(np);
+    free(pol);
+    return YS_ERR_NOMEM;
+  }
+  for (size_t i = 0; i < t->n_nodes; i++)
+    np[i] = (uint32_t)t->node_polar[i];
+  for (size_t i = 0; i < t->n_polars; i++) {
+    ys__strlcpy(pol[i].name, t->polars[i].name, sizeof(pol[i].name));
+    SEQ_REF(pol[i].alpha, t->polars[i].alpha, t->polars[i].n);
+    SEQ_REF(pol[i].cl, t->polars[i].cl, t->polars[i].n);
+    SEQ_REF(pol[i].cd, t->polars[i].cd, t->polars[i].n);
+  }
+  SEQ_REF(st->node_polar, np, t->n_nodes);
+  SEQ_REF(st->polars, pol, t->n_polars);
+  st->hash = ys_turbine_hash(t);
+
+  const ys_model *m = &job->model;
+  s->model.induction = (int32_t)m->induction;
+  s->model.induction_a = m->induction_a;
+  s->model.bem_tangential = m->bem_tangential != 0;
+  s->model.n_radial = (uint32_t)m->n_radial;
+  s->model.n_azimuth = (uint32_t)m->n_azimuth;
+  s->model.speed_mode = (int32_t)m->speed_mode;
+  s->model.speed_value = m->speed_value;
+  s->model.u_hub = m->u_hub;
+  s->model.pitch = m->pitch;
+  s->model.xtol_rel = m->xtol_rel;
+  s->model.maxeval = m->maxeval;
+
+  SEQ_REF(s->shear, job->shear.v, job->shear.n);
+  SEQ_REF(s->veer, job->veer.v, job->veer.n);
+  SEQ_REF(s->yaw, job->yaw.v, job->yaw.n);
+  SEQ_REF(s->gain, job->gain.v, job->gain.n);
+  s->gain_relative = job->gain_relative != 0;
+  s->pairs_per_item = pairs_per_item ? pairs_per_item : 1;
+  s->n_items = ys__job_items(job, s->pairs_per_item);
+  return YS_OK;
+}
+
+void ys__job_sample_release(yawsweep_Job *s)
+{
+  free(s->turbine.node_polar._buffer);
+  free(s->turbine.polars._buffer);
+  s->turbine.node_polar._buffer = NULL;
+  s->turbine.polars._buffer = NULL;
+}
+
+static int copy_doubles(double **dst, const dds_sequence_double *src)
+{
+  *dst = malloc((src->_length ? src->_length : 1) * sizeof(double));
+  if (*dst == NULL)
+    return YS_ERR_NOMEM;
+  if (src->_length)
+    memcpy(*dst, src->_buffer, src->_length * sizeof(double));
+  return YS_OK;
+}
+
+static int check_axis(const char *name, const dds_sequence_double *a, ys_diag *d)
+{
+  if (a->_length == 0 || a->_length > YS_MAX_AXIS_LEN)
+    return ys_diag_set(d, YS_ERR_RANGE, "<job>", 0, name, "axis length %u is outside [1, %d]",
+                       (unsigned)a->_length, YS_MAX_AXIS_LEN);
+  for (uint32_t i = 0; i < a->_length; i++) {
+    if (!isfinite(a->_buffer[i]))
+      return ys_diag_set(d, YS_ERR_NONFINITE, "<job>", 0, name, "value %u is not finite",
+                         (unsigned)i);
+    if (i > 0 && !(a->_buffer[i] > a->_buffer[i - 1]))
+      return ys_diag_set(d, YS_ERR_RANGE, "<job>", 0, name, "axis is not strictly increasing");
+  }
+  return YS_OK;
+}
+
+int ys__job_from_sample(const yawsweep_Job *s, ys_job *job, ys_diag *d)
+{
+  const yawsweep_Turbine *st = &s->turbine;
+  int rc;
+
+  memset(job, 0, sizeof(*job));
+  if (s->protocol != yawsweep_PROTOCOL_VERSION)
+    return ys_diag_set(d, YS_ERR_UNSUPPORTED, "<job>", 0, "protocol",
+                       "job uses protocol %d, this worker speaks %d", (int)s->protocol,
+                       yawsweep_PROTOCOL_VERSION);
+  if ((rc = check_axis("shear", &s->shear, d)) != YS_OK ||
+      (rc = check_axis("veer", &s->veer, d)) != YS_OK ||
+      (rc = check_axis("yaw", &s->yaw, d)) != YS_OK ||
+      (rc = check_axis("gain", &s->gain, d)) != YS_OK)
+    return rc;
+  if (st->node_chord._length != st->node_r._length ||
+      st->node_twist._length != st->node_r._length ||
+      st->node_polar._length != st->node_r._length)
+    return ys_diag_set(d, YS_ERR_MISMATCH, "<job>", 0, "turbine",
+                       "node arrays differ in length");
+  for (uint32_t i = 0; i < st->polars._length; i++) {
+    const yawsweep_Polar *p = &st->polars._buffer[i];
+    if (p->cl._length != p->alpha._length || p->cd._length != p->alpha._length ||
+        p->alpha._length < 2)
+      return ys_diag_set(d, YS_ERR_MISMATCH, "<job>", 0, "turbine.polars",
+                         "polar %u: arrays differ in length or hold fewer than 2 points",
+                         (unsigned)i);
+  }
+  if (s->pairs_per_item == 0)
+    return ys_diag_set(d, YS_ERR_RANGE, "<job>", 0, "pairs_per_item", "must be positive");
+
+  ys__strlcpy(job->name, s->job_id, sizeof(job->name));
+  ys__strlcpy(job->turbine_spec, st->source, sizeof(job->turbine_spec));
+  ys_turbine *t = &job->turbine;
+  if ((rc = ys_turbine_alloc(t, st->node_r._length, st->polars._length)) != YS_OK)
+    goto fail_alloc;
+  ys__strlcpy(t->name, st->name, sizeof(t->name));
+  ys__strlcpy(t->source, st->source, sizeof(t->source));
+  t->n_blades = st->n_blades;
+  t->r_tip = st->r_tip;
+  t->r_hub = st->r_hub;
+  t->z_hub = st->z_hub;
+  t->rho = st->rho;
+  t->gearbox_ratio = st->gearbox_ratio;
+  t->k0 = st->k0;
+  t->pitch = st->pitch;
+  t->precone = st->precone;
+  t->tilt = st->tilt;
+  for (size_t i = 0; i < t->n_nodes; i++) {
+    t->node_r[i] = st->node_r._buffer[i];
+    t->node_chord[i] = st->node_chord._buffer[i];
+    t->node_twist[i] = st->node_twist._buffer[i];
+    t->node_polar[i] = st->node_polar._buffer[i];
+  }
+  for (size_t i = 0; i < t->n_polars; i++) {
+    const yawsweep_Polar *sp = &st->polars._buffer[i];
+    ys_polar *p = &t->polars[i];
+    if ((rc = ys_polar_alloc(p, sp->alpha._length)) != YS_OK)
+      goto fail_alloc;
+    ys__strlcpy(p->name, sp->name, sizeof(p->name));
+    memcpy(p->alpha, sp->alpha._buffer, p->n * sizeof(double));
+    memcpy(p->cl, sp->cl._buffer, p->n * sizeof(double));
+    memcpy(p->cd, sp->cd._buffer, p->n * sizeof(double));
+  }
+  if ((rc = ys_turbine_check(t, "<job turbine>", d)) != YS_OK)
+    goto fail;
+  if (ys_turbine_hash(t) != st->hash) {
+    rc = ys_diag_set(d, YS_ERR_MISMATCH, "<job>", 0, "turbine.hash",
+                     "the turbine received hashes to %016llx, the coordinator's to %016llx",
+                     (unsigned long long)ys_turbine_hash(t), (unsigned long long)st->hash);
+    goto fail;
+  }
+
+  ys_model *m = &job->model;
+  ys_model_default(m);
+  m->induction = (ys_induction_kind)s->model.induction;
+  m->induction_a = s->model.induction_a;
+  m->bem_tangential = s->model.bem_tangential ? 1 : 0;
+  m->n_radial = s->model.n_radial;
+  m->n_azimuth = s->model.n_azimuth;
+  m->speed_mode = (ys_speed_mode)s->model.speed_mode;
+  m->speed_value = s->model.speed_value;
+  m->u_hub = s->model.u_hub;
+  m->pitch = s->model.pitch;
+  m->xtol_rel = s->model.xtol_rel;
+  m->maxeval = s->model.maxeval;
+  if (s->model.induction != yawsweep_INDUCTION_CONSTANT &&
+      s->model.induction != yawsweep_INDUCTION_BEM) {
+    rc = ys_diag_set(d, YS_ERR_UNSUPPORTED, "<job>", 0, "model.induction", "unknown kind %d",
+                     (int)s->model.induction);
+    goto fail;
+  }
+  if (s->model.speed_mode < yawsweep_SPEED_TORQUE ||
+      s->model.speed_mode > yawsweep_SPEED_MEASURED) {
+    rc = ys_diag_set(d, YS_ERR_UNSUPPORTED, "<job>", 0, "model.speed_mode", "unknown mode %d",
+                     (int)s->model.speed_mode);
+    goto fail;
+  }
+  if ((rc = ys_model_check(m, "<job model>", d)) != YS_OK)
+    goto fail;
+
+  ys_axis *axes[4] = {&job->shear, &job->veer, &job->yaw, &job->gain};
+  const dds_sequence_double *src[4] = {&s->shear, &s->veer, &s->yaw, &s->gain};
+  for (int i = 0; i < 4; i++) {
+    if ((rc = copy_doubles(&axes[i]->v, src[i])) != YS_OK)
+      goto fail_alloc;
+    axes[i]->n = src[i]->_length;
+  }
+  job->gain_relative = s->gain_relative ? 1 : 0;
+  if (ys__job_items(job, s->pairs_per_item) != s->n_items) {
+    rc = ys_diag_set(d, YS_ERR_MISMATCH, "<job>", 0, "n_items",
+                     "%u items announced, the grid makes %u", (unsigned)s->n_items,
+                     (unsigned)ys__job_items(job, s->pairs_per_item));
+    goto fail;
+  }
+  if (ys_job_hash(job) != s->job_hash) {
+    rc = ys_diag_set(d, YS_ERR_MISMATCH, "<job>", 0, "job_hash",
+                     "the job received hashes to %016llx, the coordinator's to %016llx "
+                     "(different software versions?)",
+                     (unsigned long long)ys_job_hash(job), (unsigned long long)s->job_hash);
+    goto fail;
+  }
+  return YS_OK;
+
+fail_alloc:
+  if (rc == YS_ERR_NOMEM)
+    ys_diag_set(d, rc, "<job>", 0, "", "out of memory rebuilding the job");
+fail:
+  ys_job_free(job);
+  memset(job, 0, sizeof(*job));
+  return rc;
+}
+
+void ys__cell_to_sample(const ys_cell *c, yawsweep_Cell *s)
+{
+  s->power_ratio = c->power_ratio;
+  s->rotor_speed_ratio = c->rotor_speed_ratio;
+  s->torque_ratio = c->torque_ratio;
+  s->thrust_ratio = c->thrust_ratio;
+  s->omega = c->omega;
+  s->power = c->power;
+  s->torque = c->torque;
+  s->thrust = c->thrust;
+  s->status = c->status;
+}
+
+void ys__cell_from_sample(const yawsweep_Cell *s, ys_cell *c)
+{
+  c->power_ratio = s->power_ratio;
+  c->rotor_speed_ratio = s->rotor_speed_ratio;
+  c->torque_ratio = s->torque_ratio;
+  c->thrust_ratio = s->thrust_ratio;
+  c->omega = s->omega;
+  c->power = s->power;
+  c->torque = s->torque;
+  c->thrust = s->thrust;
+  c->status = s->status;
+}
+
+/* The Table sample's variable arrays, in the order of the IDL. */
+enum { TV_PR, TV_OR, TV_TR, TV_FR, TV_OMEGA, TV_POWER, TV_TORQUE, TV_THRUST, TV_N };
+
+static dds_sequence_double *table_var(yawsweep_Table *s, int v)
+{
+  switch (v) {
+  case TV_PR: return &s->power_ratio;
+  case TV_OR: return &s->rotor_speed_ratio;
+  case TV_TR: return &s->torque_ratio;
+  case TV_FR: return &s->thrust_ratio;
+  case TV_OMEGA: return &s->omega;
+  case TV_POWER: return &s->power;
+  case TV_TORQUE: return &s->torque;
+  default: return &s->thrust;
+  }
+}
+
+static double cell_var(const ys_cell *c, int v)
+{
+  switch (v) {
+  case TV_PR: return c->power_ratio;
+  case TV_OR: return c->rotor_speed_ratio;
+  case TV_TR: return c->torque_ratio;
+  case TV_FR: return c->thrust_ratio;
+  case TV_OMEGA: return c->omega;
+  case TV_POWER: return c->power;
+  case TV_TORQUE: return c->torque;
+  default: return c->thrust;
+  }
+}
+
+static void set_cell_var(ys_cell *c, int v, double x)
+{
+  switch (v) {
+  case TV_PR: c->power_ratio = x; break;
+  case TV_OR: c->rotor_speed_ratio = x; break;
+  case TV_TR: c->torque_ratio = x; break;
+  case TV_FR: c->thrust_ratio = x; break;
+  case TV_OMEGA: c->omega = x; break;
+  case TV_POWER: c->power = x; break;
+  case TV_TORQUE: c->torque = x; break;
+  default: c->thrust = x; break;
+  }
+}
+
+int ys__table_to_sample(const ys_table *t, yawsweep_Table *s)
+{
+  size_t n = ys_table_points(t);
+  size_t np = t->n_shear * t->n_veer;
+  memset(s, 0, sizeof(*s));
+  if (n > UINT32_MAX / sizeof(double))
+    return YS_ERR_RANGE;
+  ys__strlcpy(s->job_id, t->job_name, sizeof(s->job_id));
+  s->job_hash = t->job_hash;
+  ys__strlcpy(s->turbine_name, t->turbine_name, sizeof(s->turbine_name));
+  s->turbine_hash = t->turbine_hash;
+  ys__strlcpy(s->induction, t->induction, sizeof(s->induction));
+  ys__strlcpy(s->rotor_speed, t->rotor_speed, sizeof(s->rotor_speed));
+  s->n_radial = (uint32_t)t->n_radial;
+  s->n_azimuth = (uint32_t)t->n_azimuth;
+  s->u_hub = t->u_hub;
+  ys__strlcpy(s->software_version, ys_version(), sizeof(s->software_version));
+  ys__iso_time(s->created, sizeof(s->created));
+  SEQ_REF(s->shear, t->shear, t->n_shear);
+  SEQ_REF(s->veer, t->veer, t->n_veer);
+  SEQ_REF(s->yaw, t->yaw, t->n_yaw);
+  SEQ_REF(s->gain, t->gain, t->n_gain);
+  s->gain_relative = t->gain_relative != 0;
+  for (int v = 0; v < TV_N; v++) {
+    double *a = malloc((n ? n : 1) * sizeof(double));
+    if (a == NULL) {
+      ys__table_sample_free(s);
+      return YS_ERR_NOMEM;
+    }
+    for (size_t i = 0; i < n; i++)
+      a[i] = cell_var(&t->cells[i], v);
+    SEQ_REF(*table_var(s, v), a, n);
+  }
+  int32_t *st = malloc((n ? n : 1) * sizeof(int32_t));
+  if (st == NULL) {
+    ys__table_sample_free(s);
+    return YS_ERR_NOMEM;
+  }
+  for (size_t i = 0; i < n; i++)
+    st[i] = t->cells[i].status;
+  SEQ_REF(s->status, st, n);
+  SEQ_REF(s->ref_omega, t->ref_omega, np);
+  SEQ_REF(s->ref_power, t->ref_power, np);
+  SEQ_REF(s->ref_thrust, t->ref_thrust, np);
+  SEQ_REF(s->ref_torque, t->ref_torque, np);
+  SEQ_REF(s->ref_status, t->ref_status, np);
+  return YS_OK;
+}
+
+void ys__table_sample_free(yawsweep_Table *s)
+{
+  for (int v = 0; v < TV_N; v++) {
+    free(table_var(s, v)->_buffer);
+    table_var(s, v)->_buffer = NULL;
+  }
+  free(s->status._buffer);
+  s->status._buffer = NULL;
+}
+
+static int take_axis(ys_axis *a, const dds_sequence_double *src, const char *name, ys_diag *d)
+{
+  int rc = check_axis(name, src, d);
+  if (rc != YS_OK)
+    return rc;
+  if ((rc = copy_doubles(&a->v, src)) != YS_OK)
+    return rc;
+  a->n = src->_length;
+  return YS_OK;
+}
+
+int ys__table_from_sample(const yawsweep_Table *s, ys_table *t, ys_diag *d)
+{
+  ys_job job;
+  int rc;
+
+  memset(t, 0, sizeof(*t));
+  memset(&job, 0, sizeof(job));
+  ys_model_default(&job.model);
+  ys__strlcpy(job.name, s->job_id, sizeof(job.name));
+  ys__strlcpy(job.turbine.name, s->turbine_name, sizeof(job.turbine.name));
+  if ((rc = take_axis(&job.shear, &s->shear, "shear", d)) != YS_OK ||
+      (rc = take_axis(&job.veer, &s->veer, "veer", d)) != YS_OK ||
+      (rc = take_axis(&job.yaw, &s->yaw, "yaw", d)) != YS_OK ||
+      (rc = take_axis(&job.gain, &s->gain, "gain", d)) != YS_OK)
+    goto out;
+  job.gain_relative = s->gain_relative ? 1 : 0;
+  size_t n = ys_job_points(&job);
+  size_t np = job.shear.n * job.veer.n;
+  const dds_sequence_double *vars[TV_N] = {
+    &s->power_ratio, &s->rotor_speed_ratio, &s->torque_ratio, &s->thrust_ratio,
+    &s->omega,       &s->power,             &s->torque,       &s->thrust,
+  };
+  for (int v = 0; v < TV_N; v++)
+    if (vars[v]->_length != n) {
+      rc = ys_diag_set(d, YS_ERR_MISMATCH, s->job_id, 0, "table",
+                       "a variable holds %u values for %zu grid points", (unsigned)vars[v]->_length,
+                       n);
+      goto out;
+    }
+  if (s->status._length != n || s->ref_omega._length != np || s->ref_power._length != np ||
+      s->ref_thrust._length != np || s->ref_torque._length != np || s->ref_status._length != np) {
+    rc = ys_diag_set(d, YS_ERR_MISMATCH, s->job_id, 0, "table",
+                     "status or reference arrays do not match the grid");
+    goto out;
+  }
+  if ((rc = ys_table_init(t, &job)) != YS_OK)
+    goto out;
+  for (size_t i = 0; i < n; i++) {
+    for (int v = 0; v < TV_N; v++)
+      set_cell_var(&t->cells[i], v, vars[v]->_buffer[i]);
+    t->cells[i].status = s->status._buffer[i];
+    t->filled[i] = 1;
+  }
+  for (size_t p = 0; p < np; p++) {
+    t->ref_omega[p] = s->ref_omega._buffer[p];
+    t->ref_power[p] = s->ref_power._buffer[p];
+    t->ref_thrust[p] = s->ref_thrust._buffer[p];
+    t->ref_torque[p] = s->ref_torque._buffer[p];
+    t->ref_status[p] = s->ref_status._buffer[p];
+  }
+  /* The metadata as the producer recorded it, not as this reconstruction
+   * (which has no turbine data) would compute it. */
+  ys__strlcpy(t->job_name, s->job_id, sizeof(t->job_name));
+  ys__strlcpy(t->turbine_name, s->turbine_name, sizeof(t->turbine_name));
+  t->turbine_hash = s->turbine_hash;
+  t->job_hash = s->job_hash;
+  ys__strlcpy(t->induction, s->induction, sizeof(t->induction));
+  ys__strlcpy(t->rotor_speed, s->rotor_speed, sizeof(t->rotor_speed));
+  t->n_radial = s->n_radial;
+  t->n_azimuth = s->n_azimuth;
+  t->u_hub = s->u_hub;
+  t->gain_relative = s->gain_relative ? 1 : 0;
+  rc = YS_OK;
+out:
+  if (rc == YS_ERR_NOMEM)
+    ys_diag_set(d, rc, s->job_id, 0, "table", "out of memory");
+  ys_job_free(&job);
+  return rc;
+}

@@ -1,0 +1,26 @@
+# The paper's canonical grid (Howland et al., "Influence of atmospheric
+# conditions on the power production of utility-scale wind turbines in yaw
+# misalignment", section "Power production model with shear and veer"):
+# shear -0.3, 0, +0.3 x veer 0 and 30 deg x yaw -30..30 deg in 1 deg steps,
+# with the yawed turbine on its nominal torque gain (k = 1), for the NREL 5 MW
+# reference turbine. 366 points.
+#   yawsweep run examples/jobs/paper-canonical.yaml
+# The turbine path is relative to this file.
+name: paper-canonical
+turbine: ../turbines/nrel5mw.yaml
+model:
+  induction: constant:0.3333333333333333   # a = 1/3, the authors' own code
+  rotor_speed: torque                      # T_aero(Omega) = K Omega^2, NLopt
+  wind_speed: 8.0                          # u_h, m/s (below rated)
+  resolution: {radial: 64, azimuth: 48}
+  solver: {xtol_rel: 1e-10, maxeval: 200}
+grid:
+  shear: [-0.3, 0.0, 0.3]      # power-law exponent alpha_v
+  veer_deg: [0, 30]            # alpha(z_h + R) - alpha(z_h - R), + = veering
+  yaw_deg: "-30:30:1"          # gamma = alpha(z_h) - beta, FROM:TO:STEP inclusive
+  gain: [1.0]                  # k = K_gamma / K_0
+# No output section: the table goes to paper-canonical.nc in the current folder. An
+# output section would name files relative to this job file:
+# output:
+#   table: paper-canonical.nc
+#   csv: paper-canonical.csv

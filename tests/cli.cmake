@@ -1,0 +1,44 @@
+# The command line: help on every verb, output formats, and bad input that
+# must give a non-zero exit and a message naming the input and the field.
+set(YS_CLI_DATA ${CMAKE_CURRENT_SOURCE_DIR}/data/cli)
+
+foreach(verb point curve)
+  add_test(NAME cli.help_${verb} COMMAND yawsweep ${verb} --help)
+  set_tests_properties(cli.help_${verb} PROPERTIES TIMEOUT 10
+    PASS_REGULAR_EXPRESSION "usage: yawsweep ${verb}.*--rotor-speed.*--induction")
+endforeach()
+
+add_test(NAME cli.point_csv_header COMMAND yawsweep point --yaw 10 --format csv)
+set_tests_properties(cli.point_csv_header PROPERTIES TIMEOUT 30 PASS_REGULAR_EXPRESSION
+  "^yaw_deg,power_ratio,rotor_speed_ratio,torque_ratio,thrust_ratio,status,.*\n10,0\\.9[0-9]*,.*,ok,")
+add_test(NAME cli.curve_json COMMAND yawsweep curve --yaw -10:10:10 --shear 0.3 --veer 30
+  --format json)
+set_tests_properties(cli.curve_json PROPERTIES TIMEOUT 30 PASS_REGULAR_EXPRESSION
+  "\"induction\": \"constant:1/3\".*\"points\": \\[\\{\"yaw_deg\": -10,.*\"status\": \"ok\"")
+add_test(NAME cli.curve_cos_mode COMMAND yawsweep curve --yaw 0:60:60 --rotor-speed cos
+  --format csv)
+set_tests_properties(cli.curve_cos_mode PROPERTIES TIMEOUT 30 PASS_REGULAR_EXPRESSION
+  "\n60,[0-9.e-]+,0\\.50000000000000[0-9]*,")
+
+ys_add_cli_fail_test(yaw_out_of_range "--yaw: 95 is outside \\(-90, 90\\)" point --yaw 95)
+ys_add_cli_fail_test(yaw_range_out "--yaw: -90 is outside" curve --yaw -90:0:10)
+ys_add_cli_fail_test(yaw_nan "--yaw: 'nan' is not a finite number" point --yaw nan)
+ys_add_cli_fail_test(gain_text "--gain: 'x1' is not a number" point --gain x1)
+ys_add_cli_fail_test(gain_negative "--gain: -1 must be positive" point --gain -1)
+ys_add_cli_fail_test(shear_nan "--shear: 'NaN' is not a finite number" point --shear NaN)
+ys_add_cli_fail_test(veer_range "--veer: 200 is outside" point --veer 200)
+ys_add_cli_fail_test(unknown_option "unknown option" point --colour red)
+ys_add_cli_fail_test(format_bad "--format: 'xml' is not one of" point --format xml)
+ys_add_cli_fail_test(rotor_speed_bad "--rotor-speed: 'fast' is not one of" point --rotor-speed fast)
+ys_add_cli_fail_test(ratio_range "--rotor-speed: ratio 3 is outside" point --rotor-speed ratio:3)
+ys_add_cli_fail_test(induction_range "--induction: a = 1.5 is outside" point --induction constant:1.5)
+ys_add_cli_fail_test(radial_zero "--radial: '0' is not a positive integer" point --radial 0)
+ys_add_cli_fail_test(profile_and_shear "--profile and --shear/--veer are exclusive"
+  point --shear 0.2 --profile ${YS_CLI_DATA}/bad_profile.csv)
+ys_add_cli_fail_test(turbine_missing "nope\\.yaml.*(No such file|cannot open|not found)"
+  point --turbine ${YS_CLI_DATA}/nope.yaml)
+ys_add_cli_fail_test(turbine_unknown_key "unknown_key\\.yaml:3: colour:"
+  point --turbine ${YS_CLI_DATA}/unknown_key.yaml)
+ys_add_cli_fail_test(profile_nan "bad_profile\\.csv:3: speed:"
+  point --profile ${YS_CLI_DATA}/bad_profile.csv)
+ys_add_cli_fail_test(point_range_yaw "point takes one angle" point --yaw -10:10:5)

@@ -1,0 +1,3 @@
+name: bad
+blades: 3
+colour: red
