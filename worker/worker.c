@@ -1,0 +1,649 @@
+/* worker.c: `yawsweep worker`: learns jobs (with the full turbine) and its
+ * assignments from the bus, computes each assigned (shear, veer) pair with
+ * libcore (ys_sweep_pair) on its compute threads, publishes results and a
+ * heartbeat, serves every job it sees, and leaves cleanly on SIGTERM.
+ *
+ * A result stays in the Result writer's transient-local history until the
+ * coordinator disposes the assignment (its acknowledgement), so a coordinator
+ * whose reader matched late, or restarted, still gets it; then the worker
+ * unregisters it and the history forgets it. The main thread does all DDS
+ * reading and the heartbeat; compute threads only compute and write results,
+ * so a long item never delays the heartbeat. */
+#include <inttypes.h>
+#include <math.h>
+#include <pthread.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <unistd.h>
+
+#include "ys__service.h"
+#include "yawsweep/rotor.h"
+
+#define WHO           "worker"
+#define TAKE_BATCH    16
+#define PENDING_LIMIT 60.0 /* s an assignment may wait for its job to arrive */
+#define MAX_THREADS   256
+
+enum { WI_PENDING_JOB, WI_QUEUED, WI_RUNNING, WI_PUBLISHED };
+
+typedef struct wjob {
+  struct wjob *next;
+  char id[128];
+  uint64_t hash;
+  ys_job job;
+  ys_rotor *rotor;
+  int refs; /* compute threads using it */
+  int gone; /* the job instance went away: free when refs reaches 0 */
+} wjob;
+
+typedef struct witem {
+  struct witem *next;
+  int state;
+  int withdrawn;
+  char job_id[128];
+  uint64_t job_hash;
+  wjob *job; /* NULL while WI_PENDING_JOB */
+  uint32_t item, pair_begin, pair_end;
+  uint64_t seq;
+  double t_received;
+  dds_instance_handle_t result_ih;
+} witem;
+
+typedef struct worker {
+  const ys__worker_opts *o;
+  ys__bus bus;
+  char id[64], host[64];
+  dds_entity_t r_job, r_assign, w_status, w_result, t_assign;
+  dds_entity_t ws, guard, rc_job, rc_assign;
+  pthread_mutex_t lock;
+  pthread_cond_t cond;
+  wjob *jobs;
+  witem *items;
+  int quit, stopping;
+  unsigned running;
+  uint64_t heartbeat, items_done, points_done;
+  double compute;
+  pthread_t *threads;
+  unsigned n_threads;
+} worker;
+
+/* ---- jobs ---- */
+
+static void wjob_free(wjob *j)
+{
+  if (j == NULL)
+    return;
+  ys_rotor_destroy(j->rotor);
+  ys_job_free(&j->job);
+  free(j);
+}
+
+static wjob *job_find(worker *w, const char *id)
+{
+  for (wjob *j = w->jobs; j != NULL; j = j->next)
+    if (!j->gone && strcmp(j->id, id) == 0)
+      return j;
+  return NULL;
+}
+
+/* Removes jobs that are gone and no longer computed. Call with the lock held. */
+static void jobs_reap(worker *w)
+{
+  for (wjob **pj = &w->jobs; *pj != NULL;) {
+    wjob *j = *pj;
+    if (j->gone && j->refs == 0) {
+      *pj = j->next;
+      wjob_free(j);
+    } else {
+      pj = &j->next;
+    }
+  }
+}
+
+static void item_unlink_free(worker *w, witem *it)
+{
+  for (witem **p = &w->items; *p != NULL; p = &(*p)->next)
+    if (*p == it) {
+      *p = it->next;
+      break;
+    }
+  free(it);
+}
+
+/* A job instance went away (finished, cancelled or its coordinator died):
+ * drop its waiting items and release its results. Lock held. */
+static void job_gone(worker *w, wjob *j)
+{
+  j->gone = 1;
+  for (witem *it = w->items, *next; it != NULL; it = next) {
+    next = it->next;
+    if (it->job != j)
+      continue;
+    if (it->state == WI_RUNNING) {
+      it->withdrawn = 1;
+      continue;
+    }
+    if (it->state == WI_PUBLISHED && it->result_ih != 0)
+      dds_unregister_instance_ih(w->w_result, it->result_ih);
+    item_unlink_free(w, it);
+  }
+  jobs_reap(w);
+}
+
+static void job_received(worker *w, const yawsweep_Job *s)
+{
+  wjob *old = job_find(w, s->job_id);
+  if (old != NULL && old->hash == s->job_hash)
+    return; /* already known */
+  wjob *j = calloc(1, sizeof(*j));
+  if (j == NULL) {
+    ys__err(WHO, "job %s: out of memory", s->job_id);
+    return;
+  }
+  ys_diag d;
+  char msg[1400];
+  ys_diag_clear(&d);
+  int rc = ys__job_from_sample(s, &j->job, &d);
+  if (rc == YS_OK)
+    rc = ys_rotor_create(&j->job.turbine, j->job.model.n_radial, j->job.model.n_azimuth, &j->rotor);
+  if (rc != YS_OK) {
+    ys__err(WHO, "refusing job %s from %s: %s", s->job_id, s->coordinator_id,
+            d.msg[0] ? ys_diag_format(&d, msg, sizeof(msg)) : ys_strerror(rc));
+    wjob_free(j);
+    return;
+  }
+  ys__strlcpy(j->id, s->job_id, sizeof(j->id));
+  j->hash = s->job_hash;
+  pthread_mutex_lock(&w->lock);
+  if (old != NULL)
+    job_gone(w, old); /* same id, other content: the new one replaces it */
+  j->next = w->jobs;
+  w->jobs = j;
+  /* Assignments that arrived before their job can run now. */
+  int woke = 0;
+  for (witem *it = w->items; it != NULL; it = it->next)
+    if (it->state == WI_PENDING_JOB && strcmp(it->job_id, j->id) == 0) {
+      if (it->job_hash == j->hash) {
+        it->job = j;
+        it->state = WI_QUEUED;
+        woke = 1;
+      }
+    }
+  if (woke)
+    pthread_cond_broadcast(&w->cond);
+  pthread_mutex_unlock(&w->lock);
+  ys__log(1, WHO, "job %s from %s: %zu x %zu x %zu x %zu points, turbine %s", j->id,
+          s->coordinator_id, j->job.shear.n, j->job.veer.n, j->job.yaw.n, j->job.gain.n,
+          j->job.turbine.name);
+}
+
+static void take_jobs(worker *w)
+{
+  void *buf[TAKE_BATCH];
+  dds_sample_info_t si[TAKE_BATCH];
+  int n;
+  do {
+    memset(buf, 0, sizeof(buf));
+    n = dds_take(w->r_job, buf, si, TAKE_BATCH, TAKE_BATCH);
+    if (n < 0) {
+      ys__err(WHO, "reading jobs: %s", dds_strretcode(n));
+      return;
+    }
+    for (int i = 0; i < n; i++) {
+      const yawsweep_Job *s = buf[i];
+      if (si[i].valid_data && si[i].instance_state == DDS_ALIVE_INSTANCE_STATE &&
+          s->state == yawsweep_JOB_RUNNING) {
+        job_received(w, s);
+      } else if (si[i].instance_state != DDS_ALIVE_INSTANCE_STATE ||
+                 (si[i].valid_data && s->state != yawsweep_JOB_RUNNING)) {
+        pthread_mutex_lock(&w->lock);
+        wjob *j = job_find(w, s->job_id);
+        if (j != NULL) {
+          ys__log(2, WHO, "job %s ended", j->id);
+          job_gone(w, j);
+        }
+        pthread_mutex_unlock(&w->lock);
+      }
+    }
+    if (n > 0)
+      dds_return_loan(w->r_job, buf, n);
+  } while (n == TAKE_BATCH);
+}
+
+/* ---- assignments ---- */
+
+static witem *item_find(worker *w, const char *job_id, uint32_t item)
+{
+  for (witem *it = w->items; it != NULL; it = it->next)
+    if (it->item == item && strcmp(it->job_id, job_id) == 0)
+      return it;
+  return NULL;
+}
+
+static void assignment_received(worker *w, const yawsweep_Assignment *a)
+{
+  witem *it = item_find(w, a->job_id, a->item);
+  if (it != NULL) {
+    if (it->state == WI_PUBLISHED) {
+      /* Assigned again after we answered: the coordinator did not get (or
+       * lost) our answer. Answer again, with the new sequence number. */
+      if (it->result_ih != 0)
+        dds_unregister_instance_ih(w->w_result, it->result_ih);
+      it->result_ih = 0;
+      it->state = it->job != NULL ? WI_QUEUED : WI_PENDING_JOB;
+    }
+    it->seq = a->seq;
+    it->withdrawn = 0;
+    pthread_cond_broadcast(&w->cond);
+    return;
+  }
+  it = calloc(1, sizeof(*it));
+  if (it == NULL) {
+    ys__err(WHO, "out of memory queueing an item");
+    return;
+  }
+  ys__strlcpy(it->job_id, a->job_id, sizeof(it->job_id));
+  it->job_hash = a->job_hash;
+  it->item = a->item;
+  it->pair_begin = a->pair_begin;
+  it->pair_end = a->pair_end;
+  it->seq = a->seq;
+  it->t_received = ys__now();
+  wjob *j = job_find(w, a->job_id);
+  if (j != NULL && j->hash == a->job_hash) {
+    it->job = j;
+    it->state = WI_QUEUED;
+  } else {
+    it->state = WI_PENDING_JOB; /* the Job sample has not arrived yet */
+  }
+  /* FIFO: append. */
+  witem **p = &w->items;
+  while (*p != NULL)
+    p = &(*p)->next;
+  *p = it;
+  pthread_cond_broadcast(&w->cond);
+}
+
+/* The coordinator disposed an assignment: it accepted the result, or gave
+ * the item to someone else. */
+static void assignment_settled(worker *w, const yawsweep_Assignment *key)
+{
+  witem *it = item_find(w, key->job_id, key->item);
+  if (it == NULL)
+    return;
+  if (it->state == WI_RUNNING) {
+    it->withdrawn = 1;
+    return;
+  }
+  if (it->state == WI_PUBLISHED && it->result_ih != 0)
+    dds_unregister_instance_ih(w->w_result, it->result_ih);
+  item_unlink_free(w, it);
+}
+
+static void take_assignments(worker *w)
+{
+  void *buf[TAKE_BATCH];
+  dds_sample_info_t si[TAKE_BATCH];
+  int n;
+  do {
+    memset(buf, 0, sizeof(buf));
+    n = dds_take(w->r_assign, buf, si, TAKE_BATCH, TAKE_BATCH);
+    if (n < 0) {
+      ys__err(WHO, "reading assignments: %s", dds_strretcode(n));
+      return;
+    }
+    pthread_mutex_lock(&w->lock);
+    for (int i = 0; i < n; i++) {
+      const yawsweep_Assignment *a = buf[i];
+      if (strcmp(a->worker_id, w->id) != 0)
+        continue; /* the topic filter should have kept it out */
+      if (si[i].valid_data && si[i].instance_state == DDS_ALIVE_INSTANCE_STATE) {
+        if (!w->stopping)
+          assignment_received(w, a);
+      } else if (si[i].instance_state == DDS_NOT_ALIVE_DISPOSED_INSTANCE_STATE) {
+        assignment_settled(w, a);
+      }
+      /* NOT_ALIVE_NO_WRITERS: the coordinator is gone; the job instance
+       * tells us what to do with its work. */
+    }
+    pthread_mutex_unlock(&w->lock);
+    if (n > 0)
+      dds_return_loan(w->r_assign, buf, n);
+  } while (n == TAKE_BATCH);
+}
+
+static void expire_pending(worker *w)
+{
+  double now = ys__now();
+  pthread_mutex_lock(&w->lock);
+  for (witem *it = w->items, *next; it != NULL; it = next) {
+    next = it->next;
+    if (it->state == WI_PENDING_JOB && now - it->t_received > PENDING_LIMIT) {
+      ys__log(1, WHO, "dropping item %u of unknown job %s", (unsigned)it->item, it->job_id);
+      item_unlink_free(w, it);
+    }
+  }
+  pthread_mutex_unlock(&w->lock);
+}
+
+/* Only this worker's assignments reach its reader (the filter runs on the
+ * receiving side: DDS delivers every sample to every matching reader). */
+static bool assignment_filter(const void *sample, void *arg)
+{
+  const yawsweep_Assignment *a = sample;
+  return strcmp(a->worker_id, (const char *)arg) == 0;
+}
+
+/* ---- computing ---- */
+
+static void compute_item(worker *w, witem *it)
+{
+  wjob *j = it->job;
+  const ys_job *job = &j->job;
+  size_t nv = job->veer.n, ppp = job->yaw.n * job->gain.n;
+  uint32_t npairs = it->pair_end - it->pair_begin;
+  yawsweep_Cell *cells = calloc((size_t)npairs * ppp, sizeof(*cells));
+  yawsweep_Cell *refs = calloc(npairs ? npairs : 1, sizeof(*refs));
+  ys_cell *tmp = calloc(ppp, sizeof(*tmp));
+  int32_t status = YS_OK;
+
+  if (w->o->item_delay > 0)
+    ys__sleep(w->o->item_delay);
+  double t0 = ys__now();
+  if (cells == NULL || refs == NULL || tmp == NULL) {
+    status = YS_ERR_NOMEM;
+  } else {
+    for (uint32_t k = 0; k < npairs; k++) {
+      uint32_t p = it->pair_begin + k;
+      ys_cell ref;
+      memset(&ref, 0, sizeof(ref));
+      int rc = ys_sweep_pair(j->rotor, job, p / nv, p % nv, tmp, &ref);
+      if (rc == YS_ERR_NOMEM) {
+        status = rc;
+        break;
+      }
+      ys__cell_to_sample(&ref, &refs[k]);
+      for (size_t q = 0; q < ppp; q++)
+        ys__cell_to_sample(&tmp[q], &cells[(size_t)k * ppp + q]);
+    }
+  }
+  double dt = ys__now() - t0;
+
+  yawsweep_Result r;
+  memset(&r, 0, sizeof(r));
+  ys__strlcpy(r.job_id, it->job_id, sizeof(r.job_id));
+  r.item = it->item;
+  r.job_hash = it->job_hash;
+  ys__strlcpy(r.worker_id, w->id, sizeof(r.worker_id));
+  r.seq = it->seq;
+  r.pair_begin = it->pair_begin;
+  r.pair_end = it->pair_end;
+  r.status = status;
+  r.compute_seconds = dt;
+  if (status == YS_OK) {
+    r.reference._buffer = refs;
+    r.reference._length = r.reference._maximum = npairs;
+    r.cells._buffer = cells;
+    r.cells._length = r.cells._maximum = (uint32_t)((size_t)npairs * ppp);
+  } else {
+    /* No memory for the answer: say so explicitly; the coordinator's
+     * validation rejects the short result and the item is assigned again
+     * after this worker is found lost, or it stays with this worker. */
+    ys__err(WHO, "item %u of %s: %s", (unsigned)it->item, it->job_id, ys_strerror(status));
+  }
+  dds_instance_handle_t ih = 0;
+  dds_return_t ret = dds_register_instance(w->w_result, &ih, &r);
+  if (ret >= 0)
+    ret = dds_write(w->w_result, &r);
+  if (ret < 0)
+    ys__err(WHO, "publishing item %u of %s: %s", (unsigned)it->item, it->job_id,
+            dds_strretcode(ret));
+  free(cells);
+  free(refs);
+  free(tmp);
+
+  pthread_mutex_lock(&w->lock);
+  w->items_done++;
+  w->points_done += (uint64_t)npairs * ppp;
+  w->compute += dt;
+  w->running--;
+  j->refs--;
+  if (it->withdrawn || j->gone || ret < 0) {
+    /* Nobody waits for it any more (or it never went out). */
+    if (ret >= 0 && ih != 0)
+      dds_unregister_instance_ih(w->w_result, ih);
+    item_unlink_free(w, it);
+  } else {
+    it->state = WI_PUBLISHED;
+    it->result_ih = ih;
+  }
+  jobs_reap(w);
+  pthread_mutex_unlock(&w->lock);
+}
+
+static void *compute_main(void *arg)
+{
+  worker *w = arg;
+  pthread_mutex_lock(&w->lock);
+  while (!w->quit) {
+    witem *it = NULL;
+    if (!w->stopping)
+      for (witem *x = w->items; x != NULL; x = x->next)
+        if (x->state == WI_QUEUED) {
+          it = x;
+          break;
+        }
+    if (it == NULL) {
+      pthread_cond_wait(&w->cond, &w->lock);
+      continue;
+    }
+    it->state = WI_RUNNING;
+    it->job->refs++;
+    w->running++;
+    pthread_mutex_unlock(&w->lock);
+    compute_item(w, it);
+    pthread_mutex_lock(&w->lock);
+  }
+  pthread_mutex_unlock(&w->lock);
+  return NULL;
+}
+
+/* ---- heartbeat ---- */
+
+static void heartbeat(worker *w)
+{
+  yawsweep_WorkerStatus s;
+  memset(&s, 0, sizeof(s));
+  ys__strlcpy(s.worker_id, w->id, sizeof(s.worker_id));
+  ys__strlcpy(s.host, w->host, sizeof(s.host));
+  s.pid = (int32_t)getpid();
+  s.protocol = yawsweep_PROTOCOL_VERSION;
+  ys__strlcpy(s.version, ys_version(), sizeof(s.version));
+  pthread_mutex_lock(&w->lock);
+  s.state = w->stopping ? yawsweep_WORKER_STOPPING : yawsweep_WORKER_READY;
+  s.capacity = w->n_threads;
+  s.load = w->running;
+  unsigned queued = 0, jobs = 0;
+  for (witem *it = w->items; it != NULL; it = it->next)
+    queued += it->state == WI_QUEUED || it->state == WI_PENDING_JOB;
+  for (wjob *j = w->jobs; j != NULL; j = j->next)
+    jobs += !j->gone;
+  s.queued = queued;
+  s.jobs = jobs;
+  s.heartbeat = ++w->heartbeat;
+  s.heartbeat_period = w->o->heartbeat;
+  s.items_done = w->items_done;
+  s.points_done = w->points_done;
+  s.compute_seconds = w->compute;
+  pthread_mutex_unlock(&w->lock);
+  dds_return_t ret = dds_write(w->w_status, &s);
+  if (ret < 0)
+    ys__err(WHO, "heartbeat: %s", dds_strretcode(ret));
+}
+
+/* ---- main ---- */
+
+static int open_bus(worker *w)
+{
+  ys_diag d;
+  char name[128], msg[1400];
+  snprintf(name, sizeof(name), "yawsweep worker %s", w->id);
+  ys_diag_clear(&d);
+  int rc = ys__bus_open(&w->bus, &w->o->dds, name, &d);
+  if (rc != YS_OK) {
+    ys__err(WHO, "%s", ys_diag_format(&d, msg, sizeof(msg)));
+    return rc;
+  }
+  /* A topic entity of our own for the assignments, carrying the filter. */
+  w->t_assign = dds_create_topic(w->bus.participant, &yawsweep_Assignment_desc, YS_TOPIC_ASSIGN,
+                                 NULL, NULL);
+  if (w->t_assign > 0) {
+    struct dds_topic_filter f;
+    f.mode = DDS_TOPIC_FILTER_SAMPLE_ARG;
+    f.f.sample_arg = assignment_filter;
+    f.arg = w->id;
+    dds_set_topic_filter_extended(w->t_assign, &f);
+  }
+  w->r_job = ys__reader(&w->bus, YS__T_JOB, 0);
+  w->r_assign = ys__reader(&w->bus, YS__T_ASSIGN, w->t_assign);
+  w->w_status = ys__writer(&w->bus, YS__T_STATUS);
+  w->w_result = ys__writer(&w->bus, YS__T_RESULT);
+  w->ws = dds_create_waitset(w->bus.participant);
+  w->guard = dds_create_guardcondition(w->bus.participant);
+  dds_entity_t e[] = {w->t_assign, w->r_job, w->r_assign, w->w_status,
+                      w->w_result, w->ws,    w->guard};
+  for (size_t i = 0; i < sizeof(e) / sizeof(e[0]); i++)
+    if (e[i] < 0) {
+      ys__err(WHO, "creating DDS entities: %s", dds_strretcode(e[i]));
+      return YS_ERR_DDS;
+    }
+  w->rc_job = dds_create_readcondition(w->r_job, DDS_ANY_STATE);
+  w->rc_assign = dds_create_readcondition(w->r_assign, DDS_ANY_STATE);
+  if (w->rc_job < 0 || w->rc_assign < 0 || dds_waitset_attach(w->ws, w->rc_job, 0) < 0 ||
+      dds_waitset_attach(w->ws, w->rc_assign, 0) < 0 ||
+      dds_waitset_attach(w->ws, w->guard, 0) < 0) {
+    ys__err(WHO, "creating the waitset");
+    return YS_ERR_DDS;
+  }
+  return YS_OK;
+}
+
+int ys__worker_main(const ys__worker_opts *o)
+{
+  worker w;
+  int exit_code = 1;
+
+  memset(&w, 0, sizeof(w));
+  w.o = o;
+  ys__signals_block();
+  ys__hostname(w.host, sizeof(w.host));
+  if (o->id != NULL) {
+    ys__strlcpy(w.id, o->id, sizeof(w.id));
+  } else {
+    char host[40];
+    ys__strlcpy(host, w.host, sizeof(host));
+    snprintf(w.id, sizeof(w.id), "%s/%ld", host, (long)getpid());
+  }
+  w.n_threads = o->threads < 1 ? 1 : o->threads > MAX_THREADS ? MAX_THREADS : o->threads;
+  pthread_mutex_init(&w.lock, NULL);
+  pthread_cond_init(&w.cond, NULL);
+  if (open_bus(&w) != YS_OK || ys__signals_start(w.guard) != YS_OK)
+    goto out;
+
+  w.threads = calloc(w.n_threads, sizeof(*w.threads));
+  if (w.threads == NULL)
+    goto out;
+  unsigned started = 0;
+  for (; started < w.n_threads; started++)
+    if (pthread_create(&w.threads[started], NULL, compute_main, &w) != 0)
+      break;
+  if (started == 0) {
+    ys__err(WHO, "cannot start compute threads");
+    goto out;
+  }
+  w.n_threads = started;
+  ys__log(1, WHO, "%s ready: %u compute thread%s, domain %d", w.id, w.n_threads,
+          w.n_threads == 1 ? "" : "s", w.bus.domain);
+
+  double next_beat = 0;
+  dds_attach_t trig[4];
+  while (!ys__stop_requested()) {
+    double now = ys__now();
+    if (now >= next_beat) {
+      heartbeat(&w);
+      expire_pending(&w);
+      next_beat = now + o->heartbeat;
+    }
+    dds_waitset_wait(w.ws, trig, 4, DDS_SECS(next_beat - now > 0 ? next_beat - now : 0));
+    take_jobs(&w);
+    take_assignments(&w);
+  }
+
+  /* SIGTERM: take nothing new, say so, let running items finish for up to
+   * `drain` seconds, then leave: the disposed status tells the coordinator
+   * at once that queued items must go elsewhere. */
+  ys__log(1, WHO, "%s stopping (signal %d)", w.id, ys__stop_requested());
+  pthread_mutex_lock(&w.lock);
+  w.stopping = 1;
+  pthread_mutex_unlock(&w.lock);
+  heartbeat(&w);
+  double deadline = ys__now() + o->drain;
+  for (;;) {
+    pthread_mutex_lock(&w.lock);
+    unsigned running = w.running;
+    pthread_mutex_unlock(&w.lock);
+    if (running == 0 || ys__now() > deadline)
+      break;
+    dds_attach_t t1[4];
+    dds_waitset_wait(w.ws, t1, 4, DDS_MSECS(50));
+    take_jobs(&w);
+    take_assignments(&w);
+  }
+  dds_wait_for_acks(w.w_result, DDS_SECS(2));
+  yawsweep_WorkerStatus key;
+  memset(&key, 0, sizeof(key));
+  ys__strlcpy(key.worker_id, w.id, sizeof(key.worker_id));
+  dds_dispose(w.w_status, &key);
+  dds_wait_for_acks(w.w_status, DDS_SECS(1));
+  exit_code = 0;
+
+out:
+  pthread_mutex_lock(&w.lock);
+  w.quit = 1;
+  unsigned running = w.running;
+  pthread_cond_broadcast(&w.cond);
+  pthread_mutex_unlock(&w.lock);
+  if (w.threads != NULL) {
+    if (running == 0) {
+      for (unsigned i = 0; i < w.n_threads; i++)
+        pthread_join(w.threads[i], NULL);
+    } else {
+      /* An item still computing after the drain period: its thread cannot be
+       * interrupted inside libcore; the process exits around it. */
+      ys__log(1, WHO, "%u item%s still computing; exiting without them", running,
+              running == 1 ? "" : "s");
+      for (unsigned i = 0; i < w.n_threads; i++)
+        pthread_detach(w.threads[i]);
+      ys__signals_stop();
+      ys__bus_close(&w.bus);
+      return exit_code;
+    }
+  }
+  ys__signals_stop();
+  ys__bus_close(&w.bus);
+  pthread_mutex_lock(&w.lock);
+  for (witem *it = w.items, *next; it != NULL; it = next) {
+    next = it->next;
+    free(it);
+  }
+  for (wjob *j = w.jobs, *next; j != NULL; j = next) {
+    next = j->next;
+    wjob_free(j);
+  }
+  pthread_mutex_unlock(&w.lock);
+  free(w.threads);
+  pthread_mutex_destroy(&w.lock);
+  pthread_cond_destroy(&w.cond);
+  return exit_code;
+}
