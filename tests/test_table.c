@@ -43,8 +43,7 @@ static int setup_dir(void **state)
 {
   (void)state;
   snprintf(g_dir, sizeof(g_dir), "/tmp/ys_table_XXXXXX");
-  if (mkdtemp(g_dir) == NULL || getcwd(g_old_cwd, sizeof(g_old_cwd)) == NULL ||
-      chdir(g_dir) != 0)
+  if (mkdtemp(g_dir) == NULL || getcwd(g_old_cwd, sizeof(g_old_cwd)) == NULL || chdir(g_dir) != 0)
     return -1;
   return 0;
 }
@@ -107,7 +106,7 @@ static void expect_bad(const char *yaml, int status, long line, const char *fiel
 }
 
 /* The smallest good job; lines 1-7. Bad jobs below change one thing. */
-#define HEAD "name: t\nturbine: builtin\n"
+#define HEAD    "name: t\nturbine: builtin\n"
 #define GRID_OK "grid:\n  shear: [0.0]\n  veer_deg: [0]\n  yaw_deg: [0]\n  gain: [1.0]\n"
 
 /* ---- good jobs -------------------------------------------------------- */
@@ -308,10 +307,10 @@ static void axis_range_inclusive(void **state)
     const char *spec;
     int status;
   } bad[] = {
-      {"0:10", YS_ERR_PARSE},       {"0:10:1:2", YS_ERR_PARSE},   {"0:10:x", YS_ERR_PARSE},
-      {"0:10:0", YS_ERR_RANGE},     {"0:10:-1", YS_ERR_RANGE},    {"10:0:1", YS_ERR_RANGE},
-      {"0:nan:1", YS_ERR_NONFINITE}, {"-inf:0:1", YS_ERR_NONFINITE},
-      {"0:1e9:1e-3", YS_ERR_RANGE}, {"0:100000:1", YS_ERR_RANGE}, {"0:1e300:1e-300", YS_ERR_RANGE},
+      {"0:10", YS_ERR_PARSE},        {"0:10:1:2", YS_ERR_PARSE},       {"0:10:x", YS_ERR_PARSE},
+      {"0:10:0", YS_ERR_RANGE},      {"0:10:-1", YS_ERR_RANGE},        {"10:0:1", YS_ERR_RANGE},
+      {"0:nan:1", YS_ERR_NONFINITE}, {"-inf:0:1", YS_ERR_NONFINITE},   {"0:1e9:1e-3", YS_ERR_RANGE},
+      {"0:100000:1", YS_ERR_RANGE},  {"0:1e300:1e-300", YS_ERR_RANGE},
   };
   for (size_t i = 0; i < sizeof(bad) / sizeof(bad[0]); i++) {
     ys_diag d;
@@ -352,13 +351,18 @@ static void angle_deg_roundtrip(void **state)
     if (ys_angle_deg(rad) != deg)
       fail_msg("%s deg -> %.17g rad -> %.17g deg", buf, rad, ys_angle_deg(rad));
   }
-  /* Radians that never were a short decimal still come back exactly. */
-  double r = -1.5;
-  for (int i = 0; i < 1000; i++, r += 0.0029979245) {
+  /* Radians made from degrees that never were a short decimal still come
+   * back exactly. (Not every double is deg * pi/180 of some double; for
+   * those the nearest degrees are the best there is.) */
+  double deg0 = -89.5;
+  for (int i = 0; i < 1000; i++, deg0 += 0.17976931348623157) {
+    const double r = ys_angle_rad(deg0);
     const double deg = ys_angle_deg(r);
     if (ys_angle_rad(deg) != r)
-      fail_msg("%.17g rad -> %.17g deg -> %.17g rad", r, deg, ys_angle_rad(deg));
+      fail_msg("%.17g deg -> %.17g rad -> %.17g deg -> %.17g rad", deg0, r, deg, ys_angle_rad(deg));
   }
+  for (double r = -1.5; r < 1.5; r += 0.0029979245)
+    assert_near(ys_angle_deg(r), r * (180.0 / M_PI), 1e-13);
 }
 
 /* ---- bad jobs: one kind per test -------------------------------------- */
@@ -417,8 +421,7 @@ static void job_bad_nonfinite(void **state)
   expect_bad(HEAD "grid:\n  shear: [0.0]\n  veer_deg: [0]\n  yaw_deg:\n    - 0\n    - .nan\n"
                   "  gain: [1.0]\n",
              YS_ERR_NONFINITE, 8, "grid.yaw_deg");
-  expect_bad(HEAD "model:\n  wind_speed: .inf\n" GRID_OK, YS_ERR_NONFINITE, 4,
-             "model.wind_speed");
+  expect_bad(HEAD "model:\n  wind_speed: .inf\n" GRID_OK, YS_ERR_NONFINITE, 4, "model.wind_speed");
   expect_bad(HEAD "model:\n  pitch_deg: -.Inf\n" GRID_OK, YS_ERR_NONFINITE, 4, "model.pitch_deg");
   expect_bad(HEAD "grid:\n  shear: [nan]\n  veer_deg: [0]\n  yaw_deg: [0]\n  gain: [1.0]\n",
              YS_ERR_NONFINITE, 4, "grid.shear");
@@ -452,8 +455,8 @@ static void job_bad_empty_axis(void **state)
   (void)state;
   expect_bad(HEAD "grid:\n  shear: [0.0]\n  veer_deg: [0]\n  yaw_deg: [0]\n  gain: []\n",
              YS_ERR_RANGE, 7, "grid.gain");
-  expect_bad(HEAD "grid:\n  shear:\n  veer_deg: [0]\n  yaw_deg: [0]\n  gain: [1]\n",
-             YS_ERR_PARSE, 4, "grid.shear");
+  expect_bad(HEAD "grid:\n  shear:\n  veer_deg: [0]\n  yaw_deg: [0]\n  gain: [1]\n", YS_ERR_PARSE,
+             4, "grid.shear");
 }
 
 static void job_bad_yaw_range(void **state)
@@ -559,8 +562,7 @@ static void job_bad_model_range(void **state)
   expect_bad(HEAD "model:\n  wind_speed: -3\n" GRID_OK, YS_ERR_RANGE, 4, "model.wind_speed");
   expect_bad(HEAD "model:\n  solver: {xtol_rel: 0.5}\n" GRID_OK, YS_ERR_RANGE, 4,
              "model.solver.xtol_rel");
-  expect_bad(HEAD "model:\n  rotor_speed: ratio:3\n" GRID_OK, YS_ERR_RANGE, 4,
-             "model.rotor_speed");
+  expect_bad(HEAD "model:\n  rotor_speed: ratio:3\n" GRID_OK, YS_ERR_RANGE, 4, "model.rotor_speed");
 }
 
 static void job_bad_yaml_syntax(void **state)
@@ -670,7 +672,8 @@ static void netcdf_roundtrip(void **state)
   assert_string_equal(r.turbine_name, t.turbine_name);
   assert_true(r.turbine_hash == t.turbine_hash && r.turbine_hash == ys_turbine_hash(&job.turbine));
   assert_true(r.job_hash == t.job_hash && r.job_hash == ys_job_hash(&job));
-  assert_string_equal(r.induction, "constant:0.33333333333333331");
+  char desc[64];
+  assert_string_equal(r.induction, ys_induction_describe(&job.model, desc, sizeof(desc)));
   assert_string_equal(r.rotor_speed, "torque");
   assert_int_equal(r.n_radial, 16);
   assert_int_equal(r.n_azimuth, 12);
@@ -687,10 +690,14 @@ static void netcdf_roundtrip(void **state)
    * degrees as the job wrote them. */
   int ncid, varid;
   assert_int_equal(nc_open("t.nc", NC_NOWRITE, &ncid), NC_NOERR);
-  static const char *const global[] = {
-      "Conventions", "title",     "turbine_name", "turbine_hash",     "job_name",
-      "job_hash",    "induction", "rotor_speed",  "u_hub",            "resolution",
-      "gain_kind",   "history",   "date_created", "sign_conventions", "software_version"};
+  static const char *const global[] = {"Conventions",     "title",
+                                       "turbine_name",    "turbine_hash",
+                                       "job_name",        "job_hash",
+                                       "induction",       "rotor_speed",
+                                       "u_hub",           "resolution",
+                                       "gain_kind",       "history",
+                                       "date_created",    "sign_conventions",
+                                       "software_version"};
   for (size_t i = 0; i < sizeof(global) / sizeof(global[0]); i++)
     if (nc_inq_att(ncid, NC_GLOBAL, global[i], NULL, NULL) != NC_NOERR)
       fail_msg("global attribute %s missing", global[i]);
@@ -700,8 +707,7 @@ static void netcdf_roundtrip(void **state)
   assert_int_equal(nc_inq_varid(ncid, "yaw", &varid), NC_NOERR);
   double yaw_deg[4];
   assert_int_equal(nc_get_var_double(ncid, varid, yaw_deg), NC_NOERR);
-  assert_true(yaw_deg[0] == -20.0 && yaw_deg[1] == 0.0 && yaw_deg[2] == 10.0 &&
-              yaw_deg[3] == 25.0);
+  assert_true(yaw_deg[0] == -20.0 && yaw_deg[1] == 0.0 && yaw_deg[2] == 10.0 && yaw_deg[3] == 25.0);
   memset(text, 0, sizeof(text));
   assert_int_equal(nc_get_att_text(ncid, varid, "units", text), NC_NOERR);
   assert_string_equal(text, "degree");
@@ -876,8 +882,8 @@ static void csv_header_rows(void **state)
   while (fgets(line, sizeof(line), f)) {
     double v[10];
     int st;
-    assert_int_equal(sscanf(line, "%lf,%lf,%lf,%lf,%lf,%lf,%lf,%lf,%lf,%lf,%d", &v[0], &v[1],
-                            &v[2], &v[3], &v[4], &v[5], &v[6], &v[7], &v[8], &v[9], &st),
+    assert_int_equal(sscanf(line, "%lf,%lf,%lf,%lf,%lf,%lf,%lf,%lf,%lf,%lf,%d", &v[0], &v[1], &v[2],
+                            &v[3], &v[4], &v[5], &v[6], &v[7], &v[8], &v[9], &st),
                      11);
     /* Row order is the table's: shear, veer, yaw, gain, gain fastest. */
     const size_t ig = rows % 2, iy = rows / 2 % 4, iv = rows / 8 % 2, is = rows / 16;
@@ -993,42 +999,24 @@ int main(int argc, char **argv)
 {
 #define T(f) cmocka_unit_test_setup_teardown(f, setup_dir, teardown_dir)
   const struct CMUnitTest tests[] = {
-      T(job_parse_demo_yaml),
-      T(job_parse_paper_canonical),
-      T(job_parse_farm_builtin),
-      T(job_parse_full_schema),
-      T(job_demo_builtin),
-      T(axis_range_inclusive),
-      T(job_range_in_yaml),
-      T(angle_deg_roundtrip),
-      T(job_bad_unknown_key),
-      T(job_bad_duplicate_key),
-      T(job_bad_missing_key),
-      T(job_bad_wrong_type),
-      T(job_bad_nonfinite),
-      T(job_bad_not_increasing),
-      T(job_bad_duplicate_value),
-      T(job_bad_empty_axis),
-      T(job_bad_yaw_range),
-      T(job_bad_veer_range),
-      T(job_bad_shear_range),
-      T(job_bad_gain),
-      T(job_bad_axis_too_long),
-      T(job_bad_too_many_points),
-      T(job_bad_output_unwritable),
-      T(job_bad_name),
-      T(job_bad_model_range),
-      T(job_bad_yaml_syntax),
-      T(job_bad_turbine),
-      T(netcdf_roundtrip),
-      T(netcdf_absolute_gain),
-      T(netcdf_ncdump),
-      T(netcdf_atomic_write),
-      T(netcdf_read_missing),
-      T(csv_header_rows),
-      T(determinism_order),
-      T(k1_power_is_speed_cubed),
-      T(sweep_reference_failure),
+      T(job_parse_demo_yaml),       T(job_parse_paper_canonical),
+      T(job_parse_farm_builtin),    T(job_parse_full_schema),
+      T(job_demo_builtin),          T(axis_range_inclusive),
+      T(job_range_in_yaml),         T(angle_deg_roundtrip),
+      T(job_bad_unknown_key),       T(job_bad_duplicate_key),
+      T(job_bad_missing_key),       T(job_bad_wrong_type),
+      T(job_bad_nonfinite),         T(job_bad_not_increasing),
+      T(job_bad_duplicate_value),   T(job_bad_empty_axis),
+      T(job_bad_yaw_range),         T(job_bad_veer_range),
+      T(job_bad_shear_range),       T(job_bad_gain),
+      T(job_bad_axis_too_long),     T(job_bad_too_many_points),
+      T(job_bad_output_unwritable), T(job_bad_name),
+      T(job_bad_model_range),       T(job_bad_yaml_syntax),
+      T(job_bad_turbine),           T(netcdf_roundtrip),
+      T(netcdf_absolute_gain),      T(netcdf_ncdump),
+      T(netcdf_atomic_write),       T(netcdf_read_missing),
+      T(csv_header_rows),           T(determinism_order),
+      T(k1_power_is_speed_cubed),   T(sweep_reference_failure),
   };
 #undef T
   return ys_test_main(tests, sizeof(tests) / sizeof(tests[0]), argc, argv);

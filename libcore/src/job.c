@@ -24,9 +24,9 @@
 /* Valid ranges of the axes in file units (MODEL.md): the shear exponent as
  * ys_profile_check() accepts it, veer short of a half turn, yaw strictly
  * inside a quarter turn (the blade-element relations degenerate at 90 deg). */
-#define SHEAR_MAX   2.0
-#define VEER_MAX    180.0
-#define YAW_MAX     90.0
+#define SHEAR_MAX    2.0
+#define VEER_MAX     180.0
+#define YAW_MAX      90.0
 #define NAME_MAX_LEN 100
 
 /* A FROM:TO:STEP end within this fraction of a step of the grid counts as on
@@ -229,8 +229,8 @@ int ys_axis_parse_range(const char *spec, size_t max_len, ys_axis *out, ys_diag 
     const double q = (x[1] - x[0]) / x[2];
     if (!(q < (double)max_len))
       return ys_diag_set(d, YS_ERR_RANGE, NULL, 0, NULL,
-                         "'%s' gives %.0f values, more than the %zu allowed", spec,
-                         floor(q) + 1.0, max_len);
+                         "'%s' gives %.0f values, more than the %zu allowed", spec, floor(q) + 1.0,
+                         max_len);
     n = (size_t)floor(q + RANGE_TOL + 4.0 * DBL_EPSILON * q) + 1;
     if (n > max_len)
       return ys_diag_set(d, YS_ERR_RANGE, NULL, 0, NULL,
@@ -289,8 +289,7 @@ static int is_null(const yaml_node_t *n)
   if (n->type != YAML_SCALAR_NODE || n->data.scalar.style != YAML_PLAIN_SCALAR_STYLE)
     return 0;
   const char *s = scalar(n);
-  return !*s || !strcmp(s, "~") || !strcmp(s, "null") || !strcmp(s, "Null") ||
-         !strcmp(s, "NULL");
+  return !*s || !strcmp(s, "~") || !strcmp(s, "null") || !strcmp(s, "Null") || !strcmp(s, "NULL");
 }
 
 /* A number is a plain (unquoted) scalar: YAML's "8.0" in quotes is a string.
@@ -298,8 +297,8 @@ static int is_null(const yaml_node_t *n)
 static int get_number(jp *p, const yaml_node_t *n, const char *field, double *out)
 {
   if (n->type != YAML_SCALAR_NODE || is_null(n))
-    return ys_diag_set(p->d, YS_ERR_PARSE, p->path, line_of(n), field,
-                       "expected a number, got %s", is_null(n) ? "nothing" : node_kind(n));
+    return ys_diag_set(p->d, YS_ERR_PARSE, p->path, line_of(n), field, "expected a number, got %s",
+                       is_null(n) ? "nothing" : node_kind(n));
   const char *s = scalar(n);
   if (n->data.scalar.style != YAML_PLAIN_SCALAR_STYLE)
     return ys_diag_set(p->d, YS_ERR_PARSE, p->path, line_of(n), field,
@@ -326,12 +325,12 @@ static int get_number(jp *p, const yaml_node_t *n, const char *field, double *ou
 
 static int get_int(jp *p, const yaml_node_t *n, const char *field, long lo, long hi, long *out)
 {
-  if (n->type != YAML_SCALAR_NODE || is_null(n) ||
-      n->data.scalar.style != YAML_PLAIN_SCALAR_STYLE)
+  if (n->type != YAML_SCALAR_NODE || is_null(n) || n->data.scalar.style != YAML_PLAIN_SCALAR_STYLE)
     return ys_diag_set(p->d, YS_ERR_PARSE, p->path, line_of(n), field,
                        "expected an integer, got %s",
-                       is_null(n) ? "nothing" : n->type == YAML_SCALAR_NODE ? "a quoted string"
-                                                                            : node_kind(n));
+                       is_null(n)                    ? "nothing"
+                       : n->type == YAML_SCALAR_NODE ? "a quoted string"
+                                                     : node_kind(n));
   const char *s = scalar(n);
   char *end;
   errno = 0;
@@ -340,8 +339,8 @@ static int get_int(jp *p, const yaml_node_t *n, const char *field, long lo, long
     return ys_diag_set(p->d, YS_ERR_PARSE, p->path, line_of(n), field,
                        "expected an integer, got '%s'", s);
   if (errno == ERANGE || v < lo || v > hi)
-    return ys_diag_set(p->d, YS_ERR_RANGE, p->path, line_of(n), field,
-                       "%s is outside [%ld, %ld]", s, lo, hi);
+    return ys_diag_set(p->d, YS_ERR_RANGE, p->path, line_of(n), field, "%s is outside [%ld, %ld]",
+                       s, lo, hi);
   *out = v;
   return YS_OK;
 }
@@ -349,11 +348,11 @@ static int get_int(jp *p, const yaml_node_t *n, const char *field, long lo, long
 static int get_string(jp *p, const yaml_node_t *n, const char *field, char *buf, size_t len)
 {
   if (n->type != YAML_SCALAR_NODE || is_null(n))
-    return ys_diag_set(p->d, YS_ERR_PARSE, p->path, line_of(n), field,
-                       "expected a string, got %s", is_null(n) ? "nothing" : node_kind(n));
+    return ys_diag_set(p->d, YS_ERR_PARSE, p->path, line_of(n), field, "expected a string, got %s",
+                       is_null(n) ? "nothing" : node_kind(n));
   if (n->data.scalar.length >= len)
-    return ys_diag_set(p->d, YS_ERR_RANGE, p->path, line_of(n), field,
-                       "longer than %zu characters", len - 1);
+    return ys_diag_set(p->d, YS_ERR_RANGE, p->path, line_of(n), field, "longer than %zu characters",
+                       len - 1);
   memcpy(buf, scalar(n), n->data.scalar.length + 1);
   return YS_OK;
 }
@@ -371,11 +370,9 @@ static int collect(jp *p, yaml_node_t *n, const char *prefix, key *keys, size_t 
 {
   if (n->type != YAML_MAPPING_NODE)
     return ys_diag_set(p->d, YS_ERR_PARSE, p->path, line_of(n), prefix[0] ? prefix : "<job>",
-                       "expected a mapping of keys, got %s",
-                       is_null(n) ? "nothing" : node_kind(n));
+                       "expected a mapping of keys, got %s", is_null(n) ? "nothing" : node_kind(n));
   char field[160];
-  for (yaml_node_pair_t *pr = n->data.mapping.pairs.start; pr < n->data.mapping.pairs.top;
-       pr++) {
+  for (yaml_node_pair_t *pr = n->data.mapping.pairs.start; pr < n->data.mapping.pairs.top; pr++) {
     yaml_node_t *k = yaml_document_get_node(p->doc, pr->key);
     yaml_node_t *v = yaml_document_get_node(p->doc, pr->value);
     if (k == NULL || v == NULL || k->type != YAML_SCALAR_NODE)
@@ -473,8 +470,8 @@ static int parse_rotor_speed(jp *p, const yaml_node_t *n, ys_model *m)
 
 static int parse_model(jp *p, yaml_node_t *n, ys_model *m, model_lines *ml)
 {
-  key k[] = {{.name = "induction"}, {.name = "rotor_speed"}, {.name = "wind_speed"}, {.name = "resolution"},
-             {.name = "pitch_deg"}, {.name = "solver"}};
+  key k[] = {{.name = "induction"},  {.name = "rotor_speed"}, {.name = "wind_speed"},
+             {.name = "resolution"}, {.name = "pitch_deg"},   {.name = "solver"}};
   int rc = collect(p, n, "model", k, sizeof(k) / sizeof(k[0]));
   if (rc != YS_OK)
     return rc;
@@ -588,7 +585,7 @@ static void rule_text(const axis_rule *r, char *buf, size_t n)
   if (isinf(r->hi))
     snprintf(buf, n, "%s %g", r->lo_in ? ">=" : ">", r->lo);
   else
-    snprintf(buf, n, "%c%g, %g%c", r->lo_in ? '[' : '(', r->lo, r->hi, r->hi_in ? ']' : ')');
+    snprintf(buf, n, "inside %c%g, %g%c", r->lo_in ? '[' : '(', r->lo, r->hi, r->hi_in ? ']' : ')');
 }
 
 /* An axis: a list of numbers or a FROM:TO:STEP string, each value finite and
@@ -611,14 +608,13 @@ static int parse_axis(jp *p, const yaml_node_t *n, const axis_rule *r, ys_axis *
     if (!in_rule(r, ax->v[0]) || !in_rule(r, ax->v[ax->n - 1])) {
       const double bad = in_rule(r, ax->v[0]) ? ax->v[ax->n - 1] : ax->v[0];
       rc = ys_diag_set(p->d, YS_ERR_RANGE, p->path, line_of(n), r->field,
-                       "'%s' reaches %.17g, outside %s", scalar(n), bad, rt);
+                       "'%s' reaches %.17g; values must be %s", scalar(n), bad, rt);
       goto fail;
     }
   } else if (n->type == YAML_SEQUENCE_NODE) {
     const size_t len = (size_t)(n->data.sequence.items.top - n->data.sequence.items.start);
     if (len == 0)
-      return ys_diag_set(p->d, YS_ERR_RANGE, p->path, line_of(n), r->field,
-                         "the axis is empty");
+      return ys_diag_set(p->d, YS_ERR_RANGE, p->path, line_of(n), r->field, "the axis is empty");
     if (len > YS_MAX_AXIS_LEN)
       return ys_diag_set(p->d, YS_ERR_RANGE, p->path, line_of(n), r->field,
                          "%zu values, more than the %d allowed", len, YS_MAX_AXIS_LEN);
@@ -632,7 +628,7 @@ static int parse_axis(jp *p, const yaml_node_t *n, const axis_rule *r, ys_axis *
         goto fail;
       if (!in_rule(r, v)) {
         rc = ys_diag_set(p->d, YS_ERR_RANGE, p->path, line_of(e), r->field,
-                         "value %zu (%.17g) is outside %s", i + 1, v, rt);
+                         "value %zu (%.17g) must be %s", i + 1, v, rt);
         goto fail;
       }
       if (i > 0 && !(v > ax->v[i - 1])) {
@@ -706,10 +702,16 @@ static int check_output(jp *p, const char *path, const char *field, long line)
   if (len == 0 || path[len - 1] == '/')
     return ys_diag_set(p->d, YS_ERR_IO, p->path, line, field, "'%s' names a folder, not a file",
                        path);
+  struct stat st;
+  if (stat(dir, &st) != 0)
+    return ys_diag_set(p->d, YS_ERR_IO, p->path, line, field, "output folder '%s': %s", dir,
+                       strerror(errno));
+  if (!S_ISDIR(st.st_mode))
+    return ys_diag_set(p->d, YS_ERR_IO, p->path, line, field, "output folder '%s' is not a folder",
+                       dir);
   if (access(dir, W_OK) != 0)
     return ys_diag_set(p->d, YS_ERR_IO, p->path, line, field,
                        "output folder '%s' is not writable: %s", dir, strerror(errno));
-  struct stat st;
   if (stat(path, &st) == 0 && S_ISDIR(st.st_mode))
     return ys_diag_set(p->d, YS_ERR_IO, p->path, line, field, "'%s' is a folder", path);
   return YS_OK;
@@ -718,7 +720,11 @@ static int check_output(jp *p, const char *path, const char *field, long line)
 static int fill_job(jp *p, yaml_node_t *root, ys_job *job)
 {
   ys_diag *d = p->d;
-  key top[] = {{.name = "name"}, {.name = "turbine"}, {.name = "model"}, {.name = "grid"}, {.name = "output"}};
+  key top[] = {{.name = "name"},
+               {.name = "turbine"},
+               {.name = "model"},
+               {.name = "grid"},
+               {.name = "output"}};
   int rc = collect(p, root, "", top, sizeof(top) / sizeof(top[0]));
   if (rc != YS_OK)
     return rc;
@@ -745,8 +751,7 @@ static int fill_job(jp *p, yaml_node_t *root, ys_job *job)
   if (strcmp(spec, "builtin") == 0)
     snprintf(job->turbine_spec, sizeof(job->turbine_spec), "builtin");
   else if (!resolve(p->path, spec, job->turbine_spec, sizeof(job->turbine_spec)))
-    return ys_diag_set(d, YS_ERR_RANGE, p->path, line_of(top[1].value), "turbine",
-                       "path too long");
+    return ys_diag_set(d, YS_ERR_RANGE, p->path, line_of(top[1].value), "turbine", "path too long");
 
   /* model */
   model_lines ml = {0};
@@ -762,7 +767,11 @@ static int fill_job(jp *p, yaml_node_t *root, ys_job *job)
   }
 
   /* grid */
-  key g[] = {{.name = "shear"}, {.name = "veer_deg"}, {.name = "yaw_deg"}, {.name = "gain"}, {.name = "gain_abs"}};
+  key g[] = {{.name = "shear"},
+             {.name = "veer_deg"},
+             {.name = "yaw_deg"},
+             {.name = "gain"},
+             {.name = "gain_abs"}};
   if ((rc = collect(p, top[3].value, "grid", g, sizeof(g) / sizeof(g[0]))) != YS_OK)
     return rc;
   const long grid_line = top[3].line;
@@ -827,8 +836,7 @@ static int fill_job(jp *p, yaml_node_t *root, ys_job *job)
       if ((rc = get_string(p, o[0].value, "output.table", rel, sizeof(rel))) != YS_OK)
         return rc;
       if (!resolve(p->path, rel, job->output, sizeof(job->output)))
-        return ys_diag_set(d, YS_ERR_RANGE, p->path, table_line, "output.table",
-                           "path too long");
+        return ys_diag_set(d, YS_ERR_RANGE, p->path, table_line, "output.table", "path too long");
     }
     if (o[1].value) {
       csv_line = line_of(o[1].value);
@@ -876,8 +884,8 @@ int ys_job_load_yaml(const char *path, ys_job *out, ys_diag *d)
   if (!yaml_parser_load(&parser, &doc)) {
     rc = ys_diag_set(d, parser.error == YAML_MEMORY_ERROR ? YS_ERR_NOMEM : YS_ERR_PARSE, path,
                      (long)parser.problem_mark.line + 1, "", "YAML: %s%s%s",
-                     parser.problem ? parser.problem : "syntax error",
-                     parser.context ? " " : "", parser.context ? parser.context : "");
+                     parser.problem ? parser.problem : "syntax error", parser.context ? " " : "",
+                     parser.context ? parser.context : "");
     goto fail_load;
   }
   yaml_node_t *root = yaml_document_get_root_node(&doc);
@@ -888,8 +896,8 @@ int ys_job_load_yaml(const char *path, ys_job *out, ys_diag *d)
   /* One document per job file: a second one would be silently ignored. */
   yaml_document_t extra;
   if (!yaml_parser_load(&parser, &extra)) {
-    rc = ys_diag_set(d, YS_ERR_PARSE, path, (long)parser.problem_mark.line + 1, "",
-                     "YAML: %s", parser.problem ? parser.problem : "syntax error");
+    rc = ys_diag_set(d, YS_ERR_PARSE, path, (long)parser.problem_mark.line + 1, "", "YAML: %s",
+                     parser.problem ? parser.problem : "syntax error");
     goto fail_doc;
   }
   const yaml_node_t *extra_root = yaml_document_get_root_node(&extra);
@@ -980,9 +988,8 @@ int ys_job_copy(ys_job *dst, const ys_job *src)
   *dst = *src;
   dst->shear.v = dst->veer.v = dst->yaw.v = dst->gain.v = NULL;
   memset(&dst->turbine, 0, sizeof(dst->turbine));
-  if (axis_copy(&dst->shear, &src->shear) != YS_OK ||
-      axis_copy(&dst->veer, &src->veer) != YS_OK || axis_copy(&dst->yaw, &src->yaw) != YS_OK ||
-      axis_copy(&dst->gain, &src->gain) != YS_OK ||
+  if (axis_copy(&dst->shear, &src->shear) != YS_OK || axis_copy(&dst->veer, &src->veer) != YS_OK ||
+      axis_copy(&dst->yaw, &src->yaw) != YS_OK || axis_copy(&dst->gain, &src->gain) != YS_OK ||
       ys_turbine_copy(&dst->turbine, &src->turbine) != YS_OK) {
     ys_job_free(dst);
     return YS_ERR_NOMEM;

@@ -26,8 +26,8 @@ static void cell_state(ys_cell *c, const ys_state *s)
   c->thrust = s->thrust;
 }
 
-int ys_sweep_pair(const ys_rotor *rotor, const ys_job *job, size_t is, size_t iv,
-                  ys_cell *cells, ys_cell *ref)
+int ys_sweep_pair(const ys_rotor *rotor, const ys_job *job, size_t is, size_t iv, ys_cell *cells,
+                  ys_cell *ref)
 {
   if (rotor == NULL || job == NULL || cells == NULL || ref == NULL)
     return YS_ERR_INVAL;

@@ -165,8 +165,8 @@ static int table_alloc(ys_table *t, size_t ns, size_t nv, size_t ny, size_t ng)
   t->ref_thrust = malloc(n2 * sizeof(double));
   t->ref_torque = malloc(n2 * sizeof(double));
   t->ref_status = malloc(n2 * sizeof(int32_t));
-  if (!t->shear || !t->veer || !t->yaw || !t->gain || !t->cells || !t->filled ||
-      !t->ref_omega || !t->ref_power || !t->ref_thrust || !t->ref_torque || !t->ref_status) {
+  if (!t->shear || !t->veer || !t->yaw || !t->gain || !t->cells || !t->filled || !t->ref_omega ||
+      !t->ref_power || !t->ref_thrust || !t->ref_torque || !t->ref_status) {
     ys_table_free(t);
     return YS_ERR_NOMEM;
   }
@@ -300,7 +300,7 @@ static void iso_now(char *buf, size_t n)
   do {                                                                                             \
     const int e_ = (call);                                                                         \
     if (e_ != NC_NOERR) {                                                                          \
-      rc = ys_diag_set(d, YS_ERR_IO, path, 0, (what), "NetCDF: %s", nc_strerror(e_));            \
+      rc = ys_diag_set(d, YS_ERR_IO, path, 0, (what), "NetCDF: %s", nc_strerror(e_));              \
       goto fail_nc;                                                                                \
     }                                                                                              \
   } while (0)
@@ -346,8 +346,7 @@ int ys_table_write_netcdf(const ys_table *t, const char *path, ys_diag *d)
   NC_TRY(put_text(ncid, coord[1], "long_name",
                   "wind veer across the rotor alpha(z_h + R) - alpha(z_h - R), linear in z"),
          "veer");
-  NC_TRY(put_text(ncid, coord[1], "comment", "positive = veering (clockwise with height)"),
-         "veer");
+  NC_TRY(put_text(ncid, coord[1], "comment", "positive = veering (clockwise with height)"), "veer");
   NC_TRY(put_text(ncid, coord[2], "units", "degree"), "yaw");
   NC_TRY(put_text(ncid, coord[2], "long_name",
                   "hub-height yaw misalignment gamma = alpha(z_h) - beta"),
@@ -381,16 +380,16 @@ int ys_table_write_netcdf(const ys_table *t, const char *path, ys_diag *d)
       strcat(flag_meanings, " ");
     strcat(flag_meanings, STATUS_FLAGS[k].meaning);
   }
-  const int not_computed = YS_CELL_NOT_COMPUTED;
+  /* No _FillValue on the status variables: every value is written, and
+   * xarray would otherwise mask "not computed" and turn the ints into
+   * floats. */
   NC_TRY(nc_def_var(ncid, "status", NC_INT, 4, dim, &svar), "status");
   NC_TRY(nc_def_var_deflate(ncid, svar, 1, 1, DEFLATE_LEVEL), "status");
-  NC_TRY(nc_def_var_fill(ncid, svar, 0, &not_computed), "status");
   NC_TRY(put_text(ncid, svar, "long_name",
                   "how the yawed point's solve ended: 0 ok, negative a yawsweep status code, "
                   "1 not computed"),
          "status");
-  NC_TRY(nc_put_att_int(ncid, svar, "flag_values", NC_INT, N_STATUS_FLAGS, flag_values),
-         "status");
+  NC_TRY(nc_put_att_int(ncid, svar, "flag_values", NC_INT, N_STATUS_FLAGS, flag_values), "status");
   NC_TRY(put_text(ncid, svar, "flag_meanings", flag_meanings), "status");
   for (size_t k = 0; k < N_REF_VARS; k++) {
     const char *nm = REF_VARS[k].name;
@@ -400,7 +399,6 @@ int ys_table_write_netcdf(const ys_table *t, const char *path, ys_diag *d)
     NC_TRY(put_text(ncid, rvar[k], "units", REF_VARS[k].units), nm);
   }
   NC_TRY(nc_def_var(ncid, "aligned_status", NC_INT, 2, dim, &rsvar), "aligned_status");
-  NC_TRY(nc_def_var_fill(ncid, rsvar, 0, &not_computed), "aligned_status");
   NC_TRY(put_text(ncid, rsvar, "long_name",
                   "how the aligned reference's solve ended (as status); a failed reference "
                   "fails every cell of its shear and veer"),
@@ -415,8 +413,7 @@ int ys_table_write_netcdf(const ys_table *t, const char *path, ys_diag *d)
   iso_now(created, sizeof(created));
   const int G = NC_GLOBAL;
   NC_TRY(put_text(ncid, G, "Conventions", "CF-1.8"), "Conventions");
-  NC_TRY(put_text(ncid, G, "title", "yawsweep power-ratio table of a yawed wind turbine"),
-         "title");
+  NC_TRY(put_text(ncid, G, "title", "yawsweep power-ratio table of a yawed wind turbine"), "title");
   NC_TRY(put_text(ncid, G, "source",
                   "blade-element model with shear and veer (Howland et al., Influence of "
                   "atmospheric conditions on the power production of utility-scale wind "
@@ -431,8 +428,7 @@ int ys_table_write_netcdf(const ys_table *t, const char *path, ys_diag *d)
   NC_TRY(nc_put_att_double(ncid, G, "turbine_k0", NC_DOUBLE, 1, &t->k0), "turbine_k0");
   NC_TRY(put_text(ncid, G, "induction", t->induction), "induction");
   NC_TRY(put_text(ncid, G, "rotor_speed", t->rotor_speed), "rotor_speed");
-  NC_TRY(put_text(ncid, G, "gain_kind", t->gain_relative ? "relative" : "absolute"),
-         "gain_kind");
+  NC_TRY(put_text(ncid, G, "gain_kind", t->gain_relative ? "relative" : "absolute"), "gain_kind");
   NC_TRY(nc_put_att_double(ncid, G, "u_hub", NC_DOUBLE, 1, &t->u_hub), "u_hub");
   snprintf(text, sizeof(text), "radial=%zu azimuth=%zu", t->n_radial, t->n_azimuth);
   NC_TRY(put_text(ncid, G, "resolution", text), "resolution");
@@ -472,8 +468,7 @@ int ys_table_write_netcdf(const ys_table *t, const char *path, ys_diag *d)
     ibuf[i] = t->filled[i] ? t->cells[i].status : YS_CELL_NOT_COMPUTED;
   NC_TRY(nc_put_var_int(ncid, svar, ibuf), "status");
   for (size_t k = 0; k < N_REF_VARS; k++)
-    NC_TRY(nc_put_var_double(ncid, rvar[k], *ref_array_c(t, REF_VARS[k].off)),
-           REF_VARS[k].name);
+    NC_TRY(nc_put_var_double(ncid, rvar[k], *ref_array_c(t, REF_VARS[k].off)), REF_VARS[k].name);
   for (size_t i = 0; i < n2; i++)
     ibuf[i] = t->ref_status[i];
   NC_TRY(nc_put_var_int(ncid, rsvar, ibuf), "aligned_status");
@@ -513,11 +508,10 @@ static int need_var(int ncid, const char *path, const char *name, int nd, const 
   for (int i = 0; ok && i < nd; i++)
     ok = dimids[i] == dims[i];
   if (!ok)
-    return ys_diag_set(d, YS_ERR_PARSE, path, 0, name,
-                       "variable '%s' must have the dimensions (%s%s%s%s%s%s%s)", name,
-                       DIM_NAMES[0], nd > 1 ? ", " : "", nd > 1 ? DIM_NAMES[1] : "",
-                       nd > 2 ? ", " : "", nd > 2 ? DIM_NAMES[2] : "", nd > 3 ? ", " : "",
-                       nd > 3 ? DIM_NAMES[3] : "");
+    return ys_diag_set(
+        d, YS_ERR_PARSE, path, 0, name, "variable '%s' must have the dimensions (%s%s%s%s%s%s%s)",
+        name, DIM_NAMES[0], nd > 1 ? ", " : "", nd > 1 ? DIM_NAMES[1] : "", nd > 2 ? ", " : "",
+        nd > 2 ? DIM_NAMES[2] : "", nd > 3 ? ", " : "", nd > 3 ? DIM_NAMES[3] : "");
   return YS_OK;
 }
 
@@ -557,7 +551,7 @@ static int get_hex(int ncid, const char *path, const char *name, uint64_t *out, 
   do {                                                                                             \
     const int e_ = (call);                                                                         \
     if (e_ != NC_NOERR) {                                                                          \
-      rc = ys_diag_set(d, YS_ERR_IO, path, 0, (what), "NetCDF: %s", nc_strerror(e_));            \
+      rc = ys_diag_set(d, YS_ERR_IO, path, 0, (what), "NetCDF: %s", nc_strerror(e_));              \
       goto fail;                                                                                   \
     }                                                                                              \
   } while (0)
@@ -646,8 +640,7 @@ int ys_table_read_netcdf(const char *path, ys_table *t, ys_diag *d)
       }
       if (j > 0 && !(axes[i][j] > axes[i][j - 1])) {
         rc = ys_diag_set(d, YS_ERR_RANGE, path, 0, DIM_NAMES[i],
-                         "axis '%s' is not strictly increasing at value %zu", DIM_NAMES[i],
-                         j + 1);
+                         "axis '%s' is not strictly increasing at value %zu", DIM_NAMES[i], j + 1);
         goto fail;
       }
     }
@@ -688,15 +681,13 @@ int ys_table_read_netcdf(const char *path, ys_table *t, ys_diag *d)
   get_text(ncid, NC_GLOBAL, "induction", t->induction, sizeof(t->induction));
   get_text(ncid, NC_GLOBAL, "rotor_speed", t->rotor_speed, sizeof(t->rotor_speed));
   get_text(ncid, NC_GLOBAL, "date_created", t->created, sizeof(t->created));
-  get_text(ncid, NC_GLOBAL, "software_version", t->software_version,
-           sizeof(t->software_version));
+  get_text(ncid, NC_GLOBAL, "software_version", t->software_version, sizeof(t->software_version));
   int iv;
   double dv;
   t->u_hub = nc_get_att_double(ncid, NC_GLOBAL, "u_hub", &dv) == NC_NOERR ? dv : NAN;
   t->k0 = nc_get_att_double(ncid, NC_GLOBAL, "turbine_k0", &dv) == NC_NOERR ? dv : NAN;
-  t->pitch = nc_get_att_double(ncid, NC_GLOBAL, "pitch_deg", &dv) == NC_NOERR
-                 ? ys_angle_rad(dv)
-                 : NAN;
+  t->pitch =
+      nc_get_att_double(ncid, NC_GLOBAL, "pitch_deg", &dv) == NC_NOERR ? ys_angle_rad(dv) : NAN;
   t->xtol_rel = nc_get_att_double(ncid, NC_GLOBAL, "solver_xtol_rel", &dv) == NC_NOERR ? dv : NAN;
   t->maxeval = nc_get_att_int(ncid, NC_GLOBAL, "solver_maxeval", &iv) == NC_NOERR ? iv : 0;
   t->n_radial =
@@ -753,10 +744,9 @@ int ys_table_write_csv(const ys_table *t, const char *path, ys_diag *d)
           const ys_cell *c = &t->cells[i];
           const int filled = t->filled[i] != 0;
           fprintf(f, "%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%d\n",
-                  t->shear[is], veer[iv], yaw[iy], t->gain[ig],
-                  filled ? c->power_ratio : NAN, filled ? c->rotor_speed_ratio : NAN,
-                  filled ? c->torque_ratio : NAN, filled ? c->thrust_ratio : NAN,
-                  filled ? c->omega : NAN, filled ? c->power : NAN,
+                  t->shear[is], veer[iv], yaw[iy], t->gain[ig], filled ? c->power_ratio : NAN,
+                  filled ? c->rotor_speed_ratio : NAN, filled ? c->torque_ratio : NAN,
+                  filled ? c->thrust_ratio : NAN, filled ? c->omega : NAN, filled ? c->power : NAN,
                   filled ? (int)c->status : YS_CELL_NOT_COMPUTED);
         }
   /* A full disk shows up here, not in fprintf's return of each row. */

@@ -17,10 +17,11 @@ extern "C" {
 #define YS_MAX_AXIS_LEN 100000
 
 /* Most grid points one job may have. A ys_table holds 73 bytes per point in
- * memory (and about as much in the NetCDF file), so 10 million points is
- * 0.7 GB on the coordinator; at about 1 ms per point it is also close to 3
- * core-hours, a day's run for a small cluster. Larger sweeps are split into
- * several jobs (e.g. by shear). */
+ * memory (and up to that in the NetCDF file before compression), so 10
+ * million points is 0.7 GB on the coordinator; at the default resolution a
+ * point takes about 4 ms on one core, so it is also some 11 core-hours, a
+ * night's run for a small cluster. Larger sweeps are split into several jobs
+ * (e.g. by shear). */
 #define YS_JOB_MAX_POINTS 10000000
 
 /* One grid axis: strictly increasing, finite values in SI/radians inside

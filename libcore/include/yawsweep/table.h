@@ -46,11 +46,11 @@ typedef struct ys_table {
   size_t n_radial, n_azimuth;
   double u_hub;
   /* added after the first draft: more of the model, for the attributes */
-  double k0;             /* turbine's nominal gain K_0, N m/(rad/s)^2 */
-  double pitch;          /* blade pitch used, rad (the model's or the turbine's) */
-  double xtol_rel;       /* torque-balance tolerance */
-  int maxeval;           /* torque-balance evaluation limit */
-  char created[32];      /* ISO 8601 UTC; set by read, "" for a table in memory */
+  double k0;                 /* turbine's nominal gain K_0, N m/(rad/s)^2 */
+  double pitch;              /* blade pitch used, rad (the model's or the turbine's) */
+  double xtol_rel;           /* torque-balance tolerance */
+  int maxeval;               /* torque-balance evaluation limit */
+  char created[32];          /* ISO 8601 UTC; set by read, "" for a table in memory */
   char software_version[32]; /* yawsweep version that wrote it; set by read */
 } ys_table;
 

@@ -74,7 +74,10 @@ int ys_turbine_builtin(ys_turbine *out);
  * discon: or servodyn:); inline keys override file values. The result is
  * checked with ys_turbine_check().
  * @retval YS_OK, YS_ERR_IO, YS_ERR_PARSE, YS_ERR_RANGE, YS_ERR_NONFINITE,
- *         YS_ERR_NOMEM; `d` names file, line and field. */
+ *         YS_ERR_NOMEM, YS_ERR_UNSUPPORTED (ServoDyn VSContrl != 1, AeroDyn
+ *         InCol_* other than 1, 2, 3), YS_ERR_MISMATCH (ElastoDyn GBRatio
+ *         against DISCON WE_GearboxRatio), YS_ERR_NOT_FOUND (unknown airfoil
+ *         name); `d` names file, line and field. */
 int ys_turbine_load_yaml(const char *path, ys_turbine *out, ys_diag *d);
 
 /* "builtin" gives the built-in turbine, anything else is a YAML path. */

@@ -1,0 +1,280 @@
+/* run.c: `yawsweep run`, the embedded default: one coordinator and N
+ * workers as separate processes of this same executable on the loopback DDS
+ * configuration, on a domain id and discovery tag of their own so that
+ * nothing else on the host (another run, a test) sees them. The coordinator
+ * draws the progress bar; run waits for it, then stops the workers. */
+#include <errno.h>
+#include <limits.h>
+#include <signal.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/types.h>
+#include <sys/wait.h>
+#include <time.h>
+#include <unistd.h>
+
+#include "ys__service.h"
+
+#define WHO          "run"
+#define STOP_GRACE   10.0 /* s for workers to leave after SIGTERM before SIGKILL */
+#define MAX_WORKERS  512
+#define DOMAIN_LO    1
+#define DOMAIN_HI    229 /* highest id whose ports (7400 + 250 d + 2 * 120 + 11) fit */
+
+typedef struct child {
+  pid_t pid;
+  int status;
+  int done;
+} child;
+
+static pid_t spawn(const char *exe, char *const argv[])
+{
+  pid_t pid = fork();
+  if (pid != 0)
+    return pid; /* parent, or -1 */
+  /* The child: the signals run blocks must be deliverable again. */
+  sigset_t none;
+  sigemptyset(&none);
+  sigprocmask(SIG_SETMASK, &none, NULL);
+  execv(exe, argv);
+  fprintf(stderr, "yawsweep run: cannot start %s: %s\n", exe, strerror(errno));
+  _exit(127);
+}
+
+static int reap(child *c, size_t n)
+{
+  int any = 0;
+  for (;;) {
+    int st;
+    pid_t pid = waitpid(-1, &st, WNOHANG);
+    if (pid <= 0)
+      break;
+    for (size_t i = 0; i < n; i++)
+      if (c[i].pid == pid) {
+        c[i].done = 1;
+        c[i].status = st;
+        any = 1;
+      }
+  }
+  return any;
+}
+
+static void signal_all(child *c, size_t n, int sig)
+{
+  for (size_t i = 0; i < n; i++)
+    if (c[i].pid > 0 && !c[i].done)
+      kill(c[i].pid, sig);
+}
+
+static size_t running(const child *c, size_t n)
+{
+  size_t k = 0;
+  for (size_t i = 0; i < n; i++)
+    k += c[i].pid > 0 && !c[i].done;
+  return k;
+}
+
+/* Waits for the set of signals run handles, up to `timeout` seconds. */
+static int wait_signal(double timeout)
+{
+  sigset_t s;
+  sigemptyset(&s);
+  sigaddset(&s, SIGCHLD);
+  sigaddset(&s, SIGTERM);
+  sigaddset(&s, SIGINT);
+  sigaddset(&s, SIGHUP);
+  struct timespec ts = {(time_t)timeout, (long)((timeout - (double)(time_t)timeout) * 1e9)};
+  int sig = sigtimedwait(&s, NULL, &ts);
+  return sig < 0 ? 0 : sig;
+}
+
+static void stop_workers(child *w, size_t n)
+{
+  signal_all(w, n, SIGTERM);
+  double deadline = ys__now() + STOP_GRACE;
+  while (running(w, n) > 0 && ys__now() < deadline) {
+    wait_signal(0.1);
+    reap(w, n);
+  }
+  if (running(w, n) > 0) {
+    ys__log(1, WHO, "%zu worker%s did not stop; killing", running(w, n),
+            running(w, n) == 1 ? "" : "s");
+    signal_all(w, n, SIGKILL);
+    while (running(w, n) > 0) {
+      wait_signal(0.1);
+      reap(w, n);
+    }
+  }
+}
+
+int ys__run_main(const ys__run_opts *o)
+{
+  char exe[PATH_MAX], output[PATH_MAX], tag[128], dom[16], desc[PATH_MAX + 64];
+  char cfg[PATH_MAX];
+  ys_job job;
+  ys_diag d;
+  int rc;
+
+  /* The job is read and checked here first: a bad job fails before any
+   * process starts. */
+  memset(&job, 0, sizeof(job));
+  ys_diag_clear(&d);
+  rc = o->job_file ? ys_job_load_yaml(o->job_file, &job, &d) : ys_job_demo(&job);
+  if (rc != YS_OK) {
+    char msg[1400];
+    ys__err(WHO, "%s", d.msg[0] ? ys_diag_format(&d, msg, sizeof(msg)) : ys_strerror(rc));
+    return 1;
+  }
+  if (o->output != NULL)
+    ys__strlcpy(output, o->output, sizeof(output));
+  else if (job.output[0] != '\0')
+    ys__strlcpy(output, job.output, sizeof(output));
+  else
+    snprintf(output, sizeof(output), "%s.nc", job.name);
+  size_t points = ys_job_points(&job);
+  ys_job_free(&job);
+
+  ssize_t len = readlink("/proc/self/exe", exe, sizeof(exe) - 1);
+  if (o->self != NULL)
+    ys__strlcpy(exe, o->self, sizeof(exe));
+  else if (len > 0)
+    exe[len] = '\0';
+  else {
+    ys__err(WHO, "cannot find this executable: %s", strerror(errno));
+    return 1;
+  }
+
+  /* A fresh domain id and a discovery tag of our own. */
+  ys__dds_opts dds = o->dds;
+  unsigned seed = (unsigned)getpid() ^ (unsigned)time(NULL);
+  srand(seed);
+  if (dds.domain < 0)
+    dds.domain = DOMAIN_LO + rand() % (DOMAIN_HI - DOMAIN_LO + 1);
+  if (dds.tag == NULL) {
+    char host[40];
+    ys__hostname(host, sizeof(host));
+    snprintf(tag, sizeof(tag), "yawsweep-run-%s-%ld-%x", host, (long)getpid(), (unsigned)rand());
+    dds.tag = tag;
+  }
+  dds.ignore_env = 1; /* the loopback file (or --dds-config), never the caller's */
+  if (ys__dds_configure(&dds, desc, sizeof(desc), cfg, sizeof(cfg)) != YS_OK)
+    return 1;
+  snprintf(dom, sizeof(dom), "%d", dds.domain);
+
+  unsigned n_workers = o->workers;
+  if (n_workers == 0) {
+    long cores = sysconf(_SC_NPROCESSORS_ONLN);
+    n_workers = cores > 0 ? (unsigned)cores : 1;
+  }
+  if (n_workers > MAX_WORKERS)
+    n_workers = MAX_WORKERS;
+  ys__log(1, WHO, "%zu points, %u worker%s, DDS domain %s on %s", points, n_workers,
+          n_workers == 1 ? "" : "s", dom, desc);
+
+  /* run takes its signals synchronously (sigtimedwait), children get the
+   * default dispositions back before exec. */
+  sigset_t s;
+  sigemptyset(&s);
+  sigaddset(&s, SIGCHLD);
+  sigaddset(&s, SIGTERM);
+  sigaddset(&s, SIGINT);
+  sigaddset(&s, SIGHUP);
+  sigprocmask(SIG_BLOCK, &s, NULL);
+
+  child *w = calloc(n_workers, sizeof(*w));
+  child coord = {0, 0, 0};
+  int exit_code = 1;
+  if (w == NULL)
+    return 1;
+  /* The children find the configuration (and tag) in CYCLONEDDS_URI, which
+   * ys__dds_configure set in our environment. */
+  for (unsigned i = 0; i < n_workers; i++) {
+    char id[64];
+    snprintf(id, sizeof(id), "run%ld-w%u", (long)getpid(), i + 1);
+    char *argv[] = {exe, "worker", "--domain", dom, "--id", id, "--quiet", "--drain", "2", NULL};
+    w[i].pid = spawn(exe, argv);
+    if (w[i].pid < 0) {
+      ys__err(WHO, "cannot start worker %u: %s", i + 1, strerror(errno));
+      goto stop;
+    }
+  }
+  {
+    const char *progress = o->progress > 0 ? "always" : o->progress == 0 ? "never" : "auto";
+    char *argv[16];
+    int k = 0;
+    argv[k++] = exe;
+    argv[k++] = "coordinator";
+    if (o->job_file != NULL)
+      argv[k++] = (char *)o->job_file;
+    else
+      argv[k++] = "--demo";
+    argv[k++] = "--domain";
+    argv[k++] = dom;
+    argv[k++] = "--output";
+    argv[k++] = output;
+    argv[k++] = "--progress";
+    argv[k++] = (char *)progress;
+    if (ys__verbosity == 0)
+      argv[k++] = "--quiet";
+    else if (ys__verbosity >= 2)
+      argv[k++] = "--verbose";
+    argv[k] = NULL;
+    coord.pid = spawn(exe, argv);
+    if (coord.pid < 0) {
+      ys__err(WHO, "cannot start the coordinator: %s", strerror(errno));
+      goto stop;
+    }
+  }
+
+  for (;;) {
+    int sig = wait_signal(0.5);
+    reap(&coord, 1);
+    reap(w, n_workers);
+    if (sig == SIGTERM || sig == SIGINT || sig == SIGHUP) {
+      ys__log(1, WHO, "stopping (signal %d)", sig);
+      signal_all(&coord, 1, SIGTERM);
+      while (!coord.done) {
+        wait_signal(0.1);
+        reap(&coord, 1);
+      }
+      break;
+    }
+    if (coord.done)
+      break;
+    if (running(w, n_workers) == 0) {
+      ys__err(WHO, "every worker has exited; stopping the coordinator");
+      signal_all(&coord, 1, SIGTERM);
+      while (!coord.done) {
+        wait_signal(0.1);
+        reap(&coord, 1);
+      }
+      coord.status = 1 << 8;
+      break;
+    }
+  }
+  if (coord.done && WIFEXITED(coord.status) && WEXITSTATUS(coord.status) == 0)
+    exit_code = 0;
+
+stop:
+  stop_workers(w, n_workers);
+  if (!coord.done && coord.pid > 0) {
+    signal_all(&coord, 1, SIGTERM);
+    while (!coord.done) {
+      wait_signal(0.1);
+      reap(&coord, 1);
+    }
+  }
+  for (unsigned i = 0; i < n_workers; i++)
+    if (w[i].done && !(WIFEXITED(w[i].status) && WEXITSTATUS(w[i].status) == 0) &&
+        !(WIFSIGNALED(w[i].status) && WTERMSIG(w[i].status) == SIGTERM))
+      ys__log(1, WHO, "worker %u ended with status %d", i + 1, w[i].status);
+  free(w);
+  if (exit_code == 0) {
+    char abs[PATH_MAX];
+    printf("table: %s\n", realpath(output, abs) != NULL ? abs : output);
+  } else {
+    ys__err(WHO, "the sweep did not complete");
+  }
+  return exit_code;
+}

@@ -1,0 +1,9 @@
+/* main.c: yawsweep-worker, the worker alone (the same as `yawsweep worker`),
+ * for compute hosts that need nothing else. */
+#include "service.h"
+
+int main(int argc, char **argv)
+{
+  argv[0] = "worker";
+  return ys_cli_worker(argc, argv);
+}
