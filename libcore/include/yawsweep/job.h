@@ -19,7 +19,7 @@ extern "C" {
 /* Most grid points one job may have. A ys_table holds 73 bytes per point in
  * memory (and up to that in the NetCDF file before compression), so 10
  * million points is 0.7 GB on the coordinator; at the default resolution a
- * point takes about 4 ms on one core, so it is also some 11 core-hours, a
+ * point takes about 2.5 ms on one core, so it is also some 7 core-hours, a
  * night's run for a small cluster. Larger sweeps are split into several jobs
  * (e.g. by shear). */
 #define YS_JOB_MAX_POINTS 10000000
@@ -41,7 +41,8 @@ typedef struct ys_job {
   ys_axis yaw;             /* hub-height yaw misalignment, rad, in (-pi/2, pi/2) */
   ys_axis gain;            /* yawed gain: relative k, or absolute N m/(rad/s)^2 */
   int gain_relative;       /* 1: gain axis holds k = K_gamma/K_0 */
-  char output[1024];       /* NetCDF table path ("" = <name>.nc) */
+  char output[1024];       /* NetCDF table path; the loader fills in the
+                              default <name>.nc ("" = that) */
   char csv_output[1024];   /* CSV export path, "" = none */
 } ys_job;
 
@@ -71,7 +72,7 @@ int ys_job_load_yaml(const char *path, ys_job *out, ys_diag *d);
 /* The built-in demo job "demo": builtin turbine, default model, shear
  * {0, 0.15, 0.3}, veer {0, 10, 20} deg, yaw -30:30:2 deg, relative gain
  * {0.8, 1.0, 1.2}; output demo.nc in the current folder.
- * @retval YS_OK, YS_ERR_NOMEM */
+ * @retval YS_OK, YS_ERR_NOMEM, YS_ERR_INVAL (NULL) */
 int ys_job_demo(ys_job *out);
 
 /* Frees the axes and the turbine and zeroes the job; NULL allowed. */

@@ -99,7 +99,9 @@ int ys_table_compute_local(ys_table *t, const ys_job *job);
  * rotor_speed_ratio, torque_ratio, thrust_ratio, status, ...; attributes with
  * conventions, turbine name and hash, model, version, time) to a temporary
  * name beside `path` and renames it into place.
- * @retval YS_OK, YS_ERR_IO (d names the path and NetCDF's message) */
+ * The caller serialises NetCDF calls: HDF5 is not thread-safe as packaged.
+ * @retval YS_OK, YS_ERR_IO (d names the path and NetCDF's message),
+ *         YS_ERR_NOMEM, YS_ERR_INVAL */
 int ys_table_write_netcdf(const ys_table *t, const char *path, ys_diag *d);
 
 /* Reads a table written by ys_table_write_netcdf(): checks that the four
@@ -107,7 +109,7 @@ int ys_table_write_netcdf(const ys_table *t, const char *path, ys_diag *d);
  * missing or wrong one in `field`), that the axes are finite and strictly
  * increasing, and reads the identifying attributes back. Cells whose status
  * is YS_CELL_NOT_COMPUTED come back with filled 0. On failure *t owns
- * nothing. @retval YS_OK, YS_ERR_IO (cannot open or read), YS_ERR_PARSE
+ * nothing. @retval YS_OK, YS_ERR_INVAL, YS_ERR_IO (cannot open or read), YS_ERR_PARSE
  * (dimension, variable or attribute missing or misshapen), YS_ERR_RANGE
  * (axis not increasing, table too large), YS_ERR_NONFINITE, YS_ERR_NOMEM */
 int ys_table_read_netcdf(const char *path, ys_table *t, ys_diag *d);
@@ -116,7 +118,7 @@ int ys_table_read_netcdf(const char *path, ys_table *t, ys_diag *d);
  * shear,veer_deg,yaw_deg,gain,power_ratio,rotor_speed_ratio,torque_ratio,
  * thrust_ratio,omega,power,status; numbers as %.17g (NaN as "nan"), angles
  * in degrees. Written beside `path` and renamed into place like the NetCDF.
- * @retval YS_OK, YS_ERR_IO */
+ * @retval YS_OK, YS_ERR_IO, YS_ERR_NOMEM, YS_ERR_INVAL */
 int ys_table_write_csv(const ys_table *t, const char *path, ys_diag *d);
 
 #ifdef __cplusplus
