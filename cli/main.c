@@ -186,15 +186,22 @@ static void usage(FILE *f, const char *verb)
 
 static int parse_opts(int argc, char **argv, cli_opts *o, int curve)
 {
-  static const struct option longopts[] = {
-      {"turbine", required_argument, NULL, 't'},   {"shear", required_argument, NULL, 's'},
-      {"veer", required_argument, NULL, 'v'},      {"profile", required_argument, NULL, 'p'},
-      {"yaw", required_argument, NULL, 'y'},       {"gain", required_argument, NULL, 'g'},
-      {"gain-abs", required_argument, NULL, 'G'},  {"rotor-speed", required_argument, NULL, 'r'},
-      {"induction", required_argument, NULL, 'i'}, {"wind-speed", required_argument, NULL, 'u'},
-      {"pitch", required_argument, NULL, 'P'},     {"radial", required_argument, NULL, 'R'},
-      {"azimuth", required_argument, NULL, 'A'},   {"format", required_argument, NULL, 'f'},
-      {"help", no_argument, NULL, 'h'},            {NULL, 0, NULL, 0}};
+  static const struct option longopts[] = {{"turbine", required_argument, NULL, 't'},
+                                           {"shear", required_argument, NULL, 's'},
+                                           {"veer", required_argument, NULL, 'v'},
+                                           {"profile", required_argument, NULL, 'p'},
+                                           {"yaw", required_argument, NULL, 'y'},
+                                           {"gain", required_argument, NULL, 'g'},
+                                           {"gain-abs", required_argument, NULL, 'G'},
+                                           {"rotor-speed", required_argument, NULL, 'r'},
+                                           {"induction", required_argument, NULL, 'i'},
+                                           {"wind-speed", required_argument, NULL, 'u'},
+                                           {"pitch", required_argument, NULL, 'P'},
+                                           {"radial", required_argument, NULL, 'R'},
+                                           {"azimuth", required_argument, NULL, 'A'},
+                                           {"format", required_argument, NULL, 'f'},
+                                           {"help", no_argument, NULL, 'h'},
+                                           {NULL, 0, NULL, 0}};
   memset(o, 0, sizeof(*o));
   o->turbine = "builtin";
   o->gain = 1.0;
@@ -366,10 +373,10 @@ static void print_csv_row(double yaw_deg, const ys_point *pt, const char *ind, c
   const ys_state *a = &pt->aligned, *y = &pt->yawed;
   printf("%.17g,%.17g,%.17g,%.17g,%.17g,%s,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,"
          "%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%d,%s,%s\n",
-         yaw_deg, pt->power_ratio, pt->rotor_speed_ratio, pt->torque_ratio,
-         pt->thrust_ratio, status_word(pt->info.status), a->omega, y->omega, a->tsr, y->tsr,
-         a->power, y->power, a->torque, y->torque, a->thrust, y->thrust, a->cp, y->cp, a->ct,
-         y->ct, a->gain, y->gain, pt->info.n_eval, ind, spd);
+         yaw_deg, pt->power_ratio, pt->rotor_speed_ratio, pt->torque_ratio, pt->thrust_ratio,
+         status_word(pt->info.status), a->omega, y->omega, a->tsr, y->tsr, a->power, y->power,
+         a->torque, y->torque, a->thrust, y->thrust, a->cp, y->cp, a->ct, y->ct, a->gain, y->gain,
+         pt->info.n_eval, ind, spd);
 }
 
 static void print_json_state(const char *name, const ys_state *s)
@@ -439,9 +446,9 @@ static int cmd_point_curve(int argc, char **argv)
     /* Name the option rather than the model field. */
     static const struct {
       const char *field, *opt;
-    } map[] = {{"n_radial", "--radial"},       {"n_azimuth", "--azimuth"},
-               {"induction", "--induction"},   {"wind_speed", "--wind-speed"},
-               {"pitch", "--pitch"},           {"rotor_speed", "--rotor-speed"}};
+    } map[] = {{"n_radial", "--radial"},     {"n_azimuth", "--azimuth"},
+               {"induction", "--induction"}, {"wind_speed", "--wind-speed"},
+               {"pitch", "--pitch"},         {"rotor_speed", "--rotor-speed"}};
     const char *opt = d.field;
     for (size_t i = 0; i < sizeof(map) / sizeof(map[0]); i++)
       if (strcmp(map[i].field, d.field) == 0)
@@ -493,8 +500,7 @@ static int cmd_point_curve(int argc, char **argv)
     json_str(stdout, ind);
     printf(", \"rotor_speed\": ");
     json_str(stdout, spd);
-    printf(", \"wind_speed\": %.17g, \"gain\": %.17g, \"gain0\": %.17g", o.model.u_hub, gain,
-           t.k0);
+    printf(", \"wind_speed\": %.17g, \"gain\": %.17g, \"gain0\": %.17g", o.model.u_hub, gain, t.k0);
     printf(", \"resolution\": {\"radial\": %zu, \"azimuth\": %zu}", o.model.n_radial,
            o.model.n_azimuth);
     printf(", \"profile\": {\"shear_fit\": ");
@@ -503,14 +509,13 @@ static int cmd_point_curve(int argc, char **argv)
     json_num(stdout, rotor_veer / DEG);
     printf("}, \"points\": [");
   } else {
-    printf("# turbine %s; induction %s; rotor speed %s; u_h %g m/s; gain %.6g (K_0 %.6g)\n",
-           t.name, ind, spd, o.model.u_hub, gain, t.k0);
+    printf("# turbine %s; induction %s; rotor speed %s; u_h %g m/s; gain %.6g (K_0 %.6g)\n", t.name,
+           ind, spd, o.model.u_hub, gain, t.k0);
     printf("# profile: shear (fit over rotor) %.4f, veer across rotor %.3f deg; resolution "
            "%zu x %zu\n",
            fitted_shear, rotor_veer / DEG, o.model.n_radial, o.model.n_azimuth);
     if (curve)
-      printf("%8s %10s %10s %10s %10s  %s\n", "yaw_deg", "P_r", "Omega_r", "T_r", "F_r",
-             "status");
+      printf("%8s %10s %10s %10s %10s  %s\n", "yaw_deg", "P_r", "Omega_r", "T_r", "F_r", "status");
   }
   int failed = 0;
   for (size_t i = 0; i < n; i++) {

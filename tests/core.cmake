@@ -8,4 +8,4 @@ ys_add_cmocka_test(test_core SOURCES test_core.c TIMEOUT 300 CASES
   convergence_builtin convergence_nrel
   cp_bem_nrel
   torque_balance_bracket_builtin torque_balance_bracket_nrel
-  torque_balance_no_root prescribed_speeds)
+  torque_balance_no_root prescribed_speeds polar_index_matches_bisection)

@@ -11,8 +11,9 @@
 #include "yawsweep/rotor.h"
 #include "yawsweep/solve.h"
 #include "yawsweep/turbine.h"
+#include "ys__rotor.h"
 
-#define DEG (M_PI / 180.0)
+#define DEG       (M_PI / 180.0)
 #define NREL_YAML YS_SOURCE_DIR "/examples/turbines/nrel5mw.yaml"
 
 /* The torque balance holds to RESID_TOL = 1e-7 relative (solve.c), so
@@ -167,7 +168,7 @@ static void check_mirror(which_turbine w)
   fixture_init(&f, w, 0, 0);
   const double zh = f.t.z_hub;
   const double d[] = {-70.0, -45.0, -20.0, 0.0, 20.0, 45.0, 70.0};
-  const double u[] = {6.1, 6.9, 7.6, 8.0, 8.7, 9.1, 9.8};   /* sheared, not a power law */
+  const double u[] = {6.1, 6.9, 7.6, 8.0, 8.7, 9.1, 9.8};      /* sheared, not a power law */
   const double a[] = {-11.0, -8.0, -2.0, 0.0, 5.0, 9.0, 17.0}; /* veering, not linear */
   double z[7], um[7], am[7];
   for (size_t i = 0; i < 7; i++) {
@@ -292,7 +293,8 @@ static void check_convergence(which_turbine w)
     ys_profile p = ys_profile_power_law(prof[i][0], prof[i][1] * DEG);
     for (double yaw = -30.0; yaw <= 30.0; yaw += 10.0) {
       for (double k = 0.8; k <= 1.21; k += 0.4) {
-        const double e = fabs(solve(&lo, &p, yaw, k).power_ratio - solve(&hi, &p, yaw, k).power_ratio);
+        const double e =
+            fabs(solve(&lo, &p, yaw, k).power_ratio - solve(&hi, &p, yaw, k).power_ratio);
         if (e > worst)
           worst = e;
       }
@@ -442,7 +444,38 @@ static void prescribed_speeds(void **s)
   fixture_fini(&f);
 }
 
+/* The rotor's binned polar lookup finds the same segment, so the same bits,
+ * as the bisection of ys_polar_eval, at table points, between them and
+ * outside the table. */
+static void polar_index_matches_bisection(void **s)
+{
+  (void)s;
+  fixture f;
+  fixture_init(&f, T_BUILTIN, 8, 4);
+  for (size_t ip = 0; ip < f.t.n_polars; ip++) {
+    const ys_polar *p = &f.t.polars[ip];
+    ys__station st = {.pa = ip, .pb = ip, .w = 0.0};
+    unsigned seed = 12345u + (unsigned)ip;
+    for (int i = 0; i < 20000; i++) {
+      double aoa;
+      if (i < (int)p->n)
+        aoa = p->alpha[i]; /* exactly on the table points */
+      else {
+        seed = seed * 1103515245u + 12345u;
+        aoa = -M_PI + 2.0 * M_PI * (double)(seed >> 8) / (double)(1u << 24);
+      }
+      double cl1, cd1, cl2, cd2;
+      ys_polar_eval(p, aoa, &cl1, &cd1);
+      ys__station_coeffs(f.rotor, &st, aoa, &cl2, &cd2);
+      assert_memory_equal(&cl1, &cl2, sizeof(double));
+      assert_memory_equal(&cd1, &cd2, sizeof(double));
+    }
+  }
+  fixture_fini(&f);
+}
+
 static const struct CMUnitTest tests[] = {
+    cmocka_unit_test(polar_index_matches_bisection),
     cmocka_unit_test(identity_k1_builtin),
     cmocka_unit_test(identity_k1_nrel),
     cmocka_unit_test(identity_uniform_veer_builtin),

@@ -60,7 +60,7 @@ static inline int ys_ref_available(void)
 #define YS_REQUIRE_REF()                                                                           \
   do {                                                                                             \
     if (!ys_ref_available()) {                                                                     \
-      fprintf(stderr, "SKIP: reference data not found at %s (../shared/reference/nrel5mw)\n",     \
+      fprintf(stderr, "SKIP: reference data not found at %s (../shared/reference/nrel5mw)\n",      \
               YS_REF_DIR);                                                                         \
       exit(YS_SKIP_CODE);                                                                          \
     }                                                                                              \

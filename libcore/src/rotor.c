@@ -7,16 +7,68 @@
 
 #include "ys__rotor.h"
 
+/* Bins per table segment of the polar index. */
+#define POLAR_BINS_PER_ROW 4
+
+static int polar_index_init(ys__polar_index *ix, const ys_polar *p)
+{
+  const size_t n = p->n;
+  ix->n_bins = POLAR_BINS_PER_ROW * (n - 1);
+  ix->a0 = p->alpha[0];
+  ix->inv_h = (double)ix->n_bins / (p->alpha[n - 1] - p->alpha[0]);
+  ix->start = malloc((ix->n_bins + 1) * sizeof(size_t));
+  if (ix->start == NULL)
+    return YS_ERR_NOMEM;
+  size_t lo = 0;
+  for (size_t b = 0; b <= ix->n_bins; b++) {
+    /* The last segment whose start is at or below the bin's lowest angle
+     * (computed as the lookup computes bins, so rounding agrees). */
+    while (lo + 2 < n && (size_t)((p->alpha[lo + 1] - ix->a0) * ix->inv_h) < b)
+      lo++;
+    ix->start[b] = lo;
+  }
+  return YS_OK;
+}
+
+/* Same result as ys_polar_eval, bit for bit. */
+static void polar_lookup(const ys_polar *p, const ys__polar_index *ix, double aoa, double *cl,
+                         double *cd)
+{
+  const size_t n = p->n;
+  if (aoa <= p->alpha[0]) {
+    *cl = p->cl[0];
+    *cd = p->cd[0];
+    return;
+  }
+  if (aoa >= p->alpha[n - 1]) {
+    *cl = p->cl[n - 1];
+    *cd = p->cd[n - 1];
+    return;
+  }
+  size_t b = (size_t)((aoa - ix->a0) * ix->inv_h);
+  if (b > ix->n_bins)
+    b = ix->n_bins;
+  size_t lo = ix->start[b];
+  while (lo > 0 && p->alpha[lo] > aoa)
+    lo--;
+  while (lo + 2 < n && p->alpha[lo + 1] <= aoa)
+    lo++;
+  const size_t hi = lo + 1;
+  const double w = (aoa - p->alpha[lo]) / (p->alpha[hi] - p->alpha[lo]);
+  *cl = p->cl[lo] + w * (p->cl[hi] - p->cl[lo]);
+  *cd = p->cd[lo] + w * (p->cd[hi] - p->cd[lo]);
+}
+
 void ys__station_coeffs(const ys_rotor *rotor, const ys__station *s, double aoa, double *cl,
                         double *cd)
 {
   /* Polars span [-pi, pi]; bring any angle into that period first. */
   if (aoa < -M_PI || aoa >= M_PI)
     aoa -= 2.0 * M_PI * floor((aoa + M_PI) / (2.0 * M_PI));
-  ys_polar_eval(&rotor->polars[s->pa], aoa, cl, cd);
+  polar_lookup(&rotor->polars[s->pa], &rotor->pidx[s->pa], aoa, cl, cd);
   if (s->w > 0.0) {
     double cl2, cd2;
-    ys_polar_eval(&rotor->polars[s->pb], aoa, &cl2, &cd2);
+    polar_lookup(&rotor->polars[s->pb], &rotor->pidx[s->pb], aoa, &cl2, &cd2);
     *cl += s->w * (cl2 - *cl);
     *cd += s->w * (cd2 - *cd);
   }
@@ -74,12 +126,15 @@ static int rotor_new(const ys_turbine *t, size_t n_radial, size_t n_azimuth, con
   rt->cos_th = calloc(n_azimuth, sizeof(double));
   rt->sin_th = calloc(n_azimuth, sizeof(double));
   rt->polars = calloc(t->n_polars, sizeof(ys_polar));
-  if (!rt->st || !rt->radii || !rt->cos_th || !rt->sin_th || !rt->polars)
+  rt->pidx = calloc(t->n_polars, sizeof(ys__polar_index));
+  if (!rt->st || !rt->radii || !rt->cos_th || !rt->sin_th || !rt->polars || !rt->pidx)
     goto err_alloc;
   for (size_t i = 0; i < t->n_polars; i++) {
     if (ys_polar_copy(&rt->polars[i], &t->polars[i]) != YS_OK)
       goto err_alloc;
     rt->n_polars = i + 1;
+    if (polar_index_init(&rt->pidx[i], &rt->polars[i]) != YS_OK)
+      goto err_alloc;
   }
 
   for (size_t j = 0; j < n_radial; j++) {
@@ -169,6 +224,10 @@ void ys_rotor_destroy(ys_rotor *rt)
     for (size_t i = 0; i < rt->n_polars; i++)
       ys_polar_free(&rt->polars[i]);
   free(rt->polars);
+  if (rt->pidx)
+    for (size_t i = 0; i < rt->n_polars; i++)
+      free(rt->pidx[i].start);
+  free(rt->pidx);
   free(rt->st);
   free(rt->radii);
   free(rt->cos_th);

@@ -41,8 +41,8 @@ void ys_model_default(ys_model *m)
 int ys_model_check(const ys_model *m, const char *where, ys_diag *d)
 {
   if (m->n_radial < 4 || m->n_radial > YS_MAX_N_RADIAL)
-    return ys_diag_set(d, YS_ERR_RANGE, where, 0, "n_radial", "%zu is outside [4, %d]",
-                       m->n_radial, YS_MAX_N_RADIAL);
+    return ys_diag_set(d, YS_ERR_RANGE, where, 0, "n_radial", "%zu is outside [4, %d]", m->n_radial,
+                       YS_MAX_N_RADIAL);
   if (m->n_azimuth < 4 || m->n_azimuth > YS_MAX_N_AZIMUTH)
     return ys_diag_set(d, YS_ERR_RANGE, where, 0, "n_azimuth", "%zu is outside [4, %d]",
                        m->n_azimuth, YS_MAX_N_AZIMUTH);
@@ -70,8 +70,8 @@ int ys_model_check(const ys_model *m, const char *where, ys_diag *d)
     if (!isfinite(m->speed_value))
       return ys_diag_set(d, YS_ERR_NONFINITE, where, 0, "rotor_speed", "ratio is not finite");
     if (!(m->speed_value > 0.0 && m->speed_value <= 2.0))
-      return ys_diag_set(d, YS_ERR_RANGE, where, 0, "rotor_speed",
-                         "ratio %g is outside (0, 2]", m->speed_value);
+      return ys_diag_set(d, YS_ERR_RANGE, where, 0, "rotor_speed", "ratio %g is outside (0, 2]",
+                         m->speed_value);
     break;
   case YS_SPEED_MEASURED:
     if (!isfinite(m->speed_value))
@@ -89,8 +89,7 @@ int ys_model_check(const ys_model *m, const char *where, ys_diag *d)
     return ys_diag_set(d, YS_ERR_RANGE, where, 0, "xtol_rel", "%g is outside (0, 0.01]",
                        m->xtol_rel);
   if (m->maxeval < 10 || m->maxeval > 1000000)
-    return ys_diag_set(d, YS_ERR_RANGE, where, 0, "maxeval", "%d is outside [10, 1e6]",
-                       m->maxeval);
+    return ys_diag_set(d, YS_ERR_RANGE, where, 0, "maxeval", "%d is outside [10, 1e6]", m->maxeval);
   return YS_OK;
 }
 
@@ -168,8 +167,7 @@ static int loads_at(ys_case *c, double omega, ys_loads *l)
   return ys_rotor_loads(c->rt, c->field, c->m.u_hub, omega, c->pitch, c->a, NULL, l);
 }
 
-static void fill_state(const ys_case *c, double omega, const ys_loads *l, double gain,
-                       ys_state *s)
+static void fill_state(const ys_case *c, double omega, const ys_loads *l, double gain, ys_state *s)
 {
   const double q = 0.5 * ys_rotor_density(c->rt) * ys_rotor_area(c->rt);
   const double u = c->m.u_hub;
@@ -264,8 +262,7 @@ static int torque_balance(ys_case *c, double gain, double guess, double *omega_o
       if (xb > hi_lim) {
         rc = YS_ERR_NO_ROOT;
         snprintf(info->reason, sizeof(info->reason),
-                 "no root: aerodynamic torque exceeds K Omega^2 up to tip-speed ratio %g",
-                 TSR_MAX);
+                 "no root: aerodynamic torque exceeds K Omega^2 up to tip-speed ratio %g", TSR_MAX);
         goto out;
       }
       if ((rc = residual(&t, xb, &rb)) != YS_OK)
@@ -279,8 +276,7 @@ static int torque_balance(ys_case *c, double gain, double guess, double *omega_o
       if (xa < lo_lim) {
         rc = YS_ERR_NO_ROOT;
         snprintf(info->reason, sizeof(info->reason),
-                 "no root: aerodynamic torque below K Omega^2 down to tip-speed ratio %g",
-                 TSR_MIN);
+                 "no root: aerodynamic torque below K Omega^2 down to tip-speed ratio %g", TSR_MIN);
         goto out;
       }
       if ((rc = residual(&t, xa, &ra)) != YS_OK)
@@ -321,8 +317,8 @@ static int torque_balance(ys_case *c, double gain, double guess, double *omega_o
   }
   if (!isfinite(t.best_r)) {
     rc = YS_ERR_SOLVER;
-    snprintf(info->reason, sizeof(info->reason), "NLopt %d (%s%s) without a usable point",
-             (int)nr, nlopt_why(nr), errmsg);
+    snprintf(info->reason, sizeof(info->reason), "NLopt %d (%s%s) without a usable point", (int)nr,
+             nlopt_why(nr), errmsg);
     goto out;
   }
   /* NLopt's answer and the best point seen are the same point unless NLopt
@@ -335,8 +331,8 @@ static int torque_balance(ys_case *c, double gain, double guess, double *omega_o
              nlopt_why(nr), (int)nr, info->residual);
   } else if (nr == NLOPT_MAXEVAL_REACHED) {
     rc = YS_ERR_MAXEVAL;
-    snprintf(info->reason, sizeof(info->reason),
-             "evaluation limit %d reached at residual %.1e", c->m.maxeval, info->residual);
+    snprintf(info->reason, sizeof(info->reason), "evaluation limit %d reached at residual %.1e",
+             c->m.maxeval, info->residual);
   } else {
     rc = YS_ERR_SOLVER;
     snprintf(info->reason, sizeof(info->reason), "NLopt %d (%s%s) stopped at residual %.1e",

@@ -17,6 +17,16 @@ typedef struct ys__station {
   double kload; /* 1/2 rho c dr B / n_azimuth: force per unit W^2 coefficient */
 } ys__station;
 
+/* Uniform bins over a polar's angle range, each holding the first table
+ * segment that can contain an angle in the bin: a lookup is one division and
+ * a short forward scan instead of a bisection, and finds the same segment
+ * (so the same bits) as ys_polar_eval. */
+typedef struct ys__polar_index {
+  double a0, inv_h; /* first angle, bins per radian */
+  size_t n_bins;
+  size_t *start; /* n_bins + 1 */
+} ys__polar_index;
+
 struct ys_rotor {
   int n_blades;
   double r_tip, r_hub, z_hub, rho;
@@ -28,6 +38,7 @@ struct ys_rotor {
   double *sin_th;   /* sin(theta_k) */
   size_t n_polars;
   ys_polar *polars; /* owned copies */
+  ys__polar_index *pidx; /* one per polar */
 };
 
 /* C_L, C_D of station s at angle of attack aoa (rad, any value: wrapped to

@@ -22,24 +22,24 @@ typedef enum ys_induction_kind {
 } ys_induction_kind;
 
 typedef enum ys_speed_mode {
-  YS_SPEED_TORQUE = 0,   /* torque balance with the yawed gain K_gamma */
-  YS_SPEED_COS = 1,      /* Omega_r = cos(gamma) */
-  YS_SPEED_RATIO = 2,    /* Omega_r = speed_value */
-  YS_SPEED_MEASURED = 3  /* Omega_gamma = speed_value, rad/s */
+  YS_SPEED_TORQUE = 0,  /* torque balance with the yawed gain K_gamma */
+  YS_SPEED_COS = 1,     /* Omega_r = cos(gamma) */
+  YS_SPEED_RATIO = 2,   /* Omega_r = speed_value */
+  YS_SPEED_MEASURED = 3 /* Omega_gamma = speed_value, rad/s */
 } ys_speed_mode;
 
 typedef struct ys_model {
   ys_induction_kind induction;
-  double induction_a;  /* the constant a, used when induction == CONSTANT */
-  int bem_tangential;  /* BEM mode only: also hold a'(r) (default 1) */
-  size_t n_radial;     /* YS_DEFAULT_N_RADIAL */
-  size_t n_azimuth;    /* YS_DEFAULT_N_AZIMUTH */
+  double induction_a; /* the constant a, used when induction == CONSTANT */
+  int bem_tangential; /* BEM mode only: also hold a'(r) (default 1) */
+  size_t n_radial;    /* YS_DEFAULT_N_RADIAL */
+  size_t n_azimuth;   /* YS_DEFAULT_N_AZIMUTH */
   ys_speed_mode speed_mode;
-  double speed_value;  /* ratio (RATIO) or rad/s (MEASURED) */
-  double u_hub;        /* hub-height wind speed, m/s (default 8) */
-  double pitch;        /* blade pitch, rad; NAN = the turbine's */
-  double xtol_rel;     /* torque balance: relative tolerance on Omega */
-  int maxeval;         /* torque balance: NLopt evaluation limit */
+  double speed_value; /* ratio (RATIO) or rad/s (MEASURED) */
+  double u_hub;       /* hub-height wind speed, m/s (default 8) */
+  double pitch;       /* blade pitch, rad; NAN = the turbine's */
+  double xtol_rel;    /* torque balance: relative tolerance on Omega */
+  int maxeval;        /* torque balance: NLopt evaluation limit */
 } ys_model;
 
 /* The defaults: constant a = 1/3, torque balance, 8 m/s, default resolution,
@@ -73,14 +73,14 @@ typedef struct ys_state {
  * message are kept. For prescribed speeds, status is YS_OK and n_eval 1. */
 typedef struct ys_solve_info {
   int status;
-  int nlopt_result;  /* nlopt_result, 0 if NLopt was not called */
-  int n_eval;        /* torque evaluations, bracketing included */
-  double residual;   /* (T_aero - K Omega^2) / (K Omega^2) at the answer */
-  char reason[128];  /* e.g. "converged: xtol_rel reached" */
+  int nlopt_result; /* nlopt_result, 0 if NLopt was not called */
+  int n_eval;       /* torque evaluations, bracketing included */
+  double residual;  /* (T_aero - K Omega^2) / (K Omega^2) at the answer */
+  char reason[128]; /* e.g. "converged: xtol_rel reached" */
 } ys_solve_info;
 
 typedef struct ys_point {
-  double yaw;  /* hub-height yaw misalignment, rad */
+  double yaw; /* hub-height yaw misalignment, rad */
   ys_state aligned, yawed;
   double power_ratio;       /* P_r = P_gamma / P_0 */
   double rotor_speed_ratio; /* Omega_r */
@@ -97,8 +97,9 @@ typedef struct ys_case ys_case;
 
 /* @retval YS_OK, YS_ERR_NOMEM, YS_ERR_RANGE (bad model), or the aligned
  *         solve's failure (also in *ref_info when given) */
-int ys_case_create(const ys_rotor *rotor, double k0 /* K_0, usually ys_rotor_gain() */, const ys_model *m, const ys_profile *p,
-                   ys_case **out, ys_solve_info *ref_info /* NULL if not needed */);
+int ys_case_create(const ys_rotor *rotor, double k0 /* K_0, usually ys_rotor_gain() */,
+                   const ys_model *m, const ys_profile *p, ys_case **out,
+                   ys_solve_info *ref_info /* NULL if not needed */);
 
 void ys_case_destroy(ys_case *c);
 

@@ -12,19 +12,19 @@ extern "C" {
 /* 0 is success, every error is negative (Cyclone's dds_return_t style). */
 typedef enum ys_status {
   YS_OK = 0,
-  YS_ERR_NOMEM = -1,       /* allocation failed */
-  YS_ERR_INVAL = -2,       /* bad argument from the caller */
-  YS_ERR_IO = -3,          /* a file could not be opened, read or written */
-  YS_ERR_PARSE = -4,       /* a file is malformed */
-  YS_ERR_RANGE = -5,       /* a value is outside its valid range */
-  YS_ERR_NONFINITE = -6,   /* NaN or infinity where a number was needed */
-  YS_ERR_NO_ROOT = -7,     /* the torque balance has no root in range */
-  YS_ERR_MAXEVAL = -8,     /* the solver hit its evaluation limit */
-  YS_ERR_SOLVER = -9,      /* the solver failed (NLopt's reason is kept) */
-  YS_ERR_UNSUPPORTED = -10,/* a valid input this version cannot handle */
-  YS_ERR_MISMATCH = -11,   /* two inputs that must agree do not */
-  YS_ERR_DDS = -12,        /* a Cyclone DDS call failed */
-  YS_ERR_NOT_FOUND = -13   /* a named item does not exist */
+  YS_ERR_NOMEM = -1,        /* allocation failed */
+  YS_ERR_INVAL = -2,        /* bad argument from the caller */
+  YS_ERR_IO = -3,           /* a file could not be opened, read or written */
+  YS_ERR_PARSE = -4,        /* a file is malformed */
+  YS_ERR_RANGE = -5,        /* a value is outside its valid range */
+  YS_ERR_NONFINITE = -6,    /* NaN or infinity where a number was needed */
+  YS_ERR_NO_ROOT = -7,      /* the torque balance has no root in range */
+  YS_ERR_MAXEVAL = -8,      /* the solver hit its evaluation limit */
+  YS_ERR_SOLVER = -9,       /* the solver failed (NLopt's reason is kept) */
+  YS_ERR_UNSUPPORTED = -10, /* a valid input this version cannot handle */
+  YS_ERR_MISMATCH = -11,    /* two inputs that must agree do not */
+  YS_ERR_DDS = -12,         /* a Cyclone DDS call failed */
+  YS_ERR_NOT_FOUND = -13    /* a named item does not exist */
 } ys_status;
 
 /* Short English text for a status; never NULL. */

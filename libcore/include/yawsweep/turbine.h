@@ -36,10 +36,10 @@ typedef struct ys_turbine {
                            model has no cone or tilt) */
   double tilt;          /* rad, read but not used */
   size_t n_nodes;
-  double *node_r;      /* m, strictly increasing, within [r_hub, r_tip] */
-  double *node_chord;  /* m, > 0 */
-  double *node_twist;  /* rad, positive towards feather */
-  size_t *node_polar;  /* index into polars */
+  double *node_r;     /* m, strictly increasing, within [r_hub, r_tip] */
+  double *node_chord; /* m, > 0 */
+  double *node_twist; /* rad, positive towards feather */
+  size_t *node_polar; /* index into polars */
   size_t n_polars;
   ys_polar *polars;
 } ys_turbine;
