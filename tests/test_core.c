@@ -458,10 +458,10 @@ static void polar_index_matches_bisection(void **s)
     unsigned seed = 12345u + (unsigned)ip;
     for (int i = 0; i < 20000; i++) {
       double aoa;
-      if (i < (int)p->n)
-        aoa = p->alpha[i]; /* exactly on the table points */
+      if (i < (int)p->n && p->alpha[i] < M_PI)
+        aoa = p->alpha[i]; /* exactly on the table points (the rotor wraps pi to -pi) */
       else {
-        seed = seed * 1103515245u + 12345u;
+        seed = seed * 1103515245u + 12345u; /* fixed-seed LCG */
         aoa = -M_PI + 2.0 * M_PI * (double)(seed >> 8) / (double)(1u << 24);
       }
       double cl1, cd1, cl2, cd2;
