@@ -36,6 +36,7 @@ endif()
 
 find_package(PkgConfig REQUIRED)
 find_package(NLopt REQUIRED)
+find_package(Threads REQUIRED)
 pkg_check_modules(YAML REQUIRED IMPORTED_TARGET yaml-0.1)
 pkg_check_modules(GSL REQUIRED IMPORTED_TARGET gsl)
 find_path(CSV_INCLUDE_DIR csv.h REQUIRED)

@@ -22,6 +22,6 @@ target_include_directories(yawsweep_core
 target_compile_definitions(yawsweep_core PRIVATE
   YS_VERSION_STRING="${PROJECT_VERSION}")
 target_link_libraries(yawsweep_core
-  PUBLIC m
+  PUBLIC m Threads::Threads
   PRIVATE NLopt::nlopt PkgConfig::YAML PkgConfig::GSL PkgConfig::NETCDF ${CSV_LIBRARY})
 set_target_properties(yawsweep_core PROPERTIES POSITION_INDEPENDENT_CODE ON)

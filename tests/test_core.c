@@ -474,7 +474,102 @@ static void polar_index_matches_bisection(void **s)
   fixture_fini(&f);
 }
 
+/* The inflow field against the formulas of MODEL.md written out by hand for
+ * single elements: pins the azimuth convention (theta = 0 blade up, z = z_h +
+ * r cos theta) and the sign of U_tg, which the symmetry identities cannot
+ * see (flipping both gamma_z signs keeps every identity). */
+static void field_known_answer(void **s)
+{
+  (void)s;
+  fixture f;
+  fixture_init(&f, T_BUILTIN, 8, 4); /* azimuths 0, 90, 180, 270 deg */
+  const double shear = 0.25, veer = 20 * DEG, yaw = 15 * DEG;
+  ys_profile p = ys_profile_power_law(shear, veer);
+  const size_t nr = 8, nt = 4;
+  double *field = malloc(ys_rotor_field_len(f.rotor) * sizeof(double));
+  assert_int_equal(ys_rotor_field(f.rotor, &p, yaw, field), YS_OK);
+  const double *r = ys_rotor_radii(f.rotor);
+  const double zh = f.t.z_hub, R = f.t.r_tip;
+  for (size_t j = 0; j < nr; j += 7) {
+    for (size_t k = 0; k < nt; k++) {
+      const double th = (double)k * M_PI / 2;
+      const double z = zh + r[j] * cos(th);
+      const double sr = pow(z / zh, shear);
+      const double gz = yaw + veer * (z - zh) / (2 * R);
+      const double ax = sr * cos(gz * sin(th)) * cos(gz * cos(th));
+      const double tg = sr * cos(gz * sin(th)) * sin(gz * cos(th));
+      ys_assert_near(field[j * nt + k], ax, 1e-14);
+      ys_assert_near(field[nr * nt + j * nt + k], tg, 1e-14);
+    }
+  }
+  /* Blade up (k = 0) at the outer station sees the faster, more misaligned
+   * wind above the hub: U_tg > 0 there for positive yaw and veer. */
+  assert_true(field[nr * nt + 7 * nt + 0] > field[nr * nt + 7 * nt + 2]);
+  free(field);
+  fixture_fini(&f);
+}
+
+/* Regression guard on the rotation sense: with shear alone the model gives
+ * P_r(-20) > P_r(+20) on the NREL 5 MW (the sign flips if U_tg or the
+ * azimuth origin is flipped). */
+static void shear_asymmetry_sign_nrel(void **s)
+{
+  (void)s;
+  fixture f;
+  fixture_init(&f, T_NREL, 0, 0);
+  ys_profile p = ys_profile_power_law(0.3, 0.0);
+  ys_point m = solve(&f, &p, -20.0, 1.0), q = solve(&f, &p, 20.0, 1.0);
+  assert_true(m.power_ratio - q.power_ratio > 5e-3);
+  fixture_fini(&f);
+}
+
+/* The solver's failure reasons: an evaluation limit too small to converge,
+ * and a non-finite inflow, each reported with its status and NAN values. */
+static void solver_failure_statuses(void **s)
+{
+  (void)s;
+  fixture f;
+  fixture_init(&f, T_BUILTIN, 16, 16);
+  ys_profile p = ys_profile_power_law(0.2, 10 * DEG);
+  ys_case *c = NULL;
+  assert_int_equal(ys_case_create(f.rotor, f.t.k0, &f.m, &p, &c, NULL), YS_OK);
+  ys_case_destroy(c);
+  f.m.maxeval = 10;
+  f.m.xtol_rel = 1e-15;
+  ys_solve_info ri;
+  /* 10 evaluations cannot reach the residual tolerance (measured: 1.9e-6). */
+  assert_int_equal(ys_case_create(f.rotor, f.t.k0, &f.m, &p, &c, &ri), YS_ERR_MAXEVAL);
+  assert_null(c);
+  assert_int_equal(ri.status, YS_ERR_MAXEVAL);
+  assert_int_equal(ri.nlopt_result, 5 /* NLOPT_MAXEVAL_REACHED */);
+  assert_non_null(strstr(ri.reason, "evaluation limit"));
+  f.m.maxeval = 200;
+  ys_profile bad = ys_profile_power_law(NAN, 0.0);
+  assert_int_equal(ys_case_create(f.rotor, f.t.k0, &f.m, &bad, &c, &ri), YS_ERR_NONFINITE);
+  assert_int_equal(ri.status, YS_ERR_NONFINITE);
+  fixture_fini(&f);
+}
+
+/* A blade whose data stop well short of the tip is rejected by the check. */
+static void blade_short_of_tip(void **s)
+{
+  (void)s;
+  ys_turbine t;
+  assert_int_equal(ys_turbine_builtin(&t), YS_OK);
+  ys_diag d;
+  assert_int_equal(ys_turbine_check(&t, "builtin", &d), YS_OK);
+  t.n_nodes = t.n_nodes / 2;
+  assert_int_equal(ys_turbine_check(&t, "builtin", &d), YS_ERR_RANGE);
+  assert_string_equal(d.field, "blade.r");
+  t.n_nodes *= 2; /* ys_turbine_free frees by pointer; keep the count honest */
+  ys_turbine_free(&t);
+}
+
 static const struct CMUnitTest tests[] = {
+    cmocka_unit_test(field_known_answer),
+    cmocka_unit_test(shear_asymmetry_sign_nrel),
+    cmocka_unit_test(solver_failure_statuses),
+    cmocka_unit_test(blade_short_of_tip),
     cmocka_unit_test(polar_index_matches_bisection),
     cmocka_unit_test(identity_k1_builtin),
     cmocka_unit_test(identity_k1_nrel),

@@ -10,6 +10,7 @@
  * empirical high-induction correction, drag included in the induction. */
 #include <float.h>
 #include <math.h>
+#include <pthread.h>
 
 #include <gsl/gsl_errno.h>
 #include <gsl/gsl_roots.h>
@@ -84,12 +85,9 @@ static double bem_residual(double phi, void *vctx)
   return sphi * (1.0 - k) - cphi / c->lambda_r * (1.0 - kp);
 }
 
-static int brent(bem_ctx *c, double lo, double hi, double *phi)
+static int brent(gsl_root_fsolver *sv, bem_ctx *c, double lo, double hi, double *phi)
 {
   gsl_function f = {bem_residual, c};
-  gsl_root_fsolver *sv = gsl_root_fsolver_alloc(gsl_root_fsolver_brent);
-  if (sv == NULL)
-    return YS_ERR_NOMEM;
   int rc = YS_ERR_NO_ROOT;
   if (gsl_root_fsolver_set(sv, &f, lo, hi) != GSL_SUCCESS)
     goto out;
@@ -107,18 +105,27 @@ static int brent(bem_ctx *c, double lo, double hi, double *phi)
   }
   rc = YS_ERR_MAXEVAL;
 out:
-  gsl_root_fsolver_free(sv);
   return rc;
+}
+
+/* GSL's default handler aborts the process; the library reports instead.
+ * Brackets are checked before GSL sees them, but a non-finite residual inside
+ * an iteration would still reach the handler. Turned off once per process:
+ * saving and restoring it per call would race between worker threads. */
+static pthread_once_t gsl_handler_once = PTHREAD_ONCE_INIT;
+static void gsl_handler_off(void)
+{
+  (void)gsl_set_error_handler_off();
 }
 
 int ys_rotor_bem(const ys_rotor *rt, double tsr, double pitch, double *a, double *ap)
 {
   if (!(tsr > 0.0) || !isfinite(tsr) || !isfinite(pitch))
     return YS_ERR_INVAL;
-  /* GSL's default handler aborts the process; the library reports instead.
-   * Brackets are checked before GSL sees them, but a non-finite residual
-   * inside an iteration would still reach the handler. */
-  gsl_error_handler_t *old = gsl_set_error_handler_off();
+  pthread_once(&gsl_handler_once, gsl_handler_off);
+  gsl_root_fsolver *sv = gsl_root_fsolver_alloc(gsl_root_fsolver_brent);
+  if (sv == NULL)
+    return YS_ERR_NOMEM;
   int rc = YS_OK;
   for (size_t j = 0; j < rt->n_radial; j++) {
     bem_ctx c = {.rt = rt, .s = &rt->st[j], .pitch = pitch};
@@ -128,11 +135,11 @@ int ys_rotor_bem(const ys_rotor *rt, double tsr, double pitch, double *a, double
     /* Ning's bracketing: the momentum region first, then the propeller
      * brake, then the far side of pi/2. */
     if (bem_residual(eps, &c) * bem_residual(M_PI / 2, &c) < 0.0)
-      rc = brent(&c, eps, M_PI / 2, &phi);
+      rc = brent(sv, &c, eps, M_PI / 2, &phi);
     else if (bem_residual(-M_PI / 4, &c) * bem_residual(-eps, &c) < 0.0)
-      rc = brent(&c, -M_PI / 4, -eps, &phi);
+      rc = brent(sv, &c, -M_PI / 4, -eps, &phi);
     else if (bem_residual(M_PI / 2, &c) * bem_residual(M_PI - eps, &c) < 0.0)
-      rc = brent(&c, M_PI / 2, M_PI - eps, &phi);
+      rc = brent(sv, &c, M_PI / 2, M_PI - eps, &phi);
     else
       rc = YS_ERR_NO_ROOT;
     if (rc != YS_OK)
@@ -146,6 +153,6 @@ int ys_rotor_bem(const ys_rotor *rt, double tsr, double pitch, double *a, double
     if (ap)
       ap[j] = c.ap;
   }
-  gsl_set_error_handler(old);
+  gsl_root_fsolver_free(sv);
   return rc;
 }

@@ -499,5 +499,11 @@ int ys_case_point(ys_case *c, double yaw, double gain, ys_point *out)
   rc = YS_OK;
 out:
   info->status = rc;
+  if (rc != YS_OK) {
+    /* A failed point carries no number that could pass for a result. */
+    out->yawed.omega = out->yawed.tsr = out->yawed.torque = out->yawed.thrust = NAN;
+    out->yawed.power = out->yawed.cp = out->yawed.ct = NAN;
+    out->yawed.gain = gain;
+  }
   return rc;
 }

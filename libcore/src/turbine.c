@@ -6,6 +6,10 @@
 
 #include "yawsweep/turbine.h"
 
+/* Largest gap, as a fraction of R, between the blade data and either end of
+ * the blade span. */
+#define BLADE_END_GAP 0.05
+
 int ys_turbine_alloc(ys_turbine *t, size_t n_nodes, size_t n_polars)
 {
   if (t == NULL || n_nodes < 2 || n_polars < 1)
@@ -126,6 +130,18 @@ int ys_turbine_check(const ys_turbine *t, const char *where, ys_diag *d)
                          "blade node %zu names airfoil %zu of %zu", i + 1, t->node_polar[i] + 1,
                          t->n_polars);
   }
+  /* Blade data that stop well short of the tip would be held constant out to
+   * R and give a wrong rotor without any error. */
+  const double last = t->node_r[t->n_nodes - 1];
+  if (last < (1.0 - BLADE_END_GAP) * t->r_tip)
+    return ys_diag_set(d, YS_ERR_RANGE, where, 0, "blade.r",
+                       "blade data end at r = %g m, more than %g%% short of the tip radius %g m",
+                       last, 100.0 * BLADE_END_GAP, t->r_tip);
+  if (t->node_r[0] > t->r_hub + BLADE_END_GAP * t->r_tip)
+    return ys_diag_set(d, YS_ERR_RANGE, where, 0, "blade.r",
+                       "blade data start at r = %g m, more than %g%% of R beyond the hub radius "
+                       "%g m",
+                       t->node_r[0], 100.0 * BLADE_END_GAP, t->r_hub);
   for (size_t i = 0; i < t->n_polars; i++)
     if ((rc = ys_polar_check(&t->polars[i], where, d)) != YS_OK)
       return rc;

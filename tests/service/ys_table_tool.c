@@ -27,7 +27,8 @@ static int local(const char *job_file, const char *out)
   if ((rc = ys_table_init(&t, &job)) == YS_OK && (rc = ys_table_compute_local(&t, &job)) == YS_OK)
     rc = ys_table_write_netcdf(&t, out, &d);
   if (rc != YS_OK)
-    fprintf(stderr, "local: %s: %s\n", job_file, d.msg[0] ? ys_diag_format(&d, msg, sizeof(msg)) : ys_strerror(rc));
+    fprintf(stderr, "local: %s: %s\n", job_file,
+            d.msg[0] ? ys_diag_format(&d, msg, sizeof(msg)) : ys_strerror(rc));
   ys_table_free(&t);
   ys_job_free(&job);
   return rc == YS_OK ? 0 : 1;
@@ -36,10 +37,17 @@ static int local(const char *job_file, const char *out)
 static size_t type_size(nc_type t)
 {
   switch (t) {
-  case NC_BYTE: case NC_CHAR: case NC_UBYTE: return 1;
-  case NC_SHORT: case NC_USHORT: return 2;
-  case NC_INT: case NC_UINT: case NC_FLOAT: return 4;
-  case NC_INT64: case NC_UINT64: case NC_DOUBLE: return 8;
+  case NC_BYTE:
+  case NC_CHAR:
+  case NC_UBYTE: return 1;
+  case NC_SHORT:
+  case NC_USHORT: return 2;
+  case NC_INT:
+  case NC_UINT:
+  case NC_FLOAT: return 4;
+  case NC_INT64:
+  case NC_UINT64:
+  case NC_DOUBLE: return 8;
   default: return 0;
   }
 }

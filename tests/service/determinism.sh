@@ -1,0 +1,28 @@
+# determinism.sh: the table is the same bits made in-process, by one worker
+# and by two workers (standalone coordinator and worker processes).
+. "$(dirname "$0")/common.sh"
+local_table "$YS_DATA/small.yaml" local.nc
+
+# One worker.
+start w1 "$YS_EXE" worker $DDS --id solo
+W1=$LAST_PID
+start c1 "$YS_EXE" coordinator "$YS_DATA/small.yaml" --output one.nc --no-progress $DDS
+wait_exit $LAST_PID 30
+[ "$EXIT_CODE" -eq 0 ] || fail "coordinator (1 worker) exited $EXIT_CODE"
+kill -TERM $W1
+wait_exit $W1 15
+[ "$EXIT_CODE" -eq 0 ] || fail "worker did not exit cleanly on SIGTERM ($EXIT_CODE)"
+
+# Two workers, each computing some of the items.
+start wa "$YS_EXE" worker $DDS --id pair-a --item-delay 0.05
+start wb "$YS_EXE" worker $DDS --id pair-b --item-delay 0.05
+start c2 "$YS_EXE" coordinator "$YS_DATA/small.yaml" --output two.nc --no-progress $DDS
+wait_exit $LAST_PID 30
+[ "$EXIT_CODE" -eq 0 ] || fail "coordinator (2 workers) exited $EXIT_CODE"
+grep -Eq "worker pair-a: [1-9][0-9]* items" c2.log || fail "worker pair-a computed nothing"
+grep -Eq "worker pair-b: [1-9][0-9]* items" c2.log || fail "worker pair-b computed nothing"
+
+same_table local.nc one.nc
+same_table local.nc two.nc
+same_table one.nc two.nc
+echo "ok"
