@@ -261,7 +261,9 @@ static int parse_opts(int argc, char **argv, cli_opts *o, int curve)
       break;
     case 'h': usage(stdout, argv[0]); exit(0);
     default:
-      if (optopt)
+      if (optopt && optopt != '?' && optind > 0 && strncmp(argv[optind - 1], "--", 2) == 0)
+        fprintf(stderr, "yawsweep %s: option %s needs a value\n", argv[0], argv[optind - 1]);
+      else if (optopt)
         fprintf(stderr, "yawsweep %s: option -%c needs a value or is unknown\n", argv[0], optopt);
       else
         fprintf(stderr, "yawsweep %s: unknown option or missing value: %s\n", argv[0],
@@ -316,6 +318,8 @@ static int make_profile(const cli_opts *o, ys_profile *p, ys_diag *d)
       if (c)
         *c = '\0';
       nu = parse_num("--profile", buf);
+      if (!(nu > 0.0))
+        die_opt("--profile", "ekman: eddy viscosity '%s' must be positive (m^2/s)", buf);
       if (c)
         lat = parse_num("--profile", c + 1) * DEG;
     }
@@ -519,7 +523,9 @@ static int cmd_point_curve(int argc, char **argv)
   }
   int failed = 0;
   for (size_t i = 0; i < n; i++) {
-    const double yaw_deg = o.yaw_from + (double)i * o.yaw_step;
+    /* Rounded to 1e-9 deg so that FROM + i STEP prints (and solves) as the
+     * decimal the user meant, not 0.10000000000000142. */
+    const double yaw_deg = round((o.yaw_from + (double)i * o.yaw_step) * 1e9) / 1e9;
     ys_point pt;
     if (ys_case_point(c, yaw_deg * DEG, gain, &pt) != YS_OK)
       failed++;

@@ -41,16 +41,18 @@ enum {
   {"help", no_argument, NULL, 'h'}, {"quiet", no_argument, NULL, 'q'},                             \
       {"verbose", no_argument, NULL, 'v'}, {"domain", required_argument, NULL, OPT_DOMAIN},        \
       {"dds-config", required_argument, NULL, OPT_DDS_CONFIG},                                     \
-      {"dds-tag", required_argument, NULL, OPT_DDS_TAG}
+  {                                                                                                \
+    "dds-tag", required_argument, NULL, OPT_DDS_TAG                                                \
+  }
 
 static const char common_help[] =
-  "  --domain ID        DDS domain id (default: the configuration's, 0)\n"
-  "  --dds-config FILE  Cyclone DDS configuration (default: $CYCLONEDDS_URI, else the\n"
-  "                     shipped deploy/cyclonedds-loopback.xml)\n"
-  "  --dds-tag TAG      Cyclone discovery tag: only processes with the same tag meet\n"
-  "  -q, --quiet        errors only\n"
-  "  -v, --verbose      more detail\n"
-  "  -h, --help         this help\n";
+    "  --domain ID        DDS domain id (default: the configuration's, 0)\n"
+    "  --dds-config FILE  Cyclone DDS configuration (default: $CYCLONEDDS_URI, else the\n"
+    "                     shipped deploy/cyclonedds-loopback.xml)\n"
+    "  --dds-tag TAG      Cyclone discovery tag: only processes with the same tag meet\n"
+    "  -q, --quiet        errors only\n"
+    "  -v, --verbose      more detail\n"
+    "  -h, --help         this help\n";
 
 static int usage_error(const char *verb, const char *fmt, const char *arg)
 {
@@ -60,8 +62,7 @@ static int usage_error(const char *verb, const char *fmt, const char *arg)
   return 2;
 }
 
-static int parse_long(const char *verb, const char *opt, const char *s, long lo, long hi,
-                      long *out)
+static int parse_long(const char *verb, const char *opt, const char *s, long lo, long hi, long *out)
 {
   char *end;
   errno = 0;
@@ -343,9 +344,8 @@ int ys_cli_worker(int argc, char **argv)
 
 int ys_cli_serve(int argc, char **argv)
 {
-  static const struct option opts[] = {COMMON_LONG_OPTS,
-                                       {"duration", required_argument, NULL, OPT_DURATION},
-                                       {NULL, 0, NULL, 0}};
+  static const struct option opts[] = {
+      COMMON_LONG_OPTS, {"duration", required_argument, NULL, OPT_DURATION}, {NULL, 0, NULL, 0}};
   ys__serve_opts o;
   memset(&o, 0, sizeof(o));
   ys__dds_opts_init(&o.dds);

@@ -1,13 +1,16 @@
 #!/bin/sh
-# The README's main command: install dependencies, build, and run the main
-# job on the built-in default turbine.
+# The README's main command: install dependencies, build (in build-run/, so
+# the test build's settings do not leak in), and run the main job on the
+# built-in default: `yawsweep run` (the sweep over Cyclone DDS on loopback)
+# when the service is built, else a yaw curve of the built-in turbine.
+# Arguments are passed on to that verb.
 set -eu
 cd "$(dirname "$0")/.."
 ./scripts/install-deps.sh
 jobs=$(nproc 2>/dev/null || echo 2)
-cmake -S . -B build -DCMAKE_BUILD_TYPE=RelWithDebInfo >/dev/null
-cmake --build build -j "$jobs" >/dev/null
-if ./build/cli/yawsweep --help 2>/dev/null | grep -q '^  run '; then
-  exec ./build/cli/yawsweep run "$@"
+cmake -S . -B build-run -DCMAKE_BUILD_TYPE=Release -DYS_WERROR=OFF >/dev/null
+cmake --build build-run -j "$jobs" >/dev/null
+if [ -f build-run/coordinator/libyawsweep_service.a ]; then
+  exec ./build-run/cli/yawsweep run "$@"
 fi
-exec ./build/cli/yawsweep curve "$@"
+exec ./build-run/cli/yawsweep curve "$@"
