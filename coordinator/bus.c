@@ -39,6 +39,16 @@ static void exe_dir(char *buf, size_t n)
   ys__strlcpy(buf, tmp, n);
 }
 
+/* realpath() of `cand` into buf when it is a readable file. */
+static int found(const char *cand, char *buf, size_t n)
+{
+  char abs[PATH_MAX];
+  if (!readable(cand) || realpath(cand, abs) == NULL)
+    return 0;
+  ys__strlcpy(buf, abs, n);
+  return 1;
+}
+
 const char *ys__loopback_config_file(char *buf, size_t n)
 {
   static const char name[] = "cyclonedds-loopback.xml";
@@ -49,21 +59,20 @@ const char *ys__loopback_config_file(char *buf, size_t n)
    * install prefix, then the source tree this binary was built from. */
   if (dir[0] != '\0') {
     snprintf(cand, sizeof(cand), "%s/../share/yawsweep/%s", dir, name);
-    if (readable(cand) && realpath(cand, buf) != NULL)
+    if (found(cand, buf, n))
       return buf;
   }
   snprintf(cand, sizeof(cand), "%s/%s", YS_INSTALL_DATADIR, name);
-  if (readable(cand) && realpath(cand, buf) != NULL)
+  if (found(cand, buf, n))
     return buf;
   snprintf(cand, sizeof(cand), "%s/%s", YS_SOURCE_DEPLOY_DIR, name);
-  if (readable(cand) && realpath(cand, buf) != NULL)
+  if (found(cand, buf, n))
     return buf;
   buf[0] = '\0';
   return buf;
 }
 
-int ys__dds_configure(const ys__dds_opts *o, char *desc, size_t n_desc, char *file,
-                      size_t n_file)
+int ys__dds_configure(const ys__dds_opts *o, char *desc, size_t n_desc, char *file, size_t n_file)
 {
   char path[PATH_MAX];
   char *uri = NULL;
@@ -124,12 +133,13 @@ int ys__dds_configure(const ys__dds_opts *o, char *desc, size_t n_desc, char *fi
 }
 
 static const char *const topic_names[YS__T_COUNT] = {
-  YS_TOPIC_JOB, YS_TOPIC_STATUS, YS_TOPIC_ASSIGN, YS_TOPIC_RESULT, YS_TOPIC_PROGRESS, YS_TOPIC_TABLE,
+    YS_TOPIC_JOB,    YS_TOPIC_STATUS,   YS_TOPIC_ASSIGN,
+    YS_TOPIC_RESULT, YS_TOPIC_PROGRESS, YS_TOPIC_TABLE,
 };
 
 static const dds_topic_descriptor_t *const topic_types[YS__T_COUNT] = {
-  &yawsweep_Job_desc,    &yawsweep_WorkerStatus_desc, &yawsweep_Assignment_desc,
-  &yawsweep_Result_desc, &yawsweep_Progress_desc,     &yawsweep_Table_desc,
+    &yawsweep_Job_desc,    &yawsweep_WorkerStatus_desc, &yawsweep_Assignment_desc,
+    &yawsweep_Result_desc, &yawsweep_Progress_desc,     &yawsweep_Table_desc,
 };
 
 int ys__bus_open(ys__bus *b, const ys__dds_opts *o, const char *name, ys_diag *d)
@@ -146,13 +156,13 @@ int ys__bus_open(ys__bus *b, const ys__dds_opts *o, const char *name, ys_diag *d
   if (name != NULL)
     dds_qset_entity_name(pq, name);
   b->domain = o->domain < 0 ? (int)DDS_DOMAIN_DEFAULT : o->domain;
-  b->participant = dds_create_participant(o->domain < 0 ? DDS_DOMAIN_DEFAULT : (dds_domainid_t)o->domain,
-                                          pq, NULL);
+  b->participant = dds_create_participant(
+      o->domain < 0 ? DDS_DOMAIN_DEFAULT : (dds_domainid_t)o->domain, pq, NULL);
   dds_delete_qos(pq);
   if (b->participant < 0)
     return ys_diag_set(d, YS_ERR_DDS, desc, 0, "participant",
-                       "cannot join DDS domain %d: %s (is the configuration valid?)",
-                       o->domain, dds_strretcode(b->participant));
+                       "cannot join DDS domain %d: %s (is the configuration valid?)", o->domain,
+                       dds_strretcode(b->participant));
   ys__log(2, NULL, "DDS domain %d, configuration %s%s%s", o->domain, desc, o->tag ? ", tag " : "",
           o->tag ? o->tag : "");
 

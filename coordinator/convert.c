@@ -144,10 +144,8 @@ int ys__job_from_sample(const yawsweep_Job *s, ys_job *job, ys_diag *d)
       (rc = check_axis("gain", &s->gain, d)) != YS_OK)
     return rc;
   if (st->node_chord._length != st->node_r._length ||
-      st->node_twist._length != st->node_r._length ||
-      st->node_polar._length != st->node_r._length)
-    return ys_diag_set(d, YS_ERR_MISMATCH, "<job>", 0, "turbine",
-                       "node arrays differ in length");
+      st->node_twist._length != st->node_r._length || st->node_polar._length != st->node_r._length)
+    return ys_diag_set(d, YS_ERR_MISMATCH, "<job>", 0, "turbine", "node arrays differ in length");
   for (uint32_t i = 0; i < st->polars._length; i++) {
     const yawsweep_Polar *p = &st->polars._buffer[i];
     if (p->cl._length != p->alpha._length || p->cd._length != p->alpha._length ||
@@ -276,6 +274,7 @@ void ys__cell_to_sample(const ys_cell *c, yawsweep_Cell *s)
 
 void ys__cell_from_sample(const yawsweep_Cell *s, ys_cell *c)
 {
+  memset(c, 0, sizeof(*c)); /* padding too: tables compare cells as bytes */
   c->power_ratio = s->power_ratio;
   c->rotor_speed_ratio = s->rotor_speed_ratio;
   c->torque_ratio = s->torque_ratio;
@@ -348,8 +347,17 @@ int ys__table_to_sample(const ys_table *t, yawsweep_Table *s)
   s->n_radial = (uint32_t)t->n_radial;
   s->n_azimuth = (uint32_t)t->n_azimuth;
   s->u_hub = t->u_hub;
-  ys__strlcpy(s->software_version, ys_version(), sizeof(s->software_version));
-  ys__iso_time(s->created, sizeof(s->created));
+  s->k0 = t->k0;
+  s->pitch = t->pitch;
+  s->xtol_rel = t->xtol_rel;
+  s->maxeval = t->maxeval;
+  /* A table read from a file keeps its own origin. */
+  ys__strlcpy(s->software_version, t->software_version[0] ? t->software_version : ys_version(),
+              sizeof(s->software_version));
+  if (t->created[0] != '\0')
+    ys__strlcpy(s->created, t->created, sizeof(s->created));
+  else
+    ys__iso_time(s->created, sizeof(s->created));
   SEQ_REF(s->shear, t->shear, t->n_shear);
   SEQ_REF(s->veer, t->veer, t->n_veer);
   SEQ_REF(s->yaw, t->yaw, t->n_yaw);
@@ -421,8 +429,10 @@ int ys__table_from_sample(const yawsweep_Table *s, ys_table *t, ys_diag *d)
   size_t n = ys_job_points(&job);
   size_t np = job.shear.n * job.veer.n;
   const dds_sequence_double *vars[TV_N] = {
-    &s->power_ratio, &s->rotor_speed_ratio, &s->torque_ratio, &s->thrust_ratio,
-    &s->omega,       &s->power,             &s->torque,       &s->thrust,
+      &s->power_ratio,  &s->rotor_speed_ratio,
+      &s->torque_ratio, &s->thrust_ratio,
+      &s->omega,        &s->power,
+      &s->torque,       &s->thrust,
   };
   for (int v = 0; v < TV_N; v++)
     if (vars[v]->_length != n) {
@@ -440,6 +450,7 @@ int ys__table_from_sample(const yawsweep_Table *s, ys_table *t, ys_diag *d)
   if ((rc = ys_table_init(t, &job)) != YS_OK)
     goto out;
   for (size_t i = 0; i < n; i++) {
+    memset(&t->cells[i], 0, sizeof(t->cells[i]));
     for (int v = 0; v < TV_N; v++)
       set_cell_var(&t->cells[i], v, vars[v]->_buffer[i]);
     t->cells[i].status = s->status._buffer[i];
@@ -463,6 +474,12 @@ int ys__table_from_sample(const yawsweep_Table *s, ys_table *t, ys_diag *d)
   t->n_radial = s->n_radial;
   t->n_azimuth = s->n_azimuth;
   t->u_hub = s->u_hub;
+  t->k0 = s->k0;
+  t->pitch = s->pitch;
+  t->xtol_rel = s->xtol_rel;
+  t->maxeval = s->maxeval;
+  ys__strlcpy(t->created, s->created, sizeof(t->created));
+  ys__strlcpy(t->software_version, s->software_version, sizeof(t->software_version));
   t->gain_relative = s->gain_relative ? 1 : 0;
   rc = YS_OK;
 out:

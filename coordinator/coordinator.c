@@ -37,8 +37,8 @@ enum { ITEM_PENDING = 0, ITEM_ASSIGNED = 1, ITEM_DONE = 2 };
 
 typedef struct citem {
   uint8_t state;
-  uint8_t n_att; /* attempts so far (att[] holds the last N_ATTEMPTS) */
-  int32_t worker; /* current assignee, -1 */
+  uint8_t n_att;            /* attempts so far (att[] holds the last N_ATTEMPTS) */
+  int32_t worker;           /* current assignee, -1 */
   dds_instance_handle_t ih; /* the current Assignment instance */
   struct {
     int32_t worker;
@@ -55,6 +55,7 @@ typedef struct cjob {
   uint64_t hash;
   uint32_t ppi, n_pairs, n_items, points_per_pair;
   citem *items;
+  ys_cell *scratch; /* one pair's cells, for ys_table_set_pair */
   uint32_t next_fresh;
   uint32_t *retry;
   uint32_t n_retry;
@@ -70,6 +71,7 @@ typedef struct cjob {
 typedef struct cworker {
   char id[64];
   int alive, ready, warned;
+  uint64_t refuses; /* bit i: the worker cannot compute job i (i < 64) */
   uint32_t capacity, in_flight;
   double last_seen;
   uint64_t heartbeat;
@@ -88,7 +90,7 @@ typedef struct coord {
   size_t n_workers, cap_workers, rr_worker;
   char id[64];
   uint64_t seq;
-  uint64_t foreign;          /* results for jobs of other coordinators */
+  uint64_t foreign; /* results for jobs of other coordinators */
   int bar, bar_drawn;
   double t_bar;
   double rate_t[RATE_SAMPLES];
@@ -185,7 +187,8 @@ static int job_prepare(coord *c, cjob *j, const char *file)
   j->hash = ys_job_hash(job);
   j->items = calloc(j->n_items, sizeof(*j->items));
   j->retry = calloc(j->n_items, sizeof(*j->retry));
-  if (j->items == NULL || j->retry == NULL)
+  j->scratch = calloc(ppp, sizeof(*j->scratch));
+  if (j->items == NULL || j->retry == NULL || j->scratch == NULL)
     return YS_ERR_NOMEM;
   for (uint32_t k = 0; k < j->n_items; k++)
     j->items[k].worker = -1;
@@ -205,6 +208,7 @@ static void job_free(cjob *j)
   ys_job_free(&j->job);
   free(j->items);
   free(j->retry);
+  free(j->scratch);
 }
 
 static int job_publish(coord *c, cjob *j)
@@ -224,8 +228,8 @@ static int job_publish(coord *c, cjob *j)
     return YS_ERR_DDS;
   }
   j->t_start = ys__now();
-  LOG(c, 1, "job %s: %zu x %zu x %zu x %zu = %" PRIu64 " points in %u items, table %s",
-      j->job.name, j->job.shear.n, j->job.veer.n, j->job.yaw.n, j->job.gain.n, j->points_total,
+  LOG(c, 1, "job %s: %zu x %zu x %zu x %zu = %" PRIu64 " points in %u items, table %s", j->job.name,
+      j->job.shear.n, j->job.veer.n, j->job.yaw.n, j->job.gain.n, j->points_total,
       (unsigned)j->n_items, j->output);
   return YS_OK;
 }
@@ -335,8 +339,8 @@ static void take_status(coord *c)
           w->warned = 1;
           continue;
         }
-        if (!w->alive)
-          LOG(c, 1, "worker %s joined (%s, capacity %u)", w->id, s->version,
+        if (!w->alive) /* the progress bar counts workers; the log need not */
+          LOG(c, c->bar ? 2 : 1, "worker %s joined (%s, capacity %u)", w->id, s->version,
               (unsigned)s->capacity);
         w->alive = 1;
         w->ready = s->state == yawsweep_WORKER_READY;
@@ -405,8 +409,7 @@ static int assign(coord *c, cjob *j, uint32_t k, int32_t slot)
   if (ret >= 0)
     ret = dds_write(c->w_assign, &a);
   if (ret < 0) {
-    ERR(c, "assigning %s item %u to %s: %s", j->job.name, (unsigned)k, w->id,
-        dds_strretcode(ret));
+    ERR(c, "assigning %s item %u to %s: %s", j->job.name, (unsigned)k, w->id, dds_strretcode(ret));
     j->retry[j->n_retry++] = k;
     return YS_ERR_DDS;
   }
@@ -436,16 +439,18 @@ static void schedule(coord *c)
       /* Round-robin over the jobs that still have items to hand out. */
       int found = 0;
       for (size_t m = 0; m < c->n_jobs && !found; m++) {
-        cjob *j = &c->jobs[(c->rr_job + m) % c->n_jobs];
+        size_t ji = (c->rr_job + m) % c->n_jobs;
+        cjob *j = &c->jobs[ji];
         uint32_t k;
-        if (j->state != yawsweep_JOB_RUNNING || !job_next_item(j, &k))
+        if (j->state != yawsweep_JOB_RUNNING || (ji < 64 && (w->refuses >> ji) & 1) ||
+            !job_next_item(j, &k))
           continue;
         c->rr_job = (c->rr_job + m + 1) % c->n_jobs;
         if (assign(c, j, k, (int32_t)i) == YS_OK)
           progress = found = 1;
       }
       if (!found)
-        return; /* nothing left to hand out */
+        continue; /* nothing this worker may take; others may still */
     }
     c->rr_worker = (c->rr_worker + 1) % c->n_workers;
   }
@@ -471,12 +476,15 @@ static int cell_ok(const yawsweep_Cell *x, int reference)
     return 0;
   if (reference)
     return 1;
-  return isfinite(x->power_ratio) && isfinite(x->rotor_speed_ratio) &&
-         isfinite(x->torque_ratio) && isfinite(x->thrust_ratio);
+  return isfinite(x->power_ratio) && isfinite(x->rotor_speed_ratio) && isfinite(x->torque_ratio) &&
+         isfinite(x->thrust_ratio);
 }
 
+static const char REFUSED[] = "refused";
+
 /* Every check a result must pass before it touches the table. Returns NULL
- * when it is acceptable, else the reason. */
+ * when it is acceptable, REFUSED for a worker's "cannot do it" answer (status
+ * < 0, no values), else the reason. */
 static const char *result_invalid(coord *c, cjob *j, const yawsweep_Result *r, cworker **wout)
 {
   if (r->job_hash != j->hash)
@@ -499,6 +507,11 @@ static const char *result_invalid(coord *c, cjob *j, const yawsweep_Result *r, c
   if (!assigned)
     return "item was not assigned to that worker";
   uint32_t npairs = pe - pb;
+  if (r->status != YS_OK && r->reference._length == 0 && r->cells._length == 0 &&
+      ys__status_known(r->status)) {
+    *wout = w;
+    return REFUSED; /* the worker cannot compute this job: not an error of the data */
+  }
   if (r->reference._length != npairs)
     return "reference length does not match the pairs";
   if (r->cells._length != (uint64_t)npairs * j->points_per_pair)
@@ -527,19 +540,15 @@ static void result_accept(coord *c, cjob *j, const yawsweep_Result *r, cworker *
   uint64_t failed = 0;
   for (uint32_t p = r->pair_begin; p < r->pair_end; p++) {
     uint32_t k = p - r->pair_begin;
-    const yawsweep_Cell *ref = &r->reference._buffer[k];
-    t->ref_omega[p] = ref->omega;
-    t->ref_power[p] = ref->power;
-    t->ref_thrust[p] = ref->thrust;
-    t->ref_torque[p] = ref->torque;
-    t->ref_status[p] = ref->status;
+    ys_cell ref;
+    ys__cell_from_sample(&r->reference._buffer[k], &ref);
     for (uint32_t q = 0; q < ppp; q++) {
-      size_t idx = (size_t)p * ppp + q;
       const yawsweep_Cell *x = &r->cells._buffer[(size_t)k * ppp + q];
-      ys__cell_from_sample(x, &t->cells[idx]);
-      t->filled[idx] = 1;
+      ys__cell_from_sample(x, &j->scratch[q]);
       failed += x->status != YS_OK;
     }
+    /* The same store as ys_table_compute_local, so both make the same table. */
+    ys_table_set_pair(t, p / t->n_veer, p % t->n_veer, j->scratch, &ref);
   }
   uint64_t npts = (uint64_t)(r->pair_end - r->pair_begin) * ppp;
   if (it->state == ITEM_ASSIGNED) {
@@ -559,6 +568,24 @@ static void result_accept(coord *c, cjob *j, const yawsweep_Result *r, cworker *
   w->compute += r->compute_seconds;
   if (j->items_done == j->n_items)
     job_finish(c, j);
+}
+
+/* A worker that cannot compute a job (it refused the job's data, e.g. a
+ * different software version, or ran out of memory) answers with a
+ * refusal: its item goes back to the queue and to other workers. */
+static void result_refused(coord *c, cjob *j, const yawsweep_Result *r, cworker *w)
+{
+  citem *it = &j->items[r->item];
+  size_t ji = (size_t)(j - c->jobs);
+  int32_t slot = (int32_t)(w - c->workers);
+  if (ji < 64 && !((w->refuses >> ji) & 1)) {
+    w->refuses |= UINT64_C(1) << ji;
+    LOG(c, 1, "worker %s cannot compute job %s (%s); its items go to other workers", w->id,
+        j->job.name, ys_strerror(r->status));
+  }
+  j->rejected++;
+  if (it->state == ITEM_ASSIGNED && it->worker == slot)
+    item_requeue(c, j, r->item);
 }
 
 static void take_results(coord *c)
@@ -590,6 +617,10 @@ static void take_results(coord *c)
         continue;
       cworker *w = NULL;
       const char *why = result_invalid(c, j, r, &w);
+      if (why == REFUSED) {
+        result_refused(c, j, r, w);
+        continue;
+      }
       if (why != NULL) {
         j->rejected++;
         LOG(c, 1, "rejected result for %s item %u from %s: %s", r->job_id, (unsigned)r->item,
@@ -699,7 +730,8 @@ static void bar_draw(coord *c, double now)
     bar[i] = i < fill ? '#' : '-';
   bar[width] = '\0';
   size_t live = live_workers(c);
-  fprintf(stderr, "\r\033[K[%s] %3d%% %" PRIu64 "/%" PRIu64 " points  %.1f points/s  ETA %s  %zu worker%s",
+  fprintf(stderr,
+          "\r\033[K[%s] %3d%% %" PRIu64 "/%" PRIu64 " points  %.1f points/s  ETA %s  %zu worker%s",
           bar, total ? (int)(100.0 * (double)done / (double)total) : 0, done, total, rate, eta,
           live, live == 1 ? "" : "s");
   if (live == 0)
@@ -728,7 +760,8 @@ static void job_finish(coord *c, cjob *j)
   if (rc == YS_OK && j->csv[0] != '\0')
     rc = ys_table_write_csv(&j->table, j->csv, &d);
   if (rc != YS_OK) {
-    ERR(c, "job %s: %s", j->job.name, d.msg[0] ? ys_diag_format(&d, msg, sizeof(msg)) : ys_strerror(rc));
+    ERR(c, "job %s: %s", j->job.name,
+        d.msg[0] ? ys_diag_format(&d, msg, sizeof(msg)) : ys_strerror(rc));
     j->state = yawsweep_JOB_FAILED;
     progress_publish(c, j);
     return;
@@ -753,8 +786,8 @@ static void job_finish(coord *c, cjob *j)
   bar_clear(c);
   LOG(c, 1,
       "job %s done: %" PRIu64 " points (%" PRIu64 " failed) in %.2f s, %.1f points/s; "
-      "compute %.2f s on %zu worker%s (%.1f%% of their wall time); %" PRIu64
-      " duplicate, %" PRIu64 " rejected; table %s",
+      "compute %.2f s on %zu worker%s (%.1f%% of their wall time); %" PRIu64 " duplicate, %" PRIu64
+      " rejected; table %s",
       j->job.name, j->points_done, j->points_failed, wall,
       wall > 0 ? (double)j->points_done / wall : 0.0, j->compute, contributors,
       contributors == 1 ? "" : "s",

@@ -16,11 +16,11 @@
 
 #include "ys__service.h"
 
-#define WHO          "run"
-#define STOP_GRACE   10.0 /* s for workers to leave after SIGTERM before SIGKILL */
-#define MAX_WORKERS  512
-#define DOMAIN_LO    1
-#define DOMAIN_HI    229 /* highest id whose ports (7400 + 250 d + 2 * 120 + 11) fit */
+#define WHO         "run"
+#define STOP_GRACE  10.0 /* s for workers to leave after SIGTERM before SIGKILL */
+#define MAX_WORKERS 512
+#define DOMAIN_LO   1
+#define DOMAIN_HI   229 /* highest id whose ports (7400 + 250 d + 2 * 120 + 11) fit */
 
 typedef struct child {
   pid_t pid;

@@ -4,11 +4,13 @@
  * would; `yawsweep listen` subscribes as a controller would and prints or
  * saves what it receives; `yawsweep status` shows the workers and jobs on the
  * bus. */
+#include <errno.h>
 #include <inttypes.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <unistd.h>
 
 #include "ys__service.h"
 
@@ -61,8 +63,8 @@ int ys__serve_main(const ys__serve_opts *o)
     }
     for (size_t k = 0; k < n_read; k++)
       if (strcmp(tables[k].job_name, tables[n_read].job_name) == 0)
-        ys__log(1, "serve", "%s: table %s is also in %s; the later file wins",
-                o->files[n_read], tables[n_read].job_name, o->files[k]);
+        ys__log(1, "serve", "%s: table %s is also in %s; the later file wins", o->files[n_read],
+                tables[n_read].job_name, o->files[k]);
   }
   if (open_bus(&bus, &o->dds, "serve", &ws, &guard) != YS_OK)
     goto out;
@@ -122,6 +124,40 @@ static void output_name(char *buf, size_t n, const char *pattern, const char *jo
   buf[k] = '\0';
 }
 
+/* The CSV writer writes beside its path and renames into place, which must
+ * never happen to /dev/stdout: write into a private temporary folder and
+ * copy from there. */
+static int csv_to_stdout(const ys_table *t, ys_diag *d)
+{
+  const char *tmp = getenv("TMPDIR");
+  char dir[4096], path[4200];
+  snprintf(dir, sizeof(dir), "%s/yawsweep-listen-XXXXXX", tmp && tmp[0] ? tmp : "/tmp");
+  if (mkdtemp(dir) == NULL)
+    return ys_diag_set(d, YS_ERR_IO, dir, 0, "", "cannot create a temporary folder: %s",
+                       strerror(errno));
+  snprintf(path, sizeof(path), "%s/table.csv", dir);
+  int rc = ys_table_write_csv(t, path, d);
+  if (rc == YS_OK) {
+    FILE *f = fopen(path, "r");
+    char buf[65536];
+    size_t n;
+    if (f == NULL) {
+      rc = ys_diag_set(d, YS_ERR_IO, path, 0, "", "cannot read back: %s", strerror(errno));
+    } else {
+      while ((n = fread(buf, 1, sizeof(buf), f)) > 0)
+        if (fwrite(buf, 1, n, stdout) != n) {
+          rc = ys_diag_set(d, YS_ERR_IO, "<stdout>", 0, "", "write failed");
+          break;
+        }
+      fclose(f);
+      fflush(stdout);
+    }
+  }
+  unlink(path);
+  rmdir(dir);
+  return rc;
+}
+
 static void table_summary(const ys_table *t, const yawsweep_Table *s)
 {
   size_t n = ys_table_points(t), failed = 0;
@@ -138,9 +174,9 @@ static void table_summary(const ys_table *t, const yawsweep_Table *s)
   printf("table %s: turbine %s, %zu shear x %zu veer x %zu yaw x %zu gain = %zu points, "
          "%zu failed, power_ratio %.6g..%.6g, model %s/%s %zux%zu, job hash %016" PRIx64
          ", created %s by yawsweep %s\n",
-         t->job_name, t->turbine_name, t->n_shear, t->n_veer, t->n_yaw, t->n_gain, n, failed,
-         lo, hi, t->induction, t->rotor_speed, t->n_radial, t->n_azimuth, t->job_hash,
-         s->created, s->software_version);
+         t->job_name, t->turbine_name, t->n_shear, t->n_veer, t->n_yaw, t->n_gain, n, failed, lo,
+         hi, t->induction, t->rotor_speed, t->n_radial, t->n_azimuth, t->job_hash, s->created,
+         s->software_version);
   fflush(stdout);
 }
 
@@ -209,12 +245,14 @@ int ys__listen_main(const ys__listen_opts *o)
       }
       if (o->csv != NULL) {
         char path[4096];
-        if (strcmp(o->csv, "-") == 0)
-          snprintf(path, sizeof(path), "/dev/stdout");
-        else
-          output_name(path, sizeof(path), o->csv, s->job_id);
         ys_diag_clear(&d);
-        if ((r = ys_table_write_csv(&t, path, &d)) != YS_OK) {
+        if (strcmp(o->csv, "-") == 0) {
+          r = csv_to_stdout(&t, &d);
+        } else {
+          output_name(path, sizeof(path), o->csv, s->job_id);
+          r = ys_table_write_csv(&t, path, &d);
+        }
+        if (r != YS_OK) {
           ys__err("listen", "%s", d.msg[0] ? ys_diag_format(&d, msg, sizeof(msg)) : ys_strerror(r));
           ok = 0;
         }
@@ -293,8 +331,8 @@ int ys__status_main(const ys__status_opts *o)
   int n = dds_read_mask(r_status, buf, si, MAX_READ, MAX_READ,
                         DDS_ANY_SAMPLE_STATE | DDS_ANY_VIEW_STATE | DDS_ALIVE_INSTANCE_STATE);
   live = 0;
-  printf("%-40s %-8s %8s %5s %6s %10s %12s %10s\n", "worker", "state", "capacity", "load",
-         "queued", "items", "points", "compute_s");
+  printf("%-40s %-8s %8s %5s %6s %10s %12s %10s\n", "worker", "state", "capacity", "load", "queued",
+         "items", "points", "compute_s");
   for (int i = 0; i < n; i++) {
     const yawsweep_WorkerStatus *s = buf[i];
     if (!si[i].valid_data)
@@ -317,10 +355,10 @@ int ys__status_main(const ys__status_opts *o)
       continue;
     printf("job %s (%s): %s, %" PRIu64 "/%" PRIu64 " points, %.1f points/s, %u/%u items, "
            "%u in flight, %" PRIu64 " rejected, %" PRIu64 " duplicate%s%s\n",
-           p->job_id, p->coordinator_id, job_state_name(p->state), p->points_done,
-           p->points_total, p->points_per_second, (unsigned)p->items_done,
-           (unsigned)p->items_total, (unsigned)p->items_in_flight, p->results_rejected,
-           p->results_duplicate, p->output[0] ? ", table " : "", p->output);
+           p->job_id, p->coordinator_id, job_state_name(p->state), p->points_done, p->points_total,
+           p->points_per_second, (unsigned)p->items_done, (unsigned)p->items_total,
+           (unsigned)p->items_in_flight, p->results_rejected, p->results_duplicate,
+           p->output[0] ? ", table " : "", p->output);
   }
   if (n > 0)
     dds_return_loan(r_progress, buf, n);

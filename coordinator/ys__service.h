@@ -53,8 +53,7 @@ void ys__dds_opts_init(ys__dds_opts *o);
  * gets a short description for logs; `file` (NULL if not needed) gets the
  * configuration file used ("" when it is not a file).
  * @retval YS_OK, YS_ERR_IO (the --dds-config file is not readable) */
-int ys__dds_configure(const ys__dds_opts *o, char *desc, size_t n_desc, char *file,
-                      size_t n_file);
+int ys__dds_configure(const ys__dds_opts *o, char *desc, size_t n_desc, char *file, size_t n_file);
 
 /* The shipped loopback configuration file, or "" when not found. */
 const char *ys__loopback_config_file(char *buf, size_t n);
@@ -123,7 +122,8 @@ void ys__sleep(double s);
 /* Logging: programs only (library code never prints). Verbosity 0 quiet
  * (errors only), 1 normal, 2 verbose. */
 extern int ys__verbosity;
-void ys__log(int level, const char *who, const char *fmt, ...) __attribute__((format(printf, 3, 4)));
+void ys__log(int level, const char *who, const char *fmt, ...)
+    __attribute__((format(printf, 3, 4)));
 void ys__err(const char *who, const char *fmt, ...) __attribute__((format(printf, 2, 3)));
 
 /* This host's name (truncated to fit n). */
@@ -146,29 +146,29 @@ typedef struct ys__coord_opts {
   const char **job_files; /* n_jobs YAML files; NULL entry = the built-in demo job */
   const char *output;     /* --output (one job only), NULL = the job's */
   uint32_t pairs_per_item;
-  uint32_t prefetch;      /* items in flight per worker beyond its capacity */
-  double worker_timeout;  /* s without a heartbeat before a worker counts as lost */
-  int progress;           /* -1 auto (on a terminal), 0 never, 1 always */
-  int serve;              /* keep publishing the tables until SIGTERM */
-  const char *id;         /* coordinator id, NULL = host/pid */
+  uint32_t prefetch;     /* items in flight per worker beyond its capacity */
+  double worker_timeout; /* s without a heartbeat before a worker counts as lost */
+  int progress;          /* -1 auto (on a terminal), 0 never, 1 always */
+  int serve;             /* keep publishing the tables until SIGTERM */
+  const char *id;        /* coordinator id, NULL = host/pid */
 } ys__coord_opts;
 
 typedef struct ys__worker_opts {
   ys__dds_opts dds;
-  const char *id;      /* NULL = host/pid */
-  unsigned threads;    /* compute threads (capacity) */
-  double heartbeat;    /* s */
-  double item_delay;   /* s of sleep before each item (tests of late joiners) */
-  double drain;        /* s to let running items finish on SIGTERM */
+  const char *id;    /* NULL = host/pid */
+  unsigned threads;  /* compute threads (capacity) */
+  double heartbeat;  /* s */
+  double item_delay; /* s of sleep before each item (tests of late joiners) */
+  double drain;      /* s to let running items finish on SIGTERM */
 } ys__worker_opts;
 
 typedef struct ys__run_opts {
   ys__dds_opts dds;
   const char *job_file; /* NULL = demo */
   const char *output;
-  unsigned workers;     /* 0 = one per core */
-  int progress;         /* as in ys__coord_opts */
-  const char *self;     /* the yawsweep executable, NULL = /proc/self/exe */
+  unsigned workers; /* 0 = one per core */
+  int progress;     /* as in ys__coord_opts */
+  const char *self; /* the yawsweep executable, NULL = /proc/self/exe */
 } ys__run_opts;
 
 typedef struct ys__serve_opts {

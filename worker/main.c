@@ -4,6 +4,7 @@
 
 int main(int argc, char **argv)
 {
-  argv[0] = "worker";
+  static char verb[] = "worker";
+  argv[0] = verb;
   return ys_cli_worker(argc, argv);
 }

@@ -17,8 +17,8 @@
 #include <string.h>
 #include <unistd.h>
 
-#include "ys__service.h"
 #include "yawsweep/rotor.h"
+#include "ys__service.h"
 
 #define WHO           "worker"
 #define TAKE_BATCH    16
@@ -66,6 +66,15 @@ typedef struct worker {
   double compute;
   pthread_t *threads;
   unsigned n_threads;
+  /* Jobs this worker could not take (bad turbine, hash mismatch, other
+   * protocol), so that their assignments are answered with a refusal
+   * instead of waiting forever. */
+  struct {
+    char id[128];
+    uint64_t hash;
+    int status;
+  } refused[16];
+  unsigned n_refused;
 } worker;
 
 /* ---- jobs ---- */
@@ -131,6 +140,47 @@ static void job_gone(worker *w, wjob *j)
   jobs_reap(w);
 }
 
+/* Answers an assignment with "cannot do it" (status < 0, no values): the
+ * coordinator gives the item to another worker instead of waiting. The item
+ * stays as published until the coordinator disposes the assignment. Lock
+ * held. */
+static void item_refuse(worker *w, witem *it, int status)
+{
+  yawsweep_Result r;
+  memset(&r, 0, sizeof(r));
+  ys__strlcpy(r.job_id, it->job_id, sizeof(r.job_id));
+  r.item = it->item;
+  r.job_hash = it->job_hash;
+  ys__strlcpy(r.worker_id, w->id, sizeof(r.worker_id));
+  /* The item may have been assigned to us again meanwhile: answer the
+   * latest assignment. */
+  pthread_mutex_lock(&w->lock);
+  r.seq = it->seq;
+  pthread_mutex_unlock(&w->lock);
+  r.pair_begin = it->pair_begin;
+  r.pair_end = it->pair_end;
+  r.status = status;
+  dds_instance_handle_t ih = 0;
+  dds_return_t ret = dds_register_instance(w->w_result, &ih, &r);
+  if (ret >= 0)
+    ret = dds_write(w->w_result, &r);
+  if (ret < 0) {
+    ys__err(WHO, "refusing item %u of %s: %s", (unsigned)it->item, it->job_id, dds_strretcode(ret));
+    item_unlink_free(w, it);
+    return;
+  }
+  it->state = WI_PUBLISHED;
+  it->result_ih = ih;
+}
+
+static int job_refused(const worker *w, const char *id, uint64_t hash)
+{
+  for (unsigned i = 0; i < w->n_refused && i < 16; i++)
+    if (w->refused[i].hash == hash && strcmp(w->refused[i].id, id) == 0)
+      return w->refused[i].status;
+  return 0;
+}
+
 static void job_received(worker *w, const yawsweep_Job *s)
 {
   wjob *old = job_find(w, s->job_id);
@@ -151,6 +201,18 @@ static void job_received(worker *w, const yawsweep_Job *s)
     ys__err(WHO, "refusing job %s from %s: %s", s->job_id, s->coordinator_id,
             d.msg[0] ? ys_diag_format(&d, msg, sizeof(msg)) : ys_strerror(rc));
     wjob_free(j);
+    pthread_mutex_lock(&w->lock);
+    unsigned k = w->n_refused++ % 16;
+    ys__strlcpy(w->refused[k].id, s->job_id, sizeof(w->refused[k].id));
+    w->refused[k].hash = s->job_hash;
+    w->refused[k].status = rc;
+    for (witem *it = w->items, *next; it != NULL; it = next) {
+      next = it->next;
+      if (it->state == WI_PENDING_JOB && it->job_hash == s->job_hash &&
+          strcmp(it->job_id, s->job_id) == 0)
+        item_refuse(w, it, rc);
+    }
+    pthread_mutex_unlock(&w->lock);
     return;
   }
   ys__strlcpy(j->id, s->job_id, sizeof(j->id));
@@ -262,6 +324,9 @@ static void assignment_received(worker *w, const yawsweep_Assignment *a)
   while (*p != NULL)
     p = &(*p)->next;
   *p = it;
+  int refused = it->state == WI_PENDING_JOB ? job_refused(w, a->job_id, a->job_hash) : 0;
+  if (refused != 0)
+    item_refuse(w, it, refused);
   pthread_cond_broadcast(&w->cond);
 }
 
@@ -320,8 +385,9 @@ static void expire_pending(worker *w)
   for (witem *it = w->items, *next; it != NULL; it = next) {
     next = it->next;
     if (it->state == WI_PENDING_JOB && now - it->t_received > PENDING_LIMIT) {
-      ys__log(1, WHO, "dropping item %u of unknown job %s", (unsigned)it->item, it->job_id);
-      item_unlink_free(w, it);
+      ys__log(1, WHO, "refusing item %u of %s: the job never arrived", (unsigned)it->item,
+              it->job_id);
+      item_refuse(w, it, YS_ERR_NOT_FOUND);
     }
   }
   pthread_mutex_unlock(&w->lock);
@@ -376,7 +442,11 @@ static void compute_item(worker *w, witem *it)
   r.item = it->item;
   r.job_hash = it->job_hash;
   ys__strlcpy(r.worker_id, w->id, sizeof(r.worker_id));
+  /* The item may have been assigned to us again meanwhile: answer the
+   * latest assignment. */
+  pthread_mutex_lock(&w->lock);
   r.seq = it->seq;
+  pthread_mutex_unlock(&w->lock);
   r.pair_begin = it->pair_begin;
   r.pair_end = it->pair_end;
   r.status = status;
@@ -387,9 +457,8 @@ static void compute_item(worker *w, witem *it)
     r.cells._buffer = cells;
     r.cells._length = r.cells._maximum = (uint32_t)((size_t)npairs * ppp);
   } else {
-    /* No memory for the answer: say so explicitly; the coordinator's
-     * validation rejects the short result and the item is assigned again
-     * after this worker is found lost, or it stays with this worker. */
+    /* No memory for the answer: a refusal (no values), so the coordinator
+     * gives the item to another worker. */
     ys__err(WHO, "item %u of %s: %s", (unsigned)it->item, it->job_id, ys_strerror(status));
   }
   dds_instance_handle_t ih = 0;
@@ -496,8 +565,8 @@ static int open_bus(worker *w)
     return rc;
   }
   /* A topic entity of our own for the assignments, carrying the filter. */
-  w->t_assign = dds_create_topic(w->bus.participant, &yawsweep_Assignment_desc, YS_TOPIC_ASSIGN,
-                                 NULL, NULL);
+  w->t_assign =
+      dds_create_topic(w->bus.participant, &yawsweep_Assignment_desc, YS_TOPIC_ASSIGN, NULL, NULL);
   if (w->t_assign > 0) {
     struct dds_topic_filter f;
     f.mode = DDS_TOPIC_FILTER_SAMPLE_ARG;
@@ -593,8 +662,13 @@ int ys__worker_main(const ys__worker_opts *o)
     pthread_mutex_lock(&w.lock);
     unsigned running = w.running;
     pthread_mutex_unlock(&w.lock);
-    if (running == 0 || ys__now() > deadline)
+    double now = ys__now();
+    if (running == 0 || now > deadline)
       break;
+    if (now >= next_beat) { /* still alive while the last items finish */
+      heartbeat(&w);
+      next_beat = now + o->heartbeat;
+    }
     dds_attach_t t1[4];
     dds_waitset_wait(w.ws, t1, 4, DDS_MSECS(50));
     take_jobs(&w);
@@ -633,6 +707,11 @@ out:
   ys__signals_stop();
   ys__bus_close(&w.bus);
   pthread_mutex_lock(&w.lock);
+  unsigned unacked = 0;
+  for (witem *it = w.items; it != NULL; it = it->next)
+    unacked += it->state == WI_PUBLISHED;
+  ys__log(2, WHO, "%s: %" PRIu64 " items computed, %u results never acknowledged", w.id,
+          w.items_done, unacked);
   for (witem *it = w.items, *next; it != NULL; it = next) {
     next = it->next;
     free(it);

@@ -1,5 +1,6 @@
 # determinism.sh: the table is the same bits made in-process, by one worker
-# and by two workers (standalone coordinator and worker processes).
+# and by two workers (standalone coordinator and worker processes), whatever
+# the cut of the grid into items.
 . "$(dirname "$0")/common.sh"
 local_table "$YS_DATA/small.yaml" local.nc
 
@@ -16,13 +17,21 @@ wait_exit $W1 15
 # Two workers, each computing some of the items.
 start wa "$YS_EXE" worker $DDS --id pair-a --item-delay 0.05
 start wb "$YS_EXE" worker $DDS --id pair-b --item-delay 0.05
+# Both on the bus before the job starts, so that both get items.
+"$YS_EXE" status $DDS --workers 2 --wait 20 >status.log 2>&1 || fail "the workers did not join"
 start c2 "$YS_EXE" coordinator "$YS_DATA/small.yaml" --output two.nc --no-progress $DDS
 wait_exit $LAST_PID 30
 [ "$EXIT_CODE" -eq 0 ] || fail "coordinator (2 workers) exited $EXIT_CODE"
 grep -Eq "worker pair-a: [1-9][0-9]* items" c2.log || fail "worker pair-a computed nothing"
 grep -Eq "worker pair-b: [1-9][0-9]* items" c2.log || fail "worker pair-b computed nothing"
 
+# Items of two pairs each (the last one a single pair): same table.
+start c3 "$YS_EXE" coordinator "$YS_DATA/small.yaml" --output cut.nc --pairs-per-item 2 --no-progress $DDS
+wait_exit $LAST_PID 30
+[ "$EXIT_CODE" -eq 0 ] || fail "coordinator (--pairs-per-item 2) exited $EXIT_CODE"
+
 same_table local.nc one.nc
+same_table local.nc cut.nc
 same_table local.nc two.nc
 same_table one.nc two.nc
 echo "ok"

@@ -7,6 +7,7 @@ for j in farm-a farm-b farm-c; do
 done
 start w1 "$YS_EXE" worker $DDS --id shared-1 --item-delay 0.02
 start w2 "$YS_EXE" worker $DDS --id shared-2 --item-delay 0.02
+"$YS_EXE" status $DDS --workers 2 --wait 20 >status.log 2>&1 || fail "the workers did not join"
 start ca "$YS_EXE" coordinator "$YS_DATA/farm-a.yaml" "$YS_DATA/farm-b.yaml" --no-progress --id coord-ab $DDS
 CA=$LAST_PID
 start cc "$YS_EXE" coordinator "$YS_DATA/farm-c.yaml" --no-progress --id coord-c $DDS
