@@ -9,4 +9,5 @@ ys_add_cmocka_test(test_core SOURCES test_core.c TIMEOUT 300 CASES
   cp_bem_nrel
   torque_balance_bracket_builtin torque_balance_bracket_nrel
   torque_balance_no_root prescribed_speeds polar_index_matches_bisection
-  field_known_answer shear_asymmetry_sign_nrel solver_failure_statuses blade_short_of_tip)
+  field_known_answer shear_asymmetry_sign_nrel solver_failure_statuses blade_short_of_tip
+  fast_matches_reference_builtin fast_matches_reference_nrel)

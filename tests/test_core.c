@@ -364,8 +364,9 @@ static void check_bracket(which_turbine w)
   fixture f;
   fixture_init(&f, w, 0, 0);
   const double prof[][2] = {{0.3, 30.0}, {-0.3, 30.0}, {0.0, 0.0}};
-  for (size_t i = 0; i < 3; i++) {
-    ys_profile p = ys_profile_power_law(prof[i][0], prof[i][1] * DEG);
+  for (size_t i = 0; i < 6; i++) {
+    f.m.solver = i < 3 ? YS_SOLVER_REFERENCE : YS_SOLVER_FAST;
+    ys_profile p = ys_profile_power_law(prof[i % 3][0], prof[i % 3][1] * DEG);
     ys_case *c = NULL;
     assert_int_equal(ys_case_create(f.rotor, f.t.k0, &f.m, &p, &c, NULL), YS_OK);
     for (double yaw = -30.0; yaw <= 30.0; yaw += 15.0) {
@@ -374,7 +375,8 @@ static void check_bracket(which_turbine w)
         ys_point pt;
         assert_int_equal(ys_case_point(c, yaw * DEG, K, &pt), YS_OK);
         assert_int_equal(pt.info.status, YS_OK);
-        assert_true(pt.info.nlopt_result > 0);
+        if (f.m.solver == YS_SOLVER_REFERENCE)
+          assert_true(pt.info.nlopt_result > 0); /* NLopt said why it stopped */
         const double om = pt.yawed.omega, eps = 1e-6;
         ys_state lo, hi;
         assert_int_equal(ys_case_eval(c, yaw * DEG, om * (1 - eps), &lo), YS_OK);
@@ -565,7 +567,63 @@ static void blade_short_of_tip(void **s)
   ys_turbine_free(&t);
 }
 
+/* Issue 5: the fast path (cached torque curve + secant) agrees with the
+ * reference path (each point on its own, NLopt on the squared residual) to
+ * 1e-6 in P_r over the benchmark grid, and needs far fewer evaluations. */
+static void check_fast_vs_reference(which_turbine w)
+{
+  fixture f;
+  fixture_init(&f, w, 0, 0);
+  const double prof[][2] = {{-0.3, 0.0}, {0.0, 30.0}, {0.3, 30.0}, {0.3, -20.0}};
+  const double gains[] = {0.7, 0.85, 1.0, 1.15, 1.3};
+  double worst = 0.0;
+  long ev[2] = {0, 0}, n = 0;
+  for (size_t i = 0; i < 4; i++) {
+    ys_profile p = ys_profile_power_law(prof[i][0], prof[i][1] * DEG);
+    ys_case *c[2];
+    for (int m = 0; m < 2; m++) {
+      f.m.solver = m ? YS_SOLVER_REFERENCE : YS_SOLVER_FAST;
+      assert_int_equal(ys_case_create(f.rotor, f.t.k0, &f.m, &p, &c[m], NULL), YS_OK);
+    }
+    for (double yaw = -30.0; yaw <= 30.0; yaw += 5.0) {
+      for (size_t g = 0; g < 5; g++) {
+        ys_point pt[2];
+        for (int m = 0; m < 2; m++) {
+          assert_int_equal(ys_case_point(c[m], yaw * DEG, gains[g] * f.t.k0, &pt[m]), YS_OK);
+          ev[m] += pt[m].info.n_eval;
+        }
+        n++;
+        const double e = fabs(pt[0].power_ratio - pt[1].power_ratio);
+        if (e > worst)
+          worst = e;
+        ys_assert_near(pt[0].thrust_ratio, pt[1].thrust_ratio, 1e-6);
+      }
+    }
+    ys_case_destroy(c[0]);
+    ys_case_destroy(c[1]);
+  }
+  print_message("fast vs reference over %ld points: max |dP_r| %.2e; torque evaluations per "
+                "point: fast %.2f, reference %.2f\n",
+                n, worst, (double)ev[0] / (double)n, (double)ev[1] / (double)n);
+  assert_true(worst < 1e-6);
+  assert_true(ev[0] * 3 < ev[1]);
+  fixture_fini(&f);
+}
+
+static void fast_matches_reference_builtin(void **s)
+{
+  (void)s;
+  check_fast_vs_reference(T_BUILTIN);
+}
+static void fast_matches_reference_nrel(void **s)
+{
+  (void)s;
+  check_fast_vs_reference(T_NREL);
+}
+
 static const struct CMUnitTest tests[] = {
+    cmocka_unit_test(fast_matches_reference_builtin),
+    cmocka_unit_test(fast_matches_reference_nrel),
     cmocka_unit_test(field_known_answer),
     cmocka_unit_test(shear_asymmetry_sign_nrel),
     cmocka_unit_test(solver_failure_statuses),

@@ -21,6 +21,16 @@
 #define TSR_GUESS    7.0
 /* A solve counts as converged when |T_aero - K Omega^2| <= RESID_TOL K Omega^2. */
 #define RESID_TOL 1e-7
+/* The fast path iterates further, to FAST_TOL, so that it agrees with the
+ * reference path (xtol_rel 1e-10) to about 1e-9 in P_r. */
+#define FAST_TOL      1e-11
+#define FAST_MAX_ITER 40
+/* Fast path speed grid: Omega_i = Omega_0 FAST_RATIO^i, i in [FAST_IMIN, FAST_IMAX]
+ * (tip-speed ratios from about 0.4 to 3.5 times the aligned one). */
+#define FAST_RATIO 1.03
+#define FAST_IMIN  (-30)
+#define FAST_IMAX  42
+#define FAST_NODES (FAST_IMAX - FAST_IMIN + 1)
 
 void ys_model_default(ys_model *m)
 {
@@ -36,6 +46,7 @@ void ys_model_default(ys_model *m)
   m->pitch = NAN;
   m->xtol_rel = 1e-10;
   m->maxeval = 200;
+  m->solver = YS_SOLVER_FAST;
 }
 
 int ys_model_check(const ys_model *m, const char *where, ys_diag *d)
@@ -88,6 +99,9 @@ int ys_model_check(const ys_model *m, const char *where, ys_diag *d)
   if (!(m->xtol_rel > 0.0 && m->xtol_rel <= 1e-2))
     return ys_diag_set(d, YS_ERR_RANGE, where, 0, "xtol_rel", "%g is outside (0, 0.01]",
                        m->xtol_rel);
+  if (m->solver != YS_SOLVER_FAST && m->solver != YS_SOLVER_REFERENCE)
+    return ys_diag_set(d, YS_ERR_RANGE, where, 0, "solver", "unknown solver method %d",
+                       (int)m->solver);
   if (m->maxeval < 10 || m->maxeval > 1000000)
     return ys_diag_set(d, YS_ERR_RANGE, where, 0, "maxeval", "%d is outside [10, 1e6]", m->maxeval);
   return YS_OK;
@@ -131,6 +145,12 @@ struct ys_case {
   ys_state aligned;
   ys_solve_info aligned_info;
   int n_eval;
+  /* Fast path: q_i = T(Omega_i) / Omega_i^2 on the fixed speed grid for the
+   * yaw in field_yaw; node_ok[i] says whether q_i has been computed. The
+   * values depend only on (case, yaw, i), so a point's result never depends
+   * on which other points were solved before it. */
+  double node_q[FAST_NODES];
+  unsigned char node_ok[FAST_NODES];
 };
 
 static int set_yaw(ys_case *c, double yaw)
@@ -138,6 +158,7 @@ static int set_yaw(ys_case *c, double yaw)
   if (c->field_valid && c->field_yaw == yaw)
     return YS_OK;
   c->field_valid = 0;
+  memset(c->node_ok, 0, sizeof(c->node_ok));
   int rc = ys_rotor_field(c->rt, &c->p, yaw, c->field);
   if (rc != YS_OK)
     return rc;
@@ -349,6 +370,186 @@ out:
   return rc;
 }
 
+/* Fast path. The aerodynamic torque curve of one (profile, yaw) does not
+ * depend on the gain, so it is sampled once on a fixed geometric speed grid
+ * and shared by every gain: the stable root of q(Omega) = T/Omega^2 = K lies
+ * between grid nodes i and i+1 with q_i > K >= q_{i+1}. Inverse cubic
+ * interpolation through four nodes gives a first estimate good to ~1e-6, and
+ * a secant iteration on exact evaluations, kept inside the bracket (a
+ * bisection step whenever the secant would leave it), converges in one or
+ * two more evaluations. A root finder from a library would first evaluate
+ * both bracket ends again; here they are already known. */
+static int node_q(ys_case *c, int i, double *q)
+{
+  const int k = i - FAST_IMIN;
+  if (!c->node_ok[k]) {
+    const double om = c->aligned.omega * pow(FAST_RATIO, (double)i);
+    ys_loads l;
+    int rc = loads_at(c, om, &l);
+    if (rc != YS_OK)
+      return rc;
+    c->node_q[k] = l.torque / (om * om);
+    if (!isfinite(c->node_q[k]))
+      return YS_ERR_NONFINITE;
+    c->node_ok[k] = 1;
+  }
+  *q = c->node_q[k];
+  return YS_OK;
+}
+
+static double node_omega(const ys_case *c, int i)
+{
+  return c->aligned.omega * pow(FAST_RATIO, (double)i);
+}
+
+static int torque_balance_fast(ys_case *c, double gain, double guess, double *omega_out,
+                               ys_loads *loads_out, ys_solve_info *info)
+{
+  const int eval0 = c->n_eval;
+  memset(info, 0, sizeof(*info));
+  info->residual = NAN;
+  int rc;
+  /* Start at the grid node nearest the guess and walk to the bracket. */
+  int i = (int)lround(log(guess / c->aligned.omega) / log(FAST_RATIO));
+  if (i < FAST_IMIN)
+    i = FAST_IMIN;
+  if (i > FAST_IMAX - 1)
+    i = FAST_IMAX - 1;
+  double qa, qb;
+  if ((rc = node_q(c, i, &qa)) != YS_OK)
+    goto fail_eval;
+  if (qa > gain) {
+    for (;;) {
+      if (i + 1 > FAST_IMAX)
+        goto no_root;
+      if ((rc = node_q(c, i + 1, &qb)) != YS_OK)
+        goto fail_eval;
+      if (qb <= gain)
+        break;
+      i++;
+      qa = qb;
+    }
+  } else {
+    qb = qa;
+    for (;;) {
+      if (i - 1 < FAST_IMIN)
+        goto no_root;
+      if ((rc = node_q(c, i - 1, &qa)) != YS_OK)
+        goto fail_eval;
+      i--;
+      if (qa > gain)
+        break;
+      qb = qa;
+    }
+  }
+  /* Bracket [i, i+1]. Inverse cubic interpolation of ln(Omega) against q
+   * through nodes i-1 .. i+2 where they exist and q is strictly decreasing;
+   * otherwise inverse linear interpolation on the bracket. */
+  double x = 0.0;
+  int cubic = i - 1 >= FAST_IMIN && i + 2 <= FAST_IMAX;
+  double qn[4], xn[4];
+  if (cubic) {
+    for (int j = 0; j < 4; j++) {
+      if ((rc = node_q(c, i - 1 + j, &qn[j])) != YS_OK)
+        goto fail_eval;
+      xn[j] = log(node_omega(c, i - 1 + j));
+    }
+    cubic = qn[0] > qn[1] && qn[1] > qn[2] && qn[2] > qn[3];
+  }
+  if (cubic) {
+    for (int j = 0; j < 4; j++) {
+      double w = 1.0;
+      for (int m = 0; m < 4; m++)
+        if (m != j)
+          w *= (gain - qn[m]) / (qn[j] - qn[m]);
+      x += w * xn[j];
+    }
+  }
+  double lo = node_omega(c, i), hi = node_omega(c, i + 1);
+  double r_lo = (qa - gain) * lo * lo, r_hi = (qb - gain) * hi * hi;
+  /* A root on a node itself (e.g. gamma = 0 at the nominal gain, where node
+   * 0 is the aligned speed) is taken there. */
+  for (int e = 0; e < 2; e++) {
+    const double oe = e ? hi : lo, re = e ? r_hi : r_lo;
+    if (fabs(re / (gain * oe * oe)) <= FAST_TOL) {
+      ys_loads le;
+      if ((rc = loads_at(c, oe, &le)) != YS_OK)
+        goto fail_eval;
+      *omega_out = oe;
+      *loads_out = le;
+      info->residual = (le.torque - gain * oe * oe) / (gain * oe * oe);
+      info->status = YS_OK;
+      info->n_eval = c->n_eval - eval0;
+      snprintf(info->reason, sizeof(info->reason),
+               "converged: on a node of the cached torque curve, residual %.1e", info->residual);
+      return YS_OK;
+    }
+  }
+  double om = cubic ? exp(x) : lo + r_lo * (hi - lo) / (r_lo - r_hi);
+  if (!(om > lo && om < hi))
+    om = 0.5 * (lo + hi);
+
+  /* Secant on exact residuals, safeguarded by the bracket. */
+  double om_prev = NAN, r_prev = NAN;
+  ys_loads l;
+  for (int it = 0; it < FAST_MAX_ITER; it++) {
+    if ((rc = loads_at(c, om, &l)) != YS_OK)
+      goto fail_eval;
+    const double r = l.torque - gain * om * om;
+    if (!isfinite(r)) {
+      rc = YS_ERR_NONFINITE;
+      goto fail_eval;
+    }
+    info->residual = r / (gain * om * om);
+    if (fabs(info->residual) <= FAST_TOL) {
+      *omega_out = om;
+      *loads_out = l;
+      info->status = YS_OK;
+      info->n_eval = c->n_eval - eval0;
+      snprintf(info->reason, sizeof(info->reason),
+               "converged: secant on the cached torque curve, residual %.1e", info->residual);
+      return YS_OK;
+    }
+    if (r > 0.0) {
+      lo = om;
+      r_lo = r;
+    } else {
+      hi = om;
+      r_hi = r;
+    }
+    /* Secant through the last two evaluations; where that leaves the
+     * bracket, regula falsi on the bracket ends; bisection as the last
+     * resort. */
+    double next = isfinite(om_prev) && r != r_prev ? om - r * (om - om_prev) / (r - r_prev) : NAN;
+    if (!(next > lo && next < hi))
+      next = lo + r_lo * (hi - lo) / (r_lo - r_hi);
+    if (!(next > lo && next < hi))
+      next = 0.5 * (lo + hi);
+    om_prev = om;
+    r_prev = r;
+    om = next;
+  }
+  rc = YS_ERR_MAXEVAL;
+  snprintf(info->reason, sizeof(info->reason),
+           "secant did not reach residual %.0e in %d steps (residual %.1e)", FAST_TOL,
+           FAST_MAX_ITER, info->residual);
+  goto out;
+
+no_root:
+  rc = YS_ERR_NO_ROOT;
+  snprintf(info->reason, sizeof(info->reason),
+           "no root: no torque balance for rotor speeds %.2f to %.2f times the aligned one",
+           pow(FAST_RATIO, FAST_IMIN), pow(FAST_RATIO, FAST_IMAX));
+  goto out;
+fail_eval:
+  snprintf(info->reason, sizeof(info->reason), "%s during the solve",
+           rc == YS_ERR_NONFINITE ? "non-finite torque" : ys_strerror(rc));
+out:
+  info->status = rc;
+  info->n_eval = c->n_eval - eval0;
+  return rc;
+}
+
 int ys_case_create(const ys_rotor *rotor, double k0, const ys_model *m, const ys_profile *p,
                    ys_case **out, ys_solve_info *ref_info)
 {
@@ -472,6 +673,13 @@ int ys_case_point(ys_case *c, double yaw, double gain, ys_point *out)
     /* The starting guess depends only on this point's inputs, so a table
      * cell never depends on which cells were computed before it. */
     const double guess = omega0 * cos(yaw) * sqrt(c->k0 / gain);
+    if (c->m.solver == YS_SOLVER_FAST) {
+      ys_loads lf;
+      if ((rc = torque_balance_fast(c, gain, guess, &omega, &lf, info)) != YS_OK)
+        goto out;
+      fill_state(c, omega, &lf, gain, &out->yawed);
+      goto ratios;
+    }
     if ((rc = torque_balance(c, gain, guess, &omega, info)) != YS_OK)
       goto out;
     break;
@@ -492,6 +700,7 @@ int ys_case_point(ys_case *c, double yaw, double gain, ys_point *out)
     gain = l.torque / (omega * omega);
   }
   fill_state(c, omega, &l, gain, &out->yawed);
+ratios:
   out->power_ratio = out->yawed.power / c->aligned.power;
   out->rotor_speed_ratio = omega / omega0;
   out->torque_ratio = out->yawed.torque / c->aligned.torque;

@@ -28,6 +28,16 @@ typedef enum ys_speed_mode {
   YS_SPEED_MEASURED = 3 /* Omega_gamma = speed_value, rad/s */
 } ys_speed_mode;
 
+typedef enum ys_solver_method {
+  YS_SOLVER_FAST = 0,     /* torque curve cached per (profile, yaw) on a fixed
+                             speed grid, shared by every gain; inverse cubic
+                             interpolation then a safeguarded secant on exact
+                             torque evaluations (default) */
+  YS_SOLVER_REFERENCE = 1 /* every point on its own: NLopt BOBYQA on the
+                             squared residual inside a bracket, as the paper
+                             (fminsearch) did */
+} ys_solver_method;
+
 typedef struct ys_model {
   ys_induction_kind induction;
   double induction_a; /* the constant a, used when induction == CONSTANT */
@@ -35,15 +45,17 @@ typedef struct ys_model {
   size_t n_radial;    /* YS_DEFAULT_N_RADIAL */
   size_t n_azimuth;   /* YS_DEFAULT_N_AZIMUTH */
   ys_speed_mode speed_mode;
-  double speed_value; /* ratio (RATIO) or rad/s (MEASURED) */
-  double u_hub;       /* hub-height wind speed, m/s (default 8) */
-  double pitch;       /* blade pitch, rad; NAN = the turbine's */
-  double xtol_rel;    /* torque balance: relative tolerance on Omega */
-  int maxeval;        /* torque balance: NLopt evaluation limit */
+  double speed_value;      /* ratio (RATIO) or rad/s (MEASURED) */
+  double u_hub;            /* hub-height wind speed, m/s (default 8) */
+  double pitch;            /* blade pitch, rad; NAN = the turbine's */
+  double xtol_rel;         /* torque balance: relative tolerance on Omega */
+  int maxeval;             /* torque balance: NLopt evaluation limit */
+  ys_solver_method solver; /* YS_SOLVER_FAST */
 } ys_model;
 
 /* The defaults: constant a = 1/3, torque balance, 8 m/s, default resolution,
- * turbine pitch, xtol_rel 1e-10, maxeval 200. */
+ * turbine pitch, xtol_rel 1e-10, maxeval 200, the fast solver. The aligned
+ * reference is always solved with NLopt (once per case). */
 void ys_model_default(ys_model *m);
 
 /* Checks ranges (resolution, 0 <= a < 1, u_hub > 0, ratio in (0, 2], ...);
