@@ -173,6 +173,8 @@ static void usage(FILE *f, const char *verb)
           "  --pitch DEG              blade pitch [the turbine's]\n"
           "  --radial N               radial elements [%d]\n"
           "  --azimuth N              azimuth points [%d]\n"
+          "  --solver fast|reference  torque balance: cached torque curve + secant, or\n"
+          "                           each point alone with NLopt BOBYQA [fast]\n"
           "  --format text|csv|json   output format [text]\n"
           "  -h, --help               this text\n",
           verb,
@@ -200,6 +202,7 @@ static int parse_opts(int argc, char **argv, cli_opts *o, int curve)
                                            {"radial", required_argument, NULL, 'R'},
                                            {"azimuth", required_argument, NULL, 'A'},
                                            {"format", required_argument, NULL, 'f'},
+                                           {"solver", required_argument, NULL, 'S'},
                                            {"help", no_argument, NULL, 'h'},
                                            {NULL, 0, NULL, 0}};
   memset(o, 0, sizeof(*o));
@@ -249,6 +252,14 @@ static int parse_opts(int argc, char **argv, cli_opts *o, int curve)
     case 'P': o->model.pitch = parse_num("--pitch", optarg) * DEG; break;
     case 'R': o->model.n_radial = parse_count("--radial", optarg); break;
     case 'A': o->model.n_azimuth = parse_count("--azimuth", optarg); break;
+    case 'S':
+      if (strcmp(optarg, "fast") == 0)
+        o->model.solver = YS_SOLVER_FAST;
+      else if (strcmp(optarg, "reference") == 0)
+        o->model.solver = YS_SOLVER_REFERENCE;
+      else
+        die_opt("--solver", "'%s' is not one of fast, reference", optarg);
+      break;
     case 'f':
       if (strcmp(optarg, "text") == 0)
         o->format = FMT_TEXT;

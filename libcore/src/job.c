@@ -516,9 +516,20 @@ static int parse_model(jp *p, yaml_node_t *n, ys_model *m, model_lines *ml)
     m->pitch = ys_angle_rad(deg);
   }
   if (k[5].value) {
-    key s[] = {{.name = "xtol_rel"}, {.name = "maxeval"}};
-    if ((rc = collect(p, k[5].value, "model.solver", s, 2)) != YS_OK)
+    key s[] = {{.name = "xtol_rel"}, {.name = "maxeval"}, {.name = "method"}};
+    if ((rc = collect(p, k[5].value, "model.solver", s, 3)) != YS_OK)
       return rc;
+    if (s[2].value) {
+      const yaml_node_t *n = s[2].value;
+      const char *v = n->type == YAML_SCALAR_NODE ? (const char *)n->data.scalar.value : "";
+      if (strcmp(v, "fast") == 0)
+        m->solver = YS_SOLVER_FAST;
+      else if (strcmp(v, "reference") == 0)
+        m->solver = YS_SOLVER_REFERENCE;
+      else
+        return ys_diag_set(p->d, YS_ERR_PARSE, p->path, line_of(n), "model.solver.method",
+                           "'%s' is not one of fast, reference", v);
+    }
     if (s[0].value) {
       ml->xtol_rel = line_of(s[0].value);
       if ((rc = get_number(p, s[0].value, "model.solver.xtol_rel", &m->xtol_rel)) != YS_OK)
@@ -1030,7 +1041,7 @@ static uint64_t fnv_f64(uint64_t h, double v)
 
 /* Bumped whenever what the hash covers changes, so old and new hashes never
  * collide by accident. */
-#define JOB_HASH_FORMAT 1
+#define JOB_HASH_FORMAT 2
 
 uint64_t ys_job_hash(const ys_job *job)
 {
@@ -1054,6 +1065,7 @@ uint64_t ys_job_hash(const ys_job *job)
   h = fnv_f64(h, isnan(m->pitch) ? job->turbine.pitch : m->pitch);
   h = fnv_f64(h, m->xtol_rel);
   h = fnv_i64(h, m->maxeval);
+  h = fnv_i64(h, m->solver);
   h = fnv_i64(h, job->gain_relative);
   const ys_axis *axes[] = {&job->shear, &job->veer, &job->yaw, &job->gain};
   for (size_t i = 0; i < 4; i++) {
