@@ -1,6 +1,6 @@
 # The yawsweep command line: point and curve here; the service verbs (run,
 # coordinator, worker, serve, listen, status) come from yawsweep_service.
-add_executable(yawsweep main.c)
+add_executable(yawsweep main.c bench.c)
 target_link_libraries(yawsweep PRIVATE yawsweep::core)
 if(TARGET yawsweep_service)
   target_link_libraries(yawsweep PRIVATE yawsweep_service)

@@ -9,6 +9,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "bench.h"
 #include "yawsweep/inflow.h"
 #include "yawsweep/rotor.h"
 #include "yawsweep/solve.h"
@@ -574,6 +575,7 @@ static void main_usage(FILE *f)
              "model:\n"
              "  point        one condition: P_r, Omega_r, T_r, F_r and the states behind them\n"
              "  curve        the same over a range of yaw angles\n"
+             "  bench        in-process benchmark and accuracy study (scripts/bench.sh: all)\n"
 #ifdef YS_HAVE_SERVICE
              "service (Cyclone DDS):\n"
              "  run          coordinator + one worker per core on loopback: a whole sweep\n"
@@ -595,6 +597,8 @@ int main(int argc, char **argv)
   const char *verb = argv[1];
   if (strcmp(verb, "point") == 0 || strcmp(verb, "curve") == 0)
     return cmd_point_curve(argc - 1, argv + 1);
+  if (strcmp(verb, "bench") == 0)
+    return ys_cli_bench(argc - 1, argv + 1);
 #ifdef YS_HAVE_SERVICE
   static const struct {
     const char *name;
