@@ -61,9 +61,11 @@ static double bench_kernel(const ys_turbine *t, ys_rotor *r)
   return (t1 - t0) / ((double)reps * n_el) * 1e9;
 }
 
-/* One work item: one (shear, veer) pair, n_yaw x n_gain points. */
-static int bench_item(const ys_turbine *t, ys_rotor *r, ys_solver_method method, size_t n_yaw,
-                      size_t n_gain, double *us_per_point, double *evals_per_point,
+/* One work item: one (shear, veer) pair, n_yaw x n_gain points. With
+ * `alone`, every point is solved on its own as the paper did: a new case
+ * (inflow field, aligned reference solve) per point, nothing reused. */
+static int bench_item(const ys_turbine *t, ys_rotor *r, ys_solver_method method, int alone,
+                      size_t n_yaw, size_t n_gain, double *us_per_point, double *evals_per_point,
                       double *pr /* out, n_yaw * n_gain */)
 {
   ys_model m;
@@ -72,14 +74,21 @@ static int bench_item(const ys_turbine *t, ys_rotor *r, ys_solver_method method,
   ys_profile p = ys_profile_power_law(0.2, 20 * DEG);
   const double t0 = now();
   ys_case *c = NULL;
-  int rc = ys_case_create(r, t->k0, &m, &p, &c, NULL);
+  ys_solve_info ri;
+  int rc = ys_case_create(r, t->k0, &m, &p, &c, &ri);
   if (rc != YS_OK)
     return rc;
-  long ev = 0;
+  long ev = alone ? 0 : ri.n_eval;
   for (size_t iy = 0; iy < n_yaw; iy++) {
     const double yaw = (-30.0 + 60.0 * (double)iy / (double)(n_yaw - 1)) * DEG;
     for (size_t ig = 0; ig < n_gain; ig++) {
       const double k = 0.7 + 0.6 * (double)ig / (double)(n_gain - 1);
+      if (alone) {
+        ys_case_destroy(c);
+        if ((rc = ys_case_create(r, t->k0, &m, &p, &c, &ri)) != YS_OK)
+          return rc;
+        ev += ri.n_eval;
+      }
       ys_point pt;
       ys_case_point(c, yaw, k * t->k0, &pt);
       pr[iy * n_gain + ig] = pt.power_ratio;
@@ -115,8 +124,8 @@ static void accuracy_study(const ys_turbine *t)
     static const size_t nrs[] = {16, 24, 32, 48, 64, 96};
     static const size_t nts[] = {16, 24, 32, 48, 64};
     if (pass == 1) {
-      printf("\naccuracy: max |P_r - P_r(%zu x %zu)| over 4 profiles x 6 yaws x 3 gains\n",
-             nr_ref, nt_ref);
+      printf("\naccuracy: max |P_r - P_r(%zu x %zu)| over 4 profiles x 6 yaws x 3 gains\n", nr_ref,
+             nt_ref);
       printf("  n_radial \\ n_azimuth");
       for (size_t b = 0; b < sizeof(nts) / sizeof(nts[0]); b++)
         printf("  %8zu", nts[b]);
@@ -191,8 +200,8 @@ static void accuracy_study(const ys_turbine *t)
       ys_case_destroy(c);
     }
     if (it > 0)
-      printf("  xtol_rel %7.0e: max error %8.1e, %5.1f torque evaluations per point\n",
-             tols[it], worst, (double)ev / (double)n);
+      printf("  xtol_rel %7.0e: max error %8.1e, %5.1f torque evaluations per point\n", tols[it],
+             worst, (double)ev / (double)n);
   }
   ys_rotor_destroy(r);
 }
@@ -252,24 +261,39 @@ int ys_cli_bench(int argc, char **argv)
   const double ns = bench_kernel(&t, r);
   printf("blade-element evaluation: %.1f ns (scalar double, libm atan2/sqrt, no FMA)\n", ns);
   const size_t n_yaw = 61, n = n_yaw * n_gain;
-  double *pf = malloc(n * sizeof(double)), *pr = malloc(n * sizeof(double));
-  double us[2], ev[2];
-  if (pf && pr && bench_item(&t, r, YS_SOLVER_FAST, n_yaw, n_gain, &us[0], &ev[0], pf) == YS_OK &&
-      bench_item(&t, r, YS_SOLVER_REFERENCE, n_yaw, n_gain, &us[1], &ev[1], pr) == YS_OK) {
-    double worst = 0.0;
-    for (size_t i = 0; i < n; i++)
-      if (!(fabs(pf[i] - pr[i]) <= worst))
-        worst = fabs(pf[i] - pr[i]);
-    printf("torque-balanced point, fast path:      %8.1f us (%.2f torque evaluations)\n", us[0],
-           ev[0]);
-    printf("torque-balanced point, reference path: %8.1f us (%.2f torque evaluations)\n", us[1],
-           ev[1]);
-    printf("fast / reference points/s: %.1f x; max |P_r fast - P_r reference| = %.1e over %zu "
-           "points\n",
-           us[1] / us[0], worst, n);
+  static const struct {
+    const char *name;
+    ys_solver_method method;
+    int alone;
+  } paths[] = {
+      {"fast path (cached torque curve + secant)", YS_SOLVER_FAST, 0},
+      {"NLopt BOBYQA per point, shared reference", YS_SOLVER_REFERENCE, 0},
+      {"reference: NLopt Nelder-Mead per point, nothing reused", YS_SOLVER_NELDERMEAD, 1},
+  };
+  enum { NPATH = 3 };
+  double *pv[NPATH] = {0}, us[NPATH], ev[NPATH];
+  int ok = 1;
+  for (int k = 0; k < NPATH && ok; k++) {
+    pv[k] = malloc(n * sizeof(double));
+    ok = pv[k] && bench_item(&t, r, paths[k].method, paths[k].alone, n_yaw, n_gain, &us[k], &ev[k],
+                             pv[k]) == YS_OK;
+    if (ok)
+      printf("torque-balanced point, %-55s %8.1f us (%6.2f torque evaluations)\n", paths[k].name,
+             us[k], ev[k]);
   }
-  free(pf);
-  free(pr);
+  if (ok) {
+    for (int k = 1; k < NPATH; k++) {
+      double worst = 0.0;
+      for (size_t i = 0; i < n; i++)
+        if (!(fabs(pv[0][i] - pv[k][i]) <= worst))
+          worst = fabs(pv[0][i] - pv[k][i]);
+      printf("fast vs %-55s %6.1f x the points/s; max |dP_r| %.1e over %zu points\n", paths[k].name,
+             us[k] / us[0], worst, n);
+    }
+  }
+  for (int k = 0; k < NPATH; k++)
+    free(pv[k]);
+
   if (accuracy)
     accuracy_study(&t);
   ys_rotor_destroy(r);

@@ -174,8 +174,10 @@ static void usage(FILE *f, const char *verb)
           "  --pitch DEG              blade pitch [the turbine's]\n"
           "  --radial N               radial elements [%d]\n"
           "  --azimuth N              azimuth points [%d]\n"
-          "  --solver fast|reference  torque balance: cached torque curve + secant, or\n"
-          "                           each point alone with NLopt BOBYQA [fast]\n"
+          "  --solver fast|reference|neldermead\n"
+          "                           torque balance: cached torque curve + secant, or\n"
+          "                           each point alone with NLopt BOBYQA, or with NLopt\n"
+          "                           Nelder-Mead (the paper's fminsearch) [fast]\n"
           "  --format text|csv|json   output format [text]\n"
           "  -h, --help               this text\n",
           verb,
@@ -258,8 +260,10 @@ static int parse_opts(int argc, char **argv, cli_opts *o, int curve)
         o->model.solver = YS_SOLVER_FAST;
       else if (strcmp(optarg, "reference") == 0)
         o->model.solver = YS_SOLVER_REFERENCE;
+      else if (strcmp(optarg, "neldermead") == 0)
+        o->model.solver = YS_SOLVER_NELDERMEAD;
       else
-        die_opt("--solver", "'%s' is not one of fast, reference", optarg);
+        die_opt("--solver", "'%s' is not one of fast, reference, neldermead", optarg);
       break;
     case 'f':
       if (strcmp(optarg, "text") == 0)

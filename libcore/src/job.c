@@ -526,9 +526,11 @@ static int parse_model(jp *p, yaml_node_t *n, ys_model *m, model_lines *ml)
         m->solver = YS_SOLVER_FAST;
       else if (strcmp(v, "reference") == 0)
         m->solver = YS_SOLVER_REFERENCE;
+      else if (strcmp(v, "neldermead") == 0)
+        m->solver = YS_SOLVER_NELDERMEAD;
       else
         return ys_diag_set(p->d, YS_ERR_PARSE, p->path, line_of(n), "model.solver.method",
-                           "'%s' is not one of fast, reference", v);
+                           "'%s' is not one of fast, reference, neldermead", v);
     }
     if (s[0].value) {
       ml->xtol_rel = line_of(s[0].value);

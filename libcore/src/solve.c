@@ -25,6 +25,11 @@
  * reference path (xtol_rel 1e-10) to about 1e-9 in P_r. */
 #define FAST_TOL      1e-11
 #define FAST_MAX_ITER 40
+/* Accept the inverse quadratic step when it moves the speed by at most this
+ * (relative); FAST_IQI_ERR is the node spacing squared, the factor that turns
+ * the step into an error estimate. */
+#define FAST_IQI_STEP 1e-5
+#define FAST_IQI_ERR  ((FAST_RATIO - 1.0) * (FAST_RATIO - 1.0))
 /* Fast path speed grid: Omega_i = Omega_0 FAST_RATIO^i, i in [FAST_IMIN, FAST_IMAX]
  * (tip-speed ratios from about 0.4 to 3.5 times the aligned one). */
 #define FAST_RATIO 1.03
@@ -99,7 +104,8 @@ int ys_model_check(const ys_model *m, const char *where, ys_diag *d)
   if (!(m->xtol_rel > 0.0 && m->xtol_rel <= 1e-2))
     return ys_diag_set(d, YS_ERR_RANGE, where, 0, "xtol_rel", "%g is outside (0, 0.01]",
                        m->xtol_rel);
-  if (m->solver != YS_SOLVER_FAST && m->solver != YS_SOLVER_REFERENCE)
+  if (m->solver != YS_SOLVER_FAST && m->solver != YS_SOLVER_REFERENCE &&
+      m->solver != YS_SOLVER_NELDERMEAD)
     return ys_diag_set(d, YS_ERR_RANGE, where, 0, "solver", "unknown solver method %d",
                        (int)m->solver);
   if (m->maxeval < 10 || m->maxeval > 1000000)
@@ -150,6 +156,7 @@ struct ys_case {
    * values depend only on (case, yaw, i), so a point's result never depends
    * on which other points were solved before it. */
   double node_q[FAST_NODES];
+  double node_f[FAST_NODES]; /* thrust / Omega_i^2 */
   unsigned char node_ok[FAST_NODES];
 };
 
@@ -307,7 +314,8 @@ static int torque_balance(ys_case *c, double gain, double guess, double *omega_o
 
   /* Minimise the squared residual inside [xa, xb], starting from the secant
    * estimate of the root. */
-  nlopt_opt opt = nlopt_create(NLOPT_LN_BOBYQA, 1);
+  nlopt_opt opt =
+      nlopt_create(c->m.solver == YS_SOLVER_NELDERMEAD ? NLOPT_LN_NELDERMEAD : NLOPT_LN_BOBYQA, 1);
   if (opt == NULL) {
     rc = YS_ERR_NOMEM;
     goto out;
@@ -389,7 +397,8 @@ static int node_q(ys_case *c, int i, double *q)
     if (rc != YS_OK)
       return rc;
     c->node_q[k] = l.torque / (om * om);
-    if (!isfinite(c->node_q[k]))
+    c->node_f[k] = l.thrust / (om * om);
+    if (!isfinite(c->node_q[k]) || !isfinite(c->node_f[k]))
       return YS_ERR_NONFINITE;
     c->node_ok[k] = 1;
   }
@@ -501,6 +510,46 @@ static int torque_balance_fast(ys_case *c, double gain, double guess, double *om
       goto fail_eval;
     }
     info->residual = r / (gain * om * om);
+    if (it == 0 && fabs(info->residual) > FAST_TOL) {
+      /* One inverse quadratic interpolation step through this evaluation and
+       * the two bracket nodes, all exact. Its error is about d h^2 (d the
+       * step, h the node spacing, both relative), so a step below
+       * FAST_IQI_STEP leaves an error near 1e-9: the balance is then taken
+       * there without verifying it, T = K Omega^2 and P = K Omega^3 hold by
+       * construction, thrust by the same interpolation. */
+      const double w[3] = {lo, hi, om}, rr[3] = {r_lo, r_hi, r};
+      const double fl[3] = {c->node_f[i - FAST_IMIN] * lo * lo,
+                            c->node_f[i + 1 - FAST_IMIN] * hi * hi, l.thrust};
+      double star = 0.0, thrust = 0.0;
+      for (int a = 0; a < 3; a++) {
+        double la = 1.0;
+        for (int b = 0; b < 3; b++)
+          if (b != a)
+            la *= (0.0 - rr[b]) / (rr[a] - rr[b]);
+        star += la * w[a];
+      }
+      for (int a = 0; a < 3; a++) {
+        double la = 1.0;
+        for (int b = 0; b < 3; b++)
+          if (b != a)
+            la *= (star - w[b]) / (w[a] - w[b]);
+        thrust += la * fl[a];
+      }
+      const double step = fabs(star - om) / om;
+      if (isfinite(star) && isfinite(thrust) && star > w[0] && star < w[1] &&
+          step <= FAST_IQI_STEP) {
+        *omega_out = star;
+        loads_out->torque = gain * star * star;
+        loads_out->thrust = thrust;
+        loads_out->power = loads_out->torque * star;
+        info->residual = step * FAST_IQI_ERR;
+        info->status = YS_OK;
+        info->n_eval = c->n_eval - eval0;
+        snprintf(info->reason, sizeof(info->reason),
+                 "converged: inverse quadratic step on the cached torque curve, step %.1e", step);
+        return YS_OK;
+      }
+    }
     if (fabs(info->residual) <= FAST_TOL) {
       *omega_out = om;
       *loads_out = l;

@@ -29,13 +29,15 @@ typedef enum ys_speed_mode {
 } ys_speed_mode;
 
 typedef enum ys_solver_method {
-  YS_SOLVER_FAST = 0,     /* torque curve cached per (profile, yaw) on a fixed
-                             speed grid, shared by every gain; inverse cubic
-                             interpolation then a safeguarded secant on exact
-                             torque evaluations (default) */
-  YS_SOLVER_REFERENCE = 1 /* every point on its own: NLopt BOBYQA on the
-                             squared residual inside a bracket, as the paper
-                             (fminsearch) did */
+  YS_SOLVER_FAST = 0,      /* torque curve cached per (profile, yaw) on a fixed
+                              speed grid, shared by every gain; inverse cubic
+                              interpolation then a safeguarded secant on exact
+                              torque evaluations (default) */
+  YS_SOLVER_REFERENCE = 1, /* every point on its own: NLopt BOBYQA on the
+                              squared residual inside a bracket */
+  YS_SOLVER_NELDERMEAD = 2 /* the same with NLopt's Nelder-Mead simplex, the
+                              algorithm of Matlab's fminsearch that the paper
+                              used; also for the aligned reference */
 } ys_solver_method;
 
 typedef struct ys_model {
