@@ -5,7 +5,7 @@ set -eu
 
 pkgs="build-essential cmake pkg-config git clang
 cyclonedds-dev cyclonedds-tools libnlopt-dev libyaml-dev libgsl-dev
-libcsv-dev libnetcdf-dev netcdf-bin libsqlite3-dev libcmocka-dev iproute2 procps"
+libcsv-dev libnetcdf-dev netcdf-bin libsqlite3-dev libcmocka-dev iproute2 procps bc time"
 
 missing=""
 for p in $pkgs; do

@@ -18,7 +18,7 @@ extern "C" {
  * equal elements over [R_hub, R], periodic trapezoid rule with n_azimuth
  * equally spaced azimuths. */
 #define YS_DEFAULT_N_RADIAL  64
-#define YS_DEFAULT_N_AZIMUTH 48
+#define YS_DEFAULT_N_AZIMUTH 32
 #define YS_MAX_N_RADIAL      4096
 #define YS_MAX_N_AZIMUTH     4096
 

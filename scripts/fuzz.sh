@@ -1,0 +1,110 @@
+#!/bin/sh
+# Builds the libFuzzer targets (clang, -DYS_FUZZ=ON: ASan + UBSan + coverage)
+# in build-fuzz/ and runs each for a bounded time over its seed corpus in
+# fuzz/corpus/<target>/, then prints executions and crashes per target.
+# Exits non-zero if any target crashed, leaked, tripped UBSan, timed out or
+# ran out of memory; the reproducer is kept in build-fuzz/fuzz-artifacts/.
+#
+#   scripts/fuzz.sh [SECONDS_PER_TARGET] [TARGET...]    (default: 30 s, all)
+#
+# Environment: YS_FUZZ_BUILD_DIR (default build-fuzz), CC (default clang),
+# YS_FUZZ_TIMEOUT (seconds one input may take, default 10).
+# Reproduce a finding: build-fuzz/fuzz/<target> <artifact file>, with
+# YS_FUZZ_VERBOSE=1 to see the parser's status and diagnostic.
+set -eu
+cd "$(dirname "$0")/.."
+root=$(pwd)
+
+seconds=${1:-30}
+[ $# -gt 0 ] && shift
+case $seconds in
+  '' | *[!0-9]*) echo "fuzz.sh: SECONDS_PER_TARGET must be a whole number, got '$seconds'" >&2; exit 2 ;;
+esac
+build=${YS_FUZZ_BUILD_DIR:-$root/build-fuzz}
+timeout=${YS_FUZZ_TIMEOUT:-10}
+jobs=$(nproc 2>/dev/null || echo 2)
+
+CC=${CC:-clang}
+export CC
+if ! command -v "$CC" >/dev/null 2>&1; then
+  echo "fuzz.sh: $CC not found; libFuzzer needs clang (scripts/install-deps.sh)" >&2
+  exit 2
+fi
+cmake -S . -B "$build" -DYS_FUZZ=ON -DYS_BUILD_TESTS=OFF -DCMAKE_BUILD_TYPE=RelWithDebInfo >/dev/null
+cmake --build "$build" -j "$jobs" >/dev/null
+
+if [ $# -gt 0 ]; then
+  targets=$*
+else
+  targets=$(cat "$build/fuzz/targets.txt")
+fi
+
+# Scratch files of the targets go to a TMPDIR of our own, removed at the end
+# even when a crash left a target's folder behind.
+tmp="$build/fuzz-tmp"
+rm -rf "$tmp"
+mkdir -p "$tmp" "$build/fuzz-logs"
+trap 'rm -rf "$tmp"' EXIT
+trap 'exit 130' INT TERM
+
+# Leaks are findings; UBSan stops at its first report (the build also says
+# so), and ASan's own report is enough (no core dumps).
+ASAN_OPTIONS=${ASAN_OPTIONS:-detect_leaks=1:abort_on_error=0:disable_coredump=1}
+UBSAN_OPTIONS=${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1}
+export ASAN_OPTIONS UBSAN_OPTIONS
+
+failed=0
+summary=""
+for t in $targets; do
+  exe="$build/fuzz/$t"
+  seeds="$root/fuzz/corpus/$t"
+  if [ ! -x "$exe" ] || [ ! -d "$seeds" ]; then
+    echo "fuzz.sh: no target '$t' (or no fuzz/corpus/$t/)" >&2
+    exit 2
+  fi
+  # New inputs go to the build's corpus; the seeds in the repository are
+  # read, never written.
+  corpus="$build/fuzz-corpus/$t"
+  artifacts="$build/fuzz-artifacts/$t"
+  mkdir -p "$corpus" "$artifacts"
+  start="$build/fuzz-logs/$t.start"
+  touch "$start"
+  dict=""
+  [ -f "$root/fuzz/dict/$t.dict" ] && dict="-dict=$root/fuzz/dict/$t.dict"
+  log="$build/fuzz-logs/$t.log"
+  echo "fuzz.sh: $t for ${seconds} s (log: $log)"
+  # stdin from /dev/null: a fuzzed path naming /dev/stdin must not wait for
+  # a terminal.
+  rc=0
+  TMPDIR="$tmp" "$exe" -max_total_time="$seconds" -timeout="$timeout" -rss_limit_mb=2048 \
+    -print_final_stats=1 -artifact_prefix="$artifacts/" $dict "$corpus" "$seeds" \
+    </dev/null >"$log" 2>&1 || rc=$?
+  execs=$(sed -n 's/^stat::number_of_executed_units: *//p' "$log" | tail -n 1)
+  if [ -z "$execs" ]; then
+    execs=$(sed -n 's/^#\([0-9][0-9]*\).*/\1/p' "$log" | tail -n 1)
+  fi
+  rate=$(sed -n 's/^stat::average_exec_per_sec: *//p' "$log" | tail -n 1)
+  crashes=$(find "$artifacts" -type f -newer "$start" | wc -l)
+  # A non-zero exit without an artifact (e.g. the target failed to start)
+  # is a failure too.
+  if [ "$rc" -ne 0 ] && [ "$crashes" -eq 0 ]; then
+    crashes=1
+  fi
+  [ "$crashes" -eq 0 ] || failed=1
+  summary="$summary$(printf '%-20s %8s s %12s execs %8s exec/s %6s inputs %4s crashes' \
+    "$t" "$seconds" "${execs:-?}" "${rate:-?}" "$(find "$corpus" -type f | wc -l)" "$crashes")
+"
+  if [ "$crashes" -ne 0 ]; then
+    grep -E '^(==[0-9]+==ERROR|SUMMARY|.*runtime error|yawsweep fuzz: contract)' "$log" | head -n 5 >&2 || true
+    find "$artifacts" -type f -newer "$start" | sed 's/^/  reproducer: /' >&2
+  fi
+done
+
+echo
+echo "fuzz.sh: results (${seconds} s per target)"
+printf '%s' "$summary"
+if [ "$failed" -ne 0 ]; then
+  echo "fuzz.sh: FAILED: at least one target crashed (see the logs and reproducers above)" >&2
+  exit 1
+fi
+echo "fuzz.sh: no crashes"
