@@ -30,7 +30,14 @@ if(YS_SANITIZE)
   add_link_options(-fsanitize=address,undefined)
 endif()
 if(YS_FUZZ)
-  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined)
+  if(NOT CMAKE_C_COMPILER_ID MATCHES "Clang")
+    message(FATAL_ERROR "YS_FUZZ needs clang for libFuzzer: configure with CC=clang")
+  endif()
+  # Everything is instrumented for coverage and the sanitizers; only the fuzz
+  # targets link libFuzzer's driver (-fsanitize=fuzzer, fuzz/CMakeLists.txt).
+  # UBSan must stop at the first report, or libFuzzer never sees it as a crash.
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer
+                      -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
@@ -50,12 +57,19 @@ pkg_check_modules(NETCDF REQUIRED IMPORTED_TARGET netcdf)
 pkg_check_modules(SQLITE REQUIRED IMPORTED_TARGET sqlite3)
 
 add_subdirectory(libcore)
-add_subdirectory(idl)
-add_subdirectory(coordinator)
-add_subdirectory(worker)
-add_subdirectory(cli)
+# The fuzz build needs libcore only: the service programs and the test suite
+# are built by the normal and the YS_SANITIZE builds.
+if(NOT YS_FUZZ)
+  add_subdirectory(idl)
+  add_subdirectory(coordinator)
+  add_subdirectory(worker)
+  add_subdirectory(cli)
+endif()
 
-if(YS_BUILD_TESTS)
+if(YS_BUILD_TESTS AND NOT YS_FUZZ)
   enable_testing()
   add_subdirectory(tests)
+endif()
+if(YS_FUZZ)
+  add_subdirectory(fuzz)
 endif()

@@ -35,6 +35,13 @@ enum {
   OPT_CSV,
   OPT_JOB,
   OPT_WAIT,
+  OPT_JOURNAL,
+  OPT_NO_JOURNAL,
+  OPT_KEEP_JOURNAL,
+  OPT_JOURNAL_SYNC,
+  OPT_ITEM_TIMEOUT,
+  OPT_MAX_MEMORY,
+  OPT_LIVELINESS,
 };
 
 #define COMMON_LONG_OPTS                                                                           \
@@ -108,6 +115,38 @@ static int common_opt(const char *verb, int c, ys__dds_opts *dds)
   }
 }
 
+/* A size in bytes: a number with an optional K, M, G or T suffix (powers of
+ * 1024), e.g. 512M, 1.5G. */
+static int parse_size(const char *verb, const char *opt, const char *s, uint64_t *out)
+{
+  char *end;
+  errno = 0;
+  double v = strtod(s, &end);
+  double mult = 1;
+  if (end != s && *end != '\0') {
+    switch (*end) {
+    case 'k':
+    case 'K': mult = 1024.0; break;
+    case 'm':
+    case 'M': mult = 1024.0 * 1024; break;
+    case 'g':
+    case 'G': mult = 1024.0 * 1024 * 1024; break;
+    case 't':
+    case 'T': mult = 1024.0 * 1024 * 1024 * 1024; break;
+    default: mult = 0;
+    }
+    if (mult > 0 && end[1] != '\0' && !((end[1] == 'B' || end[1] == 'b') && end[2] == '\0'))
+      mult = 0;
+  }
+  if (errno != 0 || end == s || mult == 0 || !isfinite(v) || v * mult < 1 ||
+      v * mult > 9.0e18) {
+    fprintf(stderr, "yawsweep %s: %s: '%s' is not a size (e.g. 512M, 2G)\n", verb, opt, s);
+    return 2;
+  }
+  *out = (uint64_t)(v * mult);
+  return 0;
+}
+
 static int parse_progress(const char *verb, const char *s, int *out)
 {
   if (strcmp(s, "auto") == 0)
@@ -130,6 +169,7 @@ int ys_cli_run(int argc, char **argv)
                                        {"output", required_argument, NULL, 'o'},
                                        {"progress", required_argument, NULL, OPT_PROGRESS},
                                        {"no-progress", no_argument, NULL, OPT_NO_PROGRESS},
+                                       {"max-memory", required_argument, NULL, OPT_MAX_MEMORY},
                                        {NULL, 0, NULL, 0}};
   ys__run_opts o;
   memset(&o, 0, sizeof(o));
@@ -154,9 +194,17 @@ int ys_cli_run(int argc, char **argv)
              "  -o, --output FILE  NetCDF table (default: the job's output, else NAME.nc)\n"
              "  --progress WHEN    auto (on a terminal), always or never\n"
              "  --no-progress      same as --progress never\n"
+             "  --max-memory SIZE  refuse a job whose table needs more (default: what is\n"
+             "                     available: MemAvailable, cgroup and ulimit limits)\n"
+             "The table's journal (TABLE.journal.sqlite) lets a rerun of an interrupted job\n"
+             "resume; see 'yawsweep coordinator --help'.\n"
              "%s",
              common_help);
       return 0;
+    case OPT_MAX_MEMORY:
+      if (parse_size("run", "--max-memory", optarg, &o.max_memory) != 0)
+        return 2;
+      break;
     case 'n':
       if (parse_long("run", "--workers", optarg, 1, 512, &v) != 0)
         return 2;
@@ -191,13 +239,19 @@ int ys_cli_coordinator(int argc, char **argv)
                                        {"no-progress", no_argument, NULL, OPT_NO_PROGRESS},
                                        {"serve", no_argument, NULL, OPT_SERVE},
                                        {"id", required_argument, NULL, OPT_ID},
+                                       {"journal", required_argument, NULL, OPT_JOURNAL},
+                                       {"no-journal", no_argument, NULL, OPT_NO_JOURNAL},
+                                       {"keep-journal", no_argument, NULL, OPT_KEEP_JOURNAL},
+                                       {"journal-sync", required_argument, NULL, OPT_JOURNAL_SYNC},
+                                       {"item-timeout", required_argument, NULL, OPT_ITEM_TIMEOUT},
+                                       {"max-memory", required_argument, NULL, OPT_MAX_MEMORY},
                                        {NULL, 0, NULL, 0}};
   ys__coord_opts o;
   memset(&o, 0, sizeof(o));
   ys__dds_opts_init(&o.dds);
   o.pairs_per_item = 1;
   o.prefetch = 1;
-  o.worker_timeout = 4.0;
+  o.worker_timeout = 2.0;
   o.progress = -1;
   int demo = 0, c, r;
   long v;
@@ -218,11 +272,23 @@ int ys_cli_coordinator(int argc, char **argv)
              "  -o, --output FILE    table file (one job only; default: the job's output)\n"
              "  --pairs-per-item N   (shear, veer) pairs per work item (default 1)\n"
              "  --prefetch N         items in flight per worker beyond its capacity (default 1)\n"
-             "  --worker-timeout S   heartbeat silence before a worker counts as lost (default 4)\n"
+             "  --worker-timeout S   heartbeat silence before a worker counts as lost (default 2,\n"
+             "                       at least 3 of the worker's heartbeat periods)\n"
+             "  --item-timeout S     an item without a result after S seconds goes to another\n"
+             "                       worker (default: 10 x the slowest item seen, at least 60)\n"
              "  --progress WHEN      progress bar: auto (on a terminal), always, never\n"
              "  --no-progress        same as --progress never\n"
              "  --serve              keep publishing the tables until stopped\n"
              "  --id NAME            coordinator id on the bus (default host/pid)\n"
+             "  --journal FILE       crash journal (one job only; default TABLE.journal.sqlite):\n"
+             "                       every accepted result is committed there first, and a\n"
+             "                       coordinator restarted on the same job resumes from it\n"
+             "  --no-journal         keep no journal (a restart computes everything again)\n"
+             "  --keep-journal       keep the journal after the table is written\n"
+             "  --journal-sync MODE  normal (survives a crash of the process; default) or full\n"
+             "                       (fsync every commit: survives power loss too)\n"
+             "  --max-memory SIZE    refuse a job whose table needs more (e.g. 4G; default: what\n"
+             "                       is available: MemAvailable, cgroup and ulimit limits)\n"
              "%s",
              common_help);
       return 0;
@@ -250,6 +316,29 @@ int ys_cli_coordinator(int argc, char **argv)
     case OPT_NO_PROGRESS: o.progress = 0; break;
     case OPT_SERVE: o.serve = 1; break;
     case OPT_ID: o.id = optarg; break;
+    case OPT_JOURNAL:
+      if (optarg[0] == '\0')
+        return usage_error("coordinator", "%s", "--journal: empty file name");
+      o.journal = optarg;
+      break;
+    case OPT_NO_JOURNAL: o.no_journal = 1; break;
+    case OPT_KEEP_JOURNAL: o.keep_journal = 1; break;
+    case OPT_JOURNAL_SYNC:
+      if (strcmp(optarg, "normal") == 0)
+        o.journal_sync_full = 0;
+      else if (strcmp(optarg, "full") == 0)
+        o.journal_sync_full = 1;
+      else
+        return usage_error("coordinator", "--journal-sync: '%s' is not normal or full", optarg);
+      break;
+    case OPT_ITEM_TIMEOUT:
+      if (parse_double("coordinator", "--item-timeout", optarg, 0.1, 1e7, &o.item_timeout) != 0)
+        return 2;
+      break;
+    case OPT_MAX_MEMORY:
+      if (parse_size("coordinator", "--max-memory", optarg, &o.max_memory) != 0)
+        return 2;
+      break;
     default: return usage_error("coordinator", "%s", "unknown option");
     }
   }
@@ -258,6 +347,10 @@ int ys_cli_coordinator(int argc, char **argv)
     return usage_error("coordinator", "%s", "no job: give JOB.yaml files or --demo");
   if (o.output != NULL && n > 1)
     return usage_error("coordinator", "%s", "--output needs exactly one job");
+  if (o.journal != NULL && n > 1)
+    return usage_error("coordinator", "%s", "--journal needs exactly one job");
+  if (o.journal != NULL && o.no_journal)
+    return usage_error("coordinator", "%s", "--journal and --no-journal are exclusive");
   const char **files = calloc(n, sizeof(*files));
   if (files == NULL)
     return 1;
@@ -281,12 +374,14 @@ int ys_cli_worker(int argc, char **argv)
                                        {"heartbeat", required_argument, NULL, OPT_HEARTBEAT},
                                        {"item-delay", required_argument, NULL, OPT_ITEM_DELAY},
                                        {"drain", required_argument, NULL, OPT_DRAIN},
+                                       {"liveliness", required_argument, NULL, OPT_LIVELINESS},
                                        {NULL, 0, NULL, 0}};
   ys__worker_opts o;
   memset(&o, 0, sizeof(o));
   ys__dds_opts_init(&o.dds);
   o.threads = 1;
   o.heartbeat = 0.5;
+  o.liveliness = YS__STATUS_LEASE;
   o.drain = 10.0;
   int c, r;
   long v;
@@ -305,6 +400,8 @@ int ys_cli_worker(int argc, char **argv)
              "  --threads N      items computed at once (default 1)\n"
              "  --id NAME        worker id on the bus (default host/pid; at most 63 chars)\n"
              "  --heartbeat S    status period in seconds (default 0.5)\n"
+             "  --liveliness S   DDS liveliness lease on the status: a killed worker is noticed\n"
+             "                   within about S seconds (default 1)\n"
              "  --drain S        on SIGTERM, time to finish running items (default 10)\n"
              "  --item-delay S   sleep before each item (for testing late joiners)\n"
              "%s",
@@ -330,6 +427,10 @@ int ys_cli_worker(int argc, char **argv)
       break;
     case OPT_DRAIN:
       if (parse_double("worker", "--drain", optarg, 0, 86400, &o.drain) != 0)
+        return 2;
+      break;
+    case OPT_LIVELINESS:
+      if (parse_double("worker", "--liveliness", optarg, 0.1, 3600, &o.liveliness) != 0)
         return 2;
       break;
     default: return usage_error("worker", "%s", "unknown option");

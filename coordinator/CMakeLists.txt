@@ -32,6 +32,8 @@ add_library(yawsweep_service STATIC
   convert.c
   util.c
   coordinator.c
+  journal.c
+  preflight.c
   run.c
   serve.c
   ${PROJECT_SOURCE_DIR}/cli/service.c
@@ -45,7 +47,7 @@ target_compile_definitions(yawsweep_service PRIVATE
   YS_INSTALL_DATADIR="${CMAKE_INSTALL_FULL_DATADIR}/yawsweep")
 find_package(Threads REQUIRED)
 target_link_libraries(yawsweep_service PUBLIC yawsweep::core yawsweep_idl CycloneDDS::ddsc
-                                              Threads::Threads)
+                                              Threads::Threads PRIVATE PkgConfig::SQLITE)
 add_library(yawsweep::service ALIAS yawsweep_service)
 
 install(FILES

@@ -193,7 +193,7 @@ void ys__bus_close(ys__bus *b)
  * and KEEP_LAST 1 per instance (each instance is a fact with one current
  * value). Writers do not dispose their instances when they go away, so a
  * crash shows as NOT_ALIVE_NO_WRITERS and a deliberate end as DISPOSED. */
-static dds_qos_t *topic_qos(ys__topic t, int writer)
+static dds_qos_t *topic_qos(ys__topic t, int writer, double lease)
 {
   dds_qos_t *q = dds_create_qos();
   /* max_blocking_time bounds how long a write may wait for acknowledgements
@@ -206,9 +206,11 @@ static dds_qos_t *topic_qos(ys__topic t, int writer)
     dds_qset_writer_data_lifecycle(q, false);
     if (t == YS__T_STATUS) {
       /* The participant lease (Discovery/LeaseDuration) covers a dead host;
-       * this covers a dead process quickly on any configuration. Readers
-       * keep the default (infinite) request, so any reader matches. */
-      dds_qset_liveliness(q, DDS_LIVELINESS_AUTOMATIC, DDS_SECS(2));
+       * this covers a dead process quickly on any configuration: Cyclone
+       * asserts it every 0.8 lease, and a reader sees the instance go
+       * NOT_ALIVE_NO_WRITERS within one lease of the last assertion.
+       * Readers keep the default (infinite) request, so any reader matches. */
+      dds_qset_liveliness(q, DDS_LIVELINESS_AUTOMATIC, (dds_duration_t)(lease * 1e9));
     }
   }
   return q;
@@ -216,16 +218,37 @@ static dds_qos_t *topic_qos(ys__topic t, int writer)
 
 dds_entity_t ys__writer(const ys__bus *b, ys__topic t)
 {
-  dds_qos_t *q = topic_qos(t, 1);
+  dds_qos_t *q = topic_qos(t, 1, YS__STATUS_LEASE);
   dds_entity_t w = dds_create_writer(b->participant, b->topic[t], q, NULL);
+  dds_delete_qos(q);
+  return w;
+}
+
+dds_entity_t ys__status_writer(const ys__bus *b, double lease)
+{
+  dds_qos_t *q = topic_qos(YS__T_STATUS, 1, lease > 0 ? lease : YS__STATUS_LEASE);
+  dds_entity_t w = dds_create_writer(b->participant, b->topic[YS__T_STATUS], q, NULL);
   dds_delete_qos(q);
   return w;
 }
 
 dds_entity_t ys__reader(const ys__bus *b, ys__topic t, dds_entity_t topic)
 {
-  dds_qos_t *q = topic_qos(t, 0);
+  dds_qos_t *q = topic_qos(t, 0, 0);
   dds_entity_t r = dds_create_reader(b->participant, topic > 0 ? topic : b->topic[t], q, NULL);
+  dds_delete_qos(q);
+  return r;
+}
+
+dds_entity_t ys__reader_keep_all(const ys__bus *b, ys__topic t, int32_t max_samples)
+{
+  dds_qos_t *q = topic_qos(t, 0, 0);
+  /* History is not a matching policy: the writers' KEEP_LAST 1 and this
+   * reader still match. When max_samples wait untaken, Cyclone refuses
+   * further samples and the reliable writers send them again later. */
+  dds_qset_history(q, DDS_HISTORY_KEEP_ALL, 0);
+  dds_qset_resource_limits(q, max_samples, DDS_LENGTH_UNLIMITED, DDS_LENGTH_UNLIMITED);
+  dds_entity_t r = dds_create_reader(b->participant, b->topic[t], q, NULL);
   dds_delete_qos(q);
   return r;
 }

@@ -133,6 +133,17 @@ int ys__run_main(const ys__run_opts *o)
   else
     snprintf(output, sizeof(output), "%s.nc", job.name);
   size_t points = ys_job_points(&job);
+  /* Pre-flight as the coordinator will do it, before any process starts. */
+  {
+    char journal[PATH_MAX + 32], msg[2 * PATH_MAX + 512];
+    snprintf(journal, sizeof(journal), "%s.journal.sqlite", output);
+    rc = ys__preflight(&job, output, job.csv_output, journal, 1, o->max_memory, msg, sizeof(msg));
+    if (rc != YS_OK) {
+      ys__err(WHO, "%s", msg);
+      ys_job_free(&job);
+      return 1;
+    }
+  }
   ys_job_free(&job);
 
   ssize_t len = readlink("/proc/self/exe", exe, sizeof(exe) - 1);
@@ -201,7 +212,9 @@ int ys__run_main(const ys__run_opts *o)
   }
   {
     const char *progress = o->progress > 0 ? "always" : o->progress == 0 ? "never" : "auto";
-    char *argv[16];
+    char mem[32];
+    snprintf(mem, sizeof(mem), "%llu", (unsigned long long)o->max_memory);
+    char *argv[20];
     int k = 0;
     argv[k++] = exe;
     argv[k++] = "coordinator";
@@ -215,6 +228,10 @@ int ys__run_main(const ys__run_opts *o)
     argv[k++] = output;
     argv[k++] = "--progress";
     argv[k++] = (char *)progress;
+    if (o->max_memory > 0) {
+      argv[k++] = "--max-memory";
+      argv[k++] = mem;
+    }
     if (ys__verbosity == 0)
       argv[k++] = "--quiet";
     else if (ys__verbosity >= 2)

@@ -359,6 +359,24 @@ int ys__status_main(const ys__status_opts *o)
            p->points_per_second, (unsigned)p->items_done, (unsigned)p->items_total,
            (unsigned)p->items_in_flight, p->results_rejected, p->results_duplicate,
            p->output[0] ? ", table " : "", p->output);
+    printf("  %u item%s from the journal%s%s, %u reassigned, %" PRIu64 " late result%s accepted, "
+           "%u worker loss%s, %" PRIu64 " status%s rejected, %" PRIu64
+           " result%s for other jobs\n",
+           (unsigned)p->items_journaled, p->items_journaled == 1 ? "" : "s",
+           p->journal[0] ? " " : "", p->journal, (unsigned)p->items_reassigned, p->results_late,
+           p->results_late == 1 ? "" : "s", (unsigned)p->workers_lost,
+           p->workers_lost == 1 ? "" : "es", p->statuses_rejected,
+           p->statuses_rejected == 1 ? "" : "es", p->results_other_job,
+           p->results_other_job == 1 ? "" : "s");
+    for (uint32_t k = 0; k < p->rejections._length; k++) {
+      char reason[64];
+      size_t m = 0;
+      /* The reasons come off the bus: print them harmlessly. */
+      for (const char *q = p->rejections._buffer[k].reason; *q && m + 1 < sizeof(reason); q++)
+        reason[m++] = (unsigned char)*q < 0x20 || (unsigned char)*q >= 0x7f ? '?' : *q;
+      reason[m] = '\0';
+      printf("  rejected %" PRIu64 " %s\n", p->rejections._buffer[k].n, reason);
+    }
   }
   if (n > 0)
     dds_return_loan(r_progress, buf, n);

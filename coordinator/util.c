@@ -160,3 +160,13 @@ void ys__iso_time(char *buf, size_t n)
   gmtime_r(&now, &tm);
   strftime(buf, n, "%Y-%m-%dT%H:%M:%SZ", &tm);
 }
+
+int ys__printable(const char *s)
+{
+  if (s == NULL || s[0] == '\0')
+    return 0;
+  for (const unsigned char *p = (const unsigned char *)s; *p; p++)
+    if (*p < 0x20 || *p >= 0x7f)
+      return 0;
+  return 1;
+}

@@ -76,6 +76,17 @@ void ys__bus_close(ys__bus *b);
  * @retval an entity handle, or a negative dds_return_t */
 dds_entity_t ys__writer(const ys__bus *b, ys__topic t);
 dds_entity_t ys__reader(const ys__bus *b, ys__topic t, dds_entity_t topic);
+/* The WorkerStatus writer with an AUTOMATIC liveliness lease of `lease`
+ * seconds (ys__writer uses YS__STATUS_LEASE). */
+dds_entity_t ys__status_writer(const ys__bus *b, double lease);
+/* A reader that keeps every sample (KEEP_ALL, at most max_samples waiting)
+ * instead of the last per instance: for the coordinator's Result and
+ * WorkerStatus readers, so that no sample is overwritten unseen in the
+ * reader's cache (a forged or late sample must not hide a genuine one). */
+dds_entity_t ys__reader_keep_all(const ys__bus *b, ys__topic t, int32_t max_samples);
+
+/* Liveliness lease a worker offers on WorkerStatus by default, s. */
+#define YS__STATUS_LEASE 1.0
 
 /* Fills a Job sample from a job; sequences point into `job` (no copy) except
  * node_polar and polars, which are allocated: release with
@@ -138,6 +149,30 @@ int ys__status_known(int32_t status);
 /* ISO 8601 UTC of now into buf. */
 void ys__iso_time(char *buf, size_t n);
 
+/* 1 when s is non-empty and every byte is printable ASCII (no control
+ * characters, no bytes >= 0x7f). */
+int ys__printable(const char *s);
+
+/* ---- pre-flight (preflight.c) ---- */
+
+/* Bytes the coordinator holds for a job (table, Table sample, bookkeeping),
+ * and the per-point share of it. */
+uint64_t ys__job_memory_estimate(const ys_job *job, uint32_t pairs_per_item);
+uint64_t ys__memory_bytes_per_point(void);
+/* Memory this process may still use: the smallest of MemAvailable, the
+ * cgroup's memory.max headroom, RLIMIT_AS and RLIMIT_DATA headroom and
+ * max_memory (0 = no such limit); `src` (NULL if not needed) names which. */
+uint64_t ys__memory_available(uint64_t max_memory, char *src, size_t n);
+/* A file can be created at path (it is not a directory, its folder exists
+ * and takes a new file: tested by creating one). `what` names it in msg.
+ * @retval YS_OK, YS_ERR_IO, YS_ERR_INVAL */
+int ys__check_writable(const char *path, const char *what, char *msg, size_t n);
+/* Everything checked before work is sent: table, CSV and journal (NULL or ""
+ * = none) writable, and the job's memory estimate within what is available.
+ * msg starts with "job NAME: ". @retval YS_OK, YS_ERR_IO, YS_ERR_RANGE */
+int ys__preflight(const ys_job *job, const char *output, const char *csv, const char *journal,
+                  uint32_t pairs_per_item, uint64_t max_memory, char *msg, size_t n);
+
 /* ---- the verbs (cli/service.c parses the options) ---- */
 
 typedef struct ys__coord_opts {
@@ -147,10 +182,17 @@ typedef struct ys__coord_opts {
   const char *output;     /* --output (one job only), NULL = the job's */
   uint32_t pairs_per_item;
   uint32_t prefetch;     /* items in flight per worker beyond its capacity */
-  double worker_timeout; /* s without a heartbeat before a worker counts as lost */
+  double worker_timeout; /* s without a heartbeat before a worker counts as lost (at least 3
+                            of the worker's own heartbeat periods) */
+  double item_timeout;   /* s an item may stay with one worker without a result; 0 = automatic */
   int progress;          /* -1 auto (on a terminal), 0 never, 1 always */
   int serve;             /* keep publishing the tables until SIGTERM */
   const char *id;        /* coordinator id, NULL = host/pid */
+  const char *journal;   /* --journal FILE (one job only), NULL = <table>.journal.sqlite */
+  int no_journal;        /* --no-journal */
+  int keep_journal;      /* --keep-journal: keep it after the table is written */
+  int journal_sync_full; /* --journal-sync full (default normal) */
+  uint64_t max_memory;   /* --max-memory bytes, 0 = what is available */
 } ys__coord_opts;
 
 typedef struct ys__worker_opts {
@@ -158,6 +200,7 @@ typedef struct ys__worker_opts {
   const char *id;    /* NULL = host/pid */
   unsigned threads;  /* compute threads (capacity) */
   double heartbeat;  /* s */
+  double liveliness; /* s, AUTOMATIC liveliness lease offered on WorkerStatus */
   double item_delay; /* s of sleep before each item (tests of late joiners) */
   double drain;      /* s to let running items finish on SIGTERM */
 } ys__worker_opts;
@@ -169,6 +212,7 @@ typedef struct ys__run_opts {
   unsigned workers; /* 0 = one per core */
   int progress;     /* as in ys__coord_opts */
   const char *self; /* the yawsweep executable, NULL = /proc/self/exe */
+  uint64_t max_memory; /* as in ys__coord_opts */
 } ys__run_opts;
 
 typedef struct ys__serve_opts {

@@ -24,6 +24,7 @@ build=${YS_FUZZ_BUILD_DIR:-$root/build-fuzz}
 timeout=${YS_FUZZ_TIMEOUT:-10}
 jobs=$(nproc 2>/dev/null || echo 2)
 
+./scripts/install-deps.sh
 CC=${CC:-clang}
 export CC
 if ! command -v "$CC" >/dev/null 2>&1; then

@@ -3,7 +3,9 @@
 # Idempotent and non-interactive: packages already present are left alone.
 set -eu
 
-pkgs="build-essential cmake pkg-config git clang
+# libclang-rt-dev: clang's sanitizer and libFuzzer runtimes (scripts/fuzz.sh);
+# clang only recommends it, and recommends are not installed here.
+pkgs="build-essential cmake pkg-config git clang libclang-rt-dev
 cyclonedds-dev cyclonedds-tools libnlopt-dev libyaml-dev libgsl-dev
 libcsv-dev libnetcdf-dev netcdf-bin libsqlite3-dev libcmocka-dev iproute2 procps bc time"
 

@@ -15,6 +15,7 @@ ys_add_cmocka_test(test_inflow SOURCES test_inflow.c CASES
   csv_interp_and_hold
   csv_unwrap_north
   csv_fit_exact_power_law
+  csv_half_turns_accumulate
   csv_example_profile
   csv_missing_file
   csv_bad_colcount

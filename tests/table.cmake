@@ -10,6 +10,7 @@ ys_add_cmocka_test(test_table SOURCES test_table.c TIMEOUT 120
   job_parse_full_schema
   job_demo_builtin
   axis_range_inclusive
+  axis_range_tiny_step
   job_range_in_yaml
   angle_deg_roundtrip
   job_bad_unknown_key

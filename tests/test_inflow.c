@@ -485,6 +485,43 @@ static void csv_unwrap_north(void **state)
   ys_profile_free(&p);
 }
 
+/* Regression (fuzzing, issue 4): half turns in a row unwrap to directions
+ * many turns from zero (0, 180, 0, 180 deg is 0, 180, 360, 540), whose
+ * conversion to rad rounds by more than the fixed pi (1 + 8 eps) allowance;
+ * the reader's own output then failed ys_profile_check() at gate 43, with a
+ * 180 deg step reported as too large. */
+static void csv_half_turns_accumulate(void **state)
+{
+  (void)state;
+  enum { N = 60 };
+  char path[] = "/tmp/ys-test-inflow-XXXXXX";
+  const int fd = mkstemp(path);
+  assert_true(fd >= 0);
+  FILE *f = fdopen(fd, "w");
+  assert_non_null(f);
+  fprintf(f, "height,speed,direction\n");
+  for (int i = 0; i < N; i++)
+    fprintf(f, "%d,5,%d\n", 10 + i, i % 2 ? 180 : 0);
+  assert_int_equal(fclose(f), 0);
+  ys_profile p;
+  ys_diag d;
+  const int rc = ys_profile_load_csv(path, &p, &d);
+  unlink(path);
+  assert_int_equal(rc, YS_OK);
+  assert_int_equal(p.n, N);
+  for (size_t i = 0; i < N; i++)
+    assert_near(p.dir[i], 180.0 * (double)i * DEG, 4.0 * DBL_EPSILON * p.dir[N - 1]);
+  ys_diag_clear(&d);
+  const int check = ys_profile_check(&p, NULL, &d);
+  if (check != YS_OK)
+    fail_msg("the loaded profile fails its check: %s: %s", d.field, d.msg);
+  /* The allowance stays far below anything a real step could be. */
+  p.dir[N - 1] = p.dir[N - 2] + M_PI + 1e-9;
+  assert_int_equal(ys_profile_check(&p, NULL, &d), YS_ERR_RANGE);
+  assert_string_equal(d.field, "direction");
+  ys_profile_free(&p);
+}
+
 static void csv_fit_exact_power_law(void **state)
 {
   (void)state;
@@ -623,6 +660,7 @@ static const struct CMUnitTest tests[] = {
     cmocka_unit_test(csv_interp_and_hold),
     cmocka_unit_test(csv_unwrap_north),
     cmocka_unit_test(csv_fit_exact_power_law),
+    cmocka_unit_test(csv_half_turns_accumulate),
     cmocka_unit_test(csv_example_profile),
     cmocka_unit_test(csv_missing_file),
     cmocka_unit_test(csv_bad_colcount),

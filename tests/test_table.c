@@ -325,6 +325,38 @@ static void axis_range_inclusive(void **state)
   assert_int_equal(range_n("1:100000:1", 1.0, 100000.0), YS_MAX_AXIS_LEN);
 }
 
+/* Regression (fuzzing, issue 4): a STEP below the spacing of doubles near
+ * FROM made neighbouring values round to the same double, and the job reader
+ * accepted shear and gain axes with duplicates. */
+static void axis_range_tiny_step(void **state)
+{
+  (void)state;
+  static const char *const spec[] = {"1:1.0000000000000004:1e-16", "1e16:1.000000000000001e16:1"};
+  for (size_t i = 0; i < sizeof(spec) / sizeof(spec[0]); i++) {
+    ys_axis a;
+    ys_diag d;
+    ys_diag_clear(&d);
+    const int rc = ys_axis_parse_range(spec[i], YS_MAX_AXIS_LEN, &a, &d);
+    printf("    '%s' -> %s: %s\n", spec[i], ys_strerror(rc), d.msg);
+    assert_int_equal(rc, YS_ERR_RANGE);
+    assert_null(a.v);
+    assert_int_equal(a.n, 0);
+  }
+  expect_bad(HEAD "grid:\n  shear: \"1:1.0000000000000004:1e-16\"\n  veer_deg: [0]\n"
+                  "  yaw_deg: [0]\n  gain: [1.0]\n",
+             YS_ERR_RANGE, 4, "grid.shear");
+  expect_bad(HEAD "grid:\n  shear: [0]\n  veer_deg: [0]\n  yaw_deg: [0]\n"
+                  "  gain: \"1e16:1.000000000000001e16:1\"\n",
+             YS_ERR_RANGE, 7, "grid.gain");
+  /* A small STEP that doubles can still tell apart stays accepted. */
+  ys_axis a;
+  assert_int_equal(ys_axis_parse_range("1:1.000000000000002:2.5e-16", YS_MAX_AXIS_LEN, &a, NULL),
+                   YS_OK);
+  for (size_t i = 1; i < a.n; i++)
+    assert_true(a.v[i] > a.v[i - 1]);
+  ys_axis_free(&a);
+}
+
 static void job_range_in_yaml(void **state)
 {
   (void)state;
@@ -1017,6 +1049,7 @@ int main(int argc, char **argv)
       T(netcdf_atomic_write),       T(netcdf_read_missing),
       T(csv_header_rows),           T(determinism_order),
       T(k1_power_is_speed_cubed),   T(sweep_reference_failure),
+      T(axis_range_tiny_step),
   };
 #undef T
   return ys_test_main(tests, sizeof(tests) / sizeof(tests[0]), argc, argv);

@@ -33,6 +33,7 @@ typedef struct wjob {
   uint64_t hash;
   ys_job job;
   ys_rotor *rotor;
+  uint32_t ppi, n_items, n_pairs; /* how the coordinator cuts the grid */
   int refs; /* compute threads using it */
   int gone; /* the job instance went away: free when refs reaches 0 */
 } wjob;
@@ -118,6 +119,36 @@ static void item_unlink_free(worker *w, witem *it)
       break;
     }
   free(it);
+}
+
+/* An assignment must describe one of the job's items exactly as the job
+ * cuts the grid: anything else (a broken or hostile publisher) would have
+ * the worker compute outside the grid or allocate without bound. */
+static int assignment_fits(const wjob *j, const witem *it)
+{
+  if (it->item >= j->n_items || it->pair_begin != it->item * j->ppi)
+    return 0;
+  uint32_t end = it->pair_begin + j->ppi > j->n_pairs ? j->n_pairs : it->pair_begin + j->ppi;
+  return it->pair_end == end;
+}
+
+/* Logs a misfit (at most one line per 10 s, with the count so far) and
+ * forgets the item; `linked`: it is in w->items. Lock held. */
+static void assignment_drop(worker *w, witem *it, int linked)
+{
+  static double t_log = -1e9;
+  static unsigned long n;
+  n++;
+  if (ys__now() - t_log > 10.0) {
+    ys__log(1, WHO, "ignoring an assignment that does not fit job %s (item %u, pairs %u..%u); "
+            "%lu so far", it->job_id, (unsigned)it->item, (unsigned)it->pair_begin,
+            (unsigned)it->pair_end, n);
+    t_log = ys__now();
+  }
+  if (linked)
+    item_unlink_free(w, it);
+  else
+    free(it);
 }
 
 /* A job instance went away (finished, cancelled or its coordinator died):
@@ -217,6 +248,9 @@ static void job_received(worker *w, const yawsweep_Job *s)
   }
   ys__strlcpy(j->id, s->job_id, sizeof(j->id));
   j->hash = s->job_hash;
+  j->ppi = s->pairs_per_item ? s->pairs_per_item : 1;
+  j->n_items = s->n_items;
+  j->n_pairs = (uint32_t)(j->job.shear.n * j->job.veer.n);
   pthread_mutex_lock(&w->lock);
   if (old != NULL)
     job_gone(w, old); /* same id, other content: the new one replaces it */
@@ -224,14 +258,19 @@ static void job_received(worker *w, const yawsweep_Job *s)
   w->jobs = j;
   /* Assignments that arrived before their job can run now. */
   int woke = 0;
-  for (witem *it = w->items; it != NULL; it = it->next)
-    if (it->state == WI_PENDING_JOB && strcmp(it->job_id, j->id) == 0) {
-      if (it->job_hash == j->hash) {
-        it->job = j;
-        it->state = WI_QUEUED;
-        woke = 1;
+  for (witem *it = w->items, *next; it != NULL; it = next) {
+    next = it->next;
+    if (it->state == WI_PENDING_JOB && strcmp(it->job_id, j->id) == 0 &&
+        it->job_hash == j->hash) {
+      if (!assignment_fits(j, it)) {
+        assignment_drop(w, it, 1);
+        continue;
       }
+      it->job = j;
+      it->state = WI_QUEUED;
+      woke = 1;
     }
+  }
   if (woke)
     pthread_cond_broadcast(&w->cond);
   pthread_mutex_unlock(&w->lock);
@@ -275,6 +314,7 @@ static void take_jobs(worker *w)
 
 /* ---- assignments ---- */
 
+
 static witem *item_find(worker *w, const char *job_id, uint32_t item)
 {
   for (witem *it = w->items; it != NULL; it = it->next)
@@ -314,6 +354,10 @@ static void assignment_received(worker *w, const yawsweep_Assignment *a)
   it->t_received = ys__now();
   wjob *j = job_find(w, a->job_id);
   if (j != NULL && j->hash == a->job_hash) {
+    if (!assignment_fits(j, it)) {
+      assignment_drop(w, it, 0);
+      return;
+    }
     it->job = j;
     it->state = WI_QUEUED;
   } else {
@@ -366,11 +410,14 @@ static void take_assignments(worker *w)
       if (si[i].valid_data && si[i].instance_state == DDS_ALIVE_INSTANCE_STATE) {
         if (!w->stopping)
           assignment_received(w, a);
-      } else if (si[i].instance_state == DDS_NOT_ALIVE_DISPOSED_INSTANCE_STATE) {
+      } else if (si[i].instance_state != DDS_ALIVE_INSTANCE_STATE) {
+        /* DISPOSED: the coordinator accepted the result or gave the item to
+         * someone else. NO_WRITERS: the coordinator is gone; a successor on
+         * the same job assigns afresh (with new sequence numbers, so an
+         * answer to the old assignment would be refused), and waiting work
+         * of the dead one would only delay the new. */
         assignment_settled(w, a);
       }
-      /* NOT_ALIVE_NO_WRITERS: the coordinator is gone; the job instance
-       * tells us what to do with its work. */
     }
     pthread_mutex_unlock(&w->lock);
     if (n > 0)
@@ -576,7 +623,7 @@ static int open_bus(worker *w)
   }
   w->r_job = ys__reader(&w->bus, YS__T_JOB, 0);
   w->r_assign = ys__reader(&w->bus, YS__T_ASSIGN, w->t_assign);
-  w->w_status = ys__writer(&w->bus, YS__T_STATUS);
+  w->w_status = ys__status_writer(&w->bus, w->o->liveliness);
   w->w_result = ys__writer(&w->bus, YS__T_RESULT);
   w->ws = dds_create_waitset(w->bus.participant);
   w->guard = dds_create_guardcondition(w->bus.participant);

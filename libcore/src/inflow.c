@@ -350,8 +350,14 @@ static int check_measured(const ys_profile *p, const char *w, ys_diag *d)
                          "gate %zu: direction is not finite", g);
     /* Unwrapped directions never step by more than half a turn; a larger
      * step would make the linear interpolation turn the long way round. An
-     * exact half turn in degrees may come out an ulp or so above pi in rad. */
-    if (i > 0 && !(fabs(p->dir[i] - p->dir[i - 1]) <= YS_HALF_TURN_MAX))
+     * exact half turn in degrees may come out an ulp or so above pi in rad.
+     * Unwrapping can carry the directions many turns from zero (half turns
+     * in a row add up: 0, 180, 0, 180 deg unwraps to 0, 180, 360, 540), and
+     * converting those to rad rounds by about DBL_EPSILON |dir|, so the room
+     * grows with the angles; without it the CSV reader's own output failed
+     * this check (found by fuzzing, issue 4). */
+    if (i > 0 && !(fabs(p->dir[i] - p->dir[i - 1]) <=
+                   YS_HALF_TURN_MAX + 4.0 * DBL_EPSILON * (fabs(p->dir[i]) + fabs(p->dir[i - 1]))))
       return ys_diag_set(d, YS_ERR_RANGE, w, 0, "direction",
                          "gate %zu: direction steps by %g deg from the gate below; unwrapped "
                          "directions differ by at most 180 deg",

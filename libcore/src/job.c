@@ -250,6 +250,19 @@ int ys_axis_parse_range(const char *spec, size_t max_len, ys_axis *out, ys_diag 
         v = x[1];
     }
     out->v[i] = v == 0.0 ? 0.0 : v; /* no -0 in an axis */
+    /* On the floating-point path a STEP below the spacing of doubles near
+     * FROM ("1:1.0000000000000004:1e-16", "1e16:1.000000000000001e16:1")
+     * rounds neighbours to the same double; such an axis holds duplicates,
+     * which the job reader promises to refuse (found by the fuzz oracle). */
+    if (i > 0 && !(out->v[i] > out->v[i - 1])) {
+      const double dup = out->v[i];
+      free(out->v);
+      out->v = NULL;
+      return ys_diag_set(d, YS_ERR_RANGE, NULL, 0, NULL,
+                         "'%s': STEP is too small for the precision of a double near %.17g "
+                         "(values %zu and %zu are equal)",
+                         spec, dup, i, i + 1);
+    }
   }
   out->n = n;
   return YS_OK;

@@ -56,6 +56,34 @@ wait_for_line() {
   done
 }
 
+# now_ms: wall-clock milliseconds.
+now_ms() {
+  echo $(( $(date +%s%N) / 1000000 ))
+}
+
+# wait_line_ms FILE REGEX SECONDS: like wait_for_line, polling every 20 ms;
+# sets SEEN_MS to the wall-clock milliseconds at which the line was seen.
+wait_line_ms() {
+  _deadline=$(( $(date +%s) + $3 ))
+  while ! grep -Eq -- "$2" "$1" 2>/dev/null; do
+    if [ "$(date +%s)" -ge "$_deadline" ]; then
+      fail "no line matching /$2/ in $1 after $3 s"
+    fi
+    sleep 0.02
+  done
+  SEEN_MS=$(now_ms)
+}
+
+# count_lines FILE REGEX: number of lines matching.
+count_lines() {
+  grep -Ec -- "$2" "$1" 2>/dev/null || true
+}
+
+# expect_line FILE REGEX: fails unless FILE has a line matching REGEX.
+expect_line() {
+  grep -Eq -- "$2" "$1" || fail "no line matching /$2/ in $1"
+}
+
 dump_logs() {
   for _f in "$YS_WORK"/*.log; do
     [ -f "$_f" ] || continue

@@ -1,0 +1,368 @@
+/* journal.c: the coordinator's crash journal on SQLite (ys__journal.h).
+ *
+ * Layout: table `meta` (key, value, informational) holds the identity of the
+ * job the journal was written for; table `record` (key, data, seconds,
+ * source) holds one row per stored result. PRAGMA application_id marks the
+ * file as a yawsweep journal and user_version is the layout revision, so a
+ * foreign SQLite file is refused rather than written into.
+ *
+ * Durability: WAL mode, with synchronous NORMAL (default) or FULL. In WAL
+ * mode a commit appends to the -wal file; with NORMAL it is not fsynced, so
+ * it survives the death of the process (the data is in the kernel) but the
+ * last commits may be lost when the machine itself fails; the database stays
+ * consistent either way. FULL fsyncs the WAL at every commit. Exclusive
+ * locking mode keeps the write lock from open to close, so a second
+ * coordinator on the same journal is refused at once, and no shared-memory
+ * file is needed. */
+#include <errno.h>
+#include <stdarg.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <unistd.h>
+
+#include <sqlite3.h>
+
+#include "ys__journal.h"
+
+#define APP_ID     0x59535731 /* "YSW1" */
+#define LAYOUT_REV 1
+
+struct ys__journal {
+  sqlite3 *db;
+  sqlite3_stmt *put;
+  char path[4096];
+};
+
+static void say(char *msg, size_t n, const char *fmt, ...) __attribute__((format(printf, 3, 4)));
+static void say(char *msg, size_t n, const char *fmt, ...)
+{
+  if (msg == NULL || n == 0)
+    return;
+  va_list ap;
+  va_start(ap, fmt);
+  vsnprintf(msg, n, fmt, ap);
+  va_end(ap);
+}
+
+/* Maps an SQLite result to ours, with the database's message. */
+static int fail(ys__journal *j, int rc, const char *what, char *msg, size_t n)
+{
+  const char *why = j->db != NULL ? sqlite3_errmsg(j->db) : sqlite3_errstr(rc);
+  int prim = rc & 0xff;
+  if (prim == SQLITE_BUSY || prim == SQLITE_LOCKED) {
+    say(msg, n, "%s: in use by another process (is another coordinator running this job?)",
+        j->path);
+    return YS__JOURNAL_ERR_BUSY;
+  }
+  if (prim == SQLITE_NOTADB || prim == SQLITE_CORRUPT) {
+    say(msg, n, "%s: not a yawsweep journal (%s)", j->path, why);
+    return YS__JOURNAL_ERR_CORRUPT;
+  }
+  if (prim == SQLITE_NOMEM) {
+    say(msg, n, "%s: out of memory", j->path);
+    return YS__JOURNAL_ERR_NOMEM;
+  }
+  say(msg, n, "%s: %s: %s", j->path, what, why);
+  return YS__JOURNAL_ERR_IO;
+}
+
+static int exec(ys__journal *j, const char *sql, const char *what, char *msg, size_t n)
+{
+  int rc = sqlite3_exec(j->db, sql, NULL, NULL, NULL);
+  return rc == SQLITE_OK ? YS__JOURNAL_OK : fail(j, rc, what, msg, n);
+}
+
+/* Runs a statement returning one value; text into buf (if given), integer
+ * into *iv (if given). */
+static int query1(ys__journal *j, const char *sql, char *buf, size_t nbuf, long long *iv,
+                  const char *what, char *msg, size_t n)
+{
+  sqlite3_stmt *st = NULL;
+  int rc = sqlite3_prepare_v2(j->db, sql, -1, &st, NULL);
+  if (rc == SQLITE_OK)
+    rc = sqlite3_step(st);
+  if (rc != SQLITE_ROW) {
+    int r = fail(j, rc == SQLITE_DONE ? SQLITE_ERROR : rc, what, msg, n);
+    sqlite3_finalize(st);
+    return r;
+  }
+  if (buf != NULL && nbuf > 0) {
+    const unsigned char *t = sqlite3_column_text(st, 0);
+    snprintf(buf, nbuf, "%s", t != NULL ? (const char *)t : "");
+  }
+  if (iv != NULL)
+    *iv = sqlite3_column_int64(st, 0);
+  sqlite3_finalize(st);
+  return YS__JOURNAL_OK;
+}
+
+/* Appends "; " and text to msg, keeping it terminated. */
+static void append(char *msg, size_t n, const char *text)
+{
+  size_t used = strlen(msg);
+  if (used + 1 >= n)
+    return;
+  snprintf(msg + used, n - used, "%s%s", used ? "; " : "", text);
+}
+
+static int create_layout(ys__journal *j, size_t nf, const ys__journal_field *f, char *msg, size_t n)
+{
+  char sql[128];
+  int rc;
+  snprintf(sql, sizeof(sql), "PRAGMA application_id = %d; PRAGMA user_version = %d;", APP_ID,
+           LAYOUT_REV);
+  if ((rc = exec(j, sql, "marking the journal", msg, n)) != YS__JOURNAL_OK)
+    return rc;
+  rc = exec(j,
+            "CREATE TABLE meta (key TEXT PRIMARY KEY, value TEXT NOT NULL,"
+            " informational INTEGER NOT NULL);"
+            "CREATE TABLE record (key INTEGER PRIMARY KEY, data BLOB NOT NULL,"
+            " seconds REAL, source TEXT, written TEXT DEFAULT CURRENT_TIMESTAMP);",
+            "creating the tables", msg, n);
+  if (rc != YS__JOURNAL_OK)
+    return rc;
+  sqlite3_stmt *st = NULL;
+  int s = sqlite3_prepare_v2(j->db, "INSERT INTO meta (key, value, informational) VALUES (?, ?, ?)",
+                             -1, &st, NULL);
+  for (size_t i = 0; s == SQLITE_OK && i < nf; i++) {
+    sqlite3_bind_text(st, 1, f[i].key, -1, SQLITE_TRANSIENT);
+    sqlite3_bind_text(st, 2, f[i].value, -1, SQLITE_TRANSIENT);
+    sqlite3_bind_int(st, 3, f[i].informational != 0);
+    s = sqlite3_step(st);
+    s = s == SQLITE_DONE ? SQLITE_OK : s;
+    sqlite3_reset(st);
+  }
+  sqlite3_finalize(st);
+  return s == SQLITE_OK ? YS__JOURNAL_OK : fail(j, s, "writing the job identity", msg, n);
+}
+
+/* Compares the stored identity with the given one; lists every difference. */
+static int check_identity(ys__journal *j, size_t nf, const ys__journal_field *f, char *msg, size_t n)
+{
+  char diff[3072] = "";
+  sqlite3_stmt *st = NULL;
+  int s = sqlite3_prepare_v2(j->db, "SELECT value FROM meta WHERE key = ? AND informational = 0",
+                             -1, &st, NULL);
+  if (s != SQLITE_OK)
+    return fail(j, s, "reading the job identity", msg, n);
+  size_t wanted = 0;
+  for (size_t i = 0; i < nf; i++) {
+    if (f[i].informational)
+      continue;
+    wanted++;
+    sqlite3_bind_text(st, 1, f[i].key, -1, SQLITE_TRANSIENT);
+    s = sqlite3_step(st);
+    char line[1024];
+    if (s == SQLITE_ROW) {
+      const char *v = (const char *)sqlite3_column_text(st, 0);
+      if (v == NULL || strcmp(v, f[i].value) != 0) {
+        snprintf(line, sizeof(line), "%s: journal '%s', job '%s'", f[i].key, v ? v : "",
+                 f[i].value);
+        append(diff, sizeof(diff), line);
+      }
+    } else if (s == SQLITE_DONE) {
+      snprintf(line, sizeof(line), "%s: not in the journal, job '%s'", f[i].key, f[i].value);
+      append(diff, sizeof(diff), line);
+    } else {
+      sqlite3_finalize(st);
+      return fail(j, s, "reading the job identity", msg, n);
+    }
+    sqlite3_reset(st);
+  }
+  sqlite3_finalize(st);
+  long long stored = 0;
+  int rc = query1(j, "SELECT count(*) FROM meta WHERE informational = 0", NULL, 0, &stored,
+                  "reading the job identity", msg, n);
+  if (rc != YS__JOURNAL_OK)
+    return rc;
+  if ((size_t)stored != wanted && diff[0] == '\0')
+    append(diff, sizeof(diff), "the journal records identity fields this version does not know");
+  if (diff[0] != '\0') {
+    say(msg, n, "%s was written for another job: %s", j->path, diff);
+    return YS__JOURNAL_ERR_MISMATCH;
+  }
+  return YS__JOURNAL_OK;
+}
+
+int ys__journal_open(const char *path, size_t nf, const ys__journal_field *f, ys__journal_sync sync,
+                     ys__journal **out, int *created, char *msg, size_t n)
+{
+  if (path == NULL || path[0] == '\0' || out == NULL || (nf > 0 && f == NULL)) {
+    say(msg, n, "journal: bad argument");
+    return YS__JOURNAL_ERR_INVAL;
+  }
+  *out = NULL;
+  if (created != NULL)
+    *created = 0;
+  ys__journal *j = calloc(1, sizeof(*j));
+  if (j == NULL) {
+    say(msg, n, "%s: out of memory", path);
+    return YS__JOURNAL_ERR_NOMEM;
+  }
+  snprintf(j->path, sizeof(j->path), "%s", path);
+  int rc, s = sqlite3_open_v2(path, &j->db, SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE, NULL);
+  if (s != SQLITE_OK) {
+    rc = fail(j, s, "cannot open", msg, n);
+    goto fail;
+  }
+  sqlite3_extended_result_codes(j->db, 1);
+  /* Exclusive first, so that WAL mode never needs the -shm file and the
+   * lock is ours until we close. No busy timeout: a journal held by another
+   * process is refused at once. */
+  char mode[32];
+  if ((rc = query1(j, "PRAGMA locking_mode = EXCLUSIVE", mode, sizeof(mode), NULL,
+                   "setting the locking mode", msg, n)) != YS__JOURNAL_OK)
+    goto fail;
+  if ((rc = query1(j, "PRAGMA journal_mode = WAL", mode, sizeof(mode), NULL,
+                   "switching to WAL mode", msg, n)) != YS__JOURNAL_OK)
+    goto fail;
+  if (strcmp(mode, "wal") != 0) {
+    say(msg, n, "%s: the file system does not support SQLite's WAL mode (journal mode is %s)", path,
+        mode);
+    rc = YS__JOURNAL_ERR_IO;
+    goto fail;
+  }
+  if ((rc = exec(j, sync == YS__JOURNAL_SYNC_FULL ? "PRAGMA synchronous = FULL"
+                                                  : "PRAGMA synchronous = NORMAL",
+                 "setting the sync level", msg, n)) != YS__JOURNAL_OK)
+    goto fail;
+  if ((rc = exec(j, "BEGIN IMMEDIATE", "locking the journal", msg, n)) != YS__JOURNAL_OK)
+    goto fail;
+  long long app = 0, rev = 0, tables = 0;
+  if ((rc = query1(j, "PRAGMA application_id", NULL, 0, &app, "reading the header", msg, n)) !=
+          YS__JOURNAL_OK ||
+      (rc = query1(j, "PRAGMA user_version", NULL, 0, &rev, "reading the header", msg, n)) !=
+          YS__JOURNAL_OK ||
+      (rc = query1(j, "SELECT count(*) FROM sqlite_master", NULL, 0, &tables, "reading the header",
+                   msg, n)) != YS__JOURNAL_OK)
+    goto rollback;
+  if (app == 0 && tables == 0) {
+    if ((rc = create_layout(j, nf, f, msg, n)) != YS__JOURNAL_OK)
+      goto rollback;
+    if (created != NULL)
+      *created = 1;
+  } else if (app != APP_ID) {
+    say(msg, n, "%s: an SQLite database but not a yawsweep journal (application_id %lld)", path,
+        app);
+    rc = YS__JOURNAL_ERR_CORRUPT;
+    goto rollback;
+  } else if (rev != LAYOUT_REV) {
+    say(msg, n, "%s: journal layout %lld, this version reads layout %d", path, rev, LAYOUT_REV);
+    rc = YS__JOURNAL_ERR_CORRUPT;
+    goto rollback;
+  } else if ((rc = check_identity(j, nf, f, msg, n)) != YS__JOURNAL_OK) {
+    goto rollback;
+  }
+  if ((rc = exec(j, "COMMIT", "writing the journal", msg, n)) != YS__JOURNAL_OK)
+    goto rollback;
+  s = sqlite3_prepare_v3(j->db,
+                         "INSERT OR REPLACE INTO record (key, data, seconds, source)"
+                         " VALUES (?, ?, ?, ?)",
+                         -1, SQLITE_PREPARE_PERSISTENT, &j->put, NULL);
+  if (s != SQLITE_OK) {
+    rc = fail(j, s, "preparing", msg, n);
+    goto fail;
+  }
+  *out = j;
+  return YS__JOURNAL_OK;
+
+rollback:
+  sqlite3_exec(j->db, "ROLLBACK", NULL, NULL, NULL);
+fail:
+  ys__journal_close(j);
+  return rc;
+}
+
+int ys__journal_scan(ys__journal *j, int (*fn)(void *arg, const ys__journal_rec *rec), void *arg,
+                     char *msg, size_t n)
+{
+  if (j == NULL || fn == NULL)
+    return YS__JOURNAL_ERR_INVAL;
+  sqlite3_stmt *st = NULL;
+  int s = sqlite3_prepare_v2(j->db, "SELECT key, data, seconds, source FROM record ORDER BY key",
+                             -1, &st, NULL);
+  if (s != SQLITE_OK)
+    return fail(j, s, "reading records", msg, n);
+  int rc = YS__JOURNAL_OK;
+  while ((s = sqlite3_step(st)) == SQLITE_ROW) {
+    sqlite3_int64 key = sqlite3_column_int64(st, 0);
+    ys__journal_rec r;
+    r.data = sqlite3_column_blob(st, 1);
+    r.size = (size_t)sqlite3_column_bytes(st, 1);
+    r.seconds = sqlite3_column_double(st, 2);
+    const unsigned char *src = sqlite3_column_text(st, 3);
+    r.source = src != NULL ? (const char *)src : "";
+    if (key < 0 || key > (sqlite3_int64)UINT32_MAX) {
+      say(msg, n, "%s: record key %lld out of range", j->path, (long long)key);
+      rc = YS__JOURNAL_ERR_CORRUPT;
+      break;
+    }
+    r.key = (uint32_t)key;
+    if ((rc = fn(arg, &r)) != 0)
+      break;
+  }
+  if (rc == YS__JOURNAL_OK && s != SQLITE_DONE)
+    rc = fail(j, s, "reading records", msg, n);
+  sqlite3_finalize(st);
+  return rc;
+}
+
+int ys__journal_put(ys__journal *j, size_t nr, const ys__journal_rec *recs, char *msg, size_t n)
+{
+  if (j == NULL || (nr > 0 && recs == NULL))
+    return YS__JOURNAL_ERR_INVAL;
+  int rc = exec(j, "BEGIN", "writing a record", msg, n);
+  if (rc != YS__JOURNAL_OK)
+    return rc;
+  for (size_t i = 0; i < nr; i++) {
+    sqlite3_bind_int64(j->put, 1, (sqlite3_int64)recs[i].key);
+    sqlite3_bind_blob64(j->put, 2, recs[i].data, (sqlite3_uint64)recs[i].size, SQLITE_STATIC);
+    sqlite3_bind_double(j->put, 3, recs[i].seconds);
+    sqlite3_bind_text(j->put, 4, recs[i].source != NULL ? recs[i].source : "", -1, SQLITE_STATIC);
+    int s = sqlite3_step(j->put);
+    sqlite3_reset(j->put);
+    sqlite3_clear_bindings(j->put);
+    if (s != SQLITE_DONE) {
+      rc = fail(j, s, "writing a record", msg, n);
+      sqlite3_exec(j->db, "ROLLBACK", NULL, NULL, NULL);
+      return rc;
+    }
+  }
+  rc = exec(j, "COMMIT", "committing", msg, n);
+  if (rc != YS__JOURNAL_OK)
+    sqlite3_exec(j->db, "ROLLBACK", NULL, NULL, NULL);
+  return rc;
+}
+
+long long ys__journal_count(ys__journal *j)
+{
+  long long c = 0;
+  if (j == NULL)
+    return YS__JOURNAL_ERR_INVAL;
+  int rc = query1(j, "SELECT count(*) FROM record", NULL, 0, &c, "counting", NULL, 0);
+  return rc == YS__JOURNAL_OK ? c : rc;
+}
+
+void ys__journal_close(ys__journal *j)
+{
+  if (j == NULL)
+    return;
+  sqlite3_finalize(j->put);
+  if (j->db != NULL)
+    sqlite3_close(j->db);
+  free(j);
+}
+
+int ys__journal_remove(const char *path)
+{
+  static const char *const suffix[] = {"", "-wal", "-shm", "-journal"};
+  char buf[4200];
+  int rc = YS__JOURNAL_OK;
+  for (size_t i = 0; i < sizeof(suffix) / sizeof(suffix[0]); i++) {
+    snprintf(buf, sizeof(buf), "%s%s", path, suffix[i]);
+    if (unlink(buf) != 0 && errno != ENOENT)
+      rc = YS__JOURNAL_ERR_IO;
+  }
+  return rc;
+}

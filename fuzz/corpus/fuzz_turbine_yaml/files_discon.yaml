@@ -1,0 +1,3 @@
+aerodyn: ad.dat
+elastodyn: ed.dat
+discon: discon.in

@@ -1,0 +1,46 @@
+# coordinator_restart.sh: the coordinator is killed (SIGKILL) in the middle
+# of a job. Every result it had accepted is in its journal
+# (TABLE.journal.sqlite); no table exists under the real name. A coordinator
+# started again on the same job resumes from the journal, hands out only the
+# items that were not journaled, and writes the same table, bit for bit, as a
+# clean computation; then it removes the journal. Prints how many items were
+# recomputed after the kill.
+. "$(dirname "$0")/common.sh"
+local_table "$YS_DATA/many.yaml" local.nc
+
+start w1 "$YS_EXE" worker $DDS --id r1 --item-delay 0.25
+start w2 "$YS_EXE" worker $DDS --id r2 --item-delay 0.25
+"$YS_EXE" status $DDS --workers 2 --wait 20 >status.log 2>&1 || fail "the workers did not join"
+# -v: one line per accepted (and journaled) item.
+start c1 "$YS_EXE" coordinator "$YS_DATA/many.yaml" --output resume.nc --no-progress -v $DDS
+C1=$LAST_PID
+_deadline=$(( $(date +%s) + 20 ))
+while [ "$(count_lines c1.log 'journaled and accepted')" -lt 6 ]; do
+  [ "$(date +%s)" -lt "$_deadline" ] || fail "the first coordinator accepted fewer than 6 items"
+  sleep 0.05
+done
+kill -KILL $C1
+wait $C1 2>/dev/null
+ACCEPTED=$(count_lines c1.log 'journaled and accepted')
+grep -q "job many done" c1.log && fail "the job finished before the kill"
+[ -e resume.nc ] && fail "a table exists under the real name after the kill"
+[ -s resume.nc.journal.sqlite ] || fail "no journal after the kill"
+
+start c2 "$YS_EXE" coordinator "$YS_DATA/many.yaml" --output resume.nc --no-progress $DDS
+wait_exit $LAST_PID 40
+[ "$EXIT_CODE" -eq 0 ] || fail "the restarted coordinator exited $EXIT_CODE"
+cat c2.log
+RESUMED=$(sed -n 's/.*resuming from journal resume.nc.journal.sqlite: \([0-9]*\) of 20 items.*/\1/p' c2.log)
+[ -n "$RESUMED" ] || fail "the restarted coordinator did not resume from the journal"
+RECOMPUTED=$((20 - RESUMED))
+echo "coordinator killed after $ACCEPTED accepted items: $RESUMED resumed from the journal, $RECOMPUTED recomputed"
+# Nothing accepted was lost (one more may have been committed just before the kill).
+[ "$RESUMED" -ge "$ACCEPTED" ] || fail "$ACCEPTED items were accepted but only $RESUMED journaled"
+expect_line c2.log "job many: $RESUMED items? from the journal, $RECOMPUTED computed now"
+# Only the rest was computed: the workers' items in the second run add up.
+DONE2=$(sed -n 's/.*  worker r[12]: \([0-9]*\) items.*/\1/p' c2.log | awk '{s += $1} END {print s + 0}')
+[ "$DONE2" -eq "$RECOMPUTED" ] || fail "the second run computed $DONE2 items, expected $RECOMPUTED"
+same_table local.nc resume.nc
+[ -e resume.nc.journal.sqlite ] && fail "the journal was not removed after the table was written"
+ls resume.nc.tmp.* 2>/dev/null && fail "a temporary table file was left behind"
+echo "ok"

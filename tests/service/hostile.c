@@ -1,0 +1,365 @@
+/* hostile.c: helper of the service test hostile.sh. Joins the test's DDS
+ * domain as a hostile or broken publisher would and sends, exactly once
+ * each, results and worker statuses that a coordinator must refuse:
+ *
+ *   results: another job id, a wrong job hash, an item out of range, a wrong
+ *   pair range, an unknown worker id, two answers to assignments never made
+ *   (a real worker's id with a sequence number it was not given, and its
+ *   sequence number on another item), a sequence number from before the
+ *   coordinator started, wrong cell and reference counts, NaN and infinity
+ *   without a failure status, an unknown cell status, a NaN compute time, a
+ *   failure status with values; and two replays of a genuine result
+ *   (duplicates);
+ *
+ *   statuses: wrong protocol, unprintable id and version, pid -1, unknown
+ *   state, capacity 0 and 100000, load above capacity, NaN heartbeat period,
+ *   heartbeat 0, negative compute time, a real worker's id from another
+ *   process, and a plausible "ghost" worker that takes items and never
+ *   answers, whose heartbeat once goes backwards;
+ *
+ *   and, to a real worker, an assignment for an item outside the grid with a
+ *   pair range of four billion pairs (the worker must ignore it, not
+ *   allocate or compute).
+ *
+ * It learns what it needs (job hash, item cut, one real assignment and one
+ * real result) from the bus, as a hostile peer could. Usage:
+ *   hostile --domain D --dds-config FILE --dds-tag TAG --job ID [--timeout S]
+ * Prints what it sent; exit 0 when everything went out, 1 otherwise. */
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <unistd.h>
+
+#include "ys__service.h"
+
+#define GHOST "ghost/1"
+
+static ys__bus bus;
+static dds_entity_t w_result, w_status, w_assign, r_job, r_assign, r_result;
+static unsigned n_results, n_statuses;
+static uint64_t ghost_beat = 1000;
+
+static void die(const char *what)
+{
+  fprintf(stderr, "hostile: %s\n", what);
+  ys__bus_close(&bus);
+  exit(1);
+}
+
+static void put_result(const yawsweep_Result *r, const char *what)
+{
+  dds_return_t ret = dds_write(w_result, r);
+  if (ret < 0) {
+    fprintf(stderr, "hostile: writing result (%s): %s\n", what, dds_strretcode(ret));
+    exit(1);
+  }
+  n_results++;
+  printf("hostile: result %s\n", what);
+}
+
+static void base_status(yawsweep_WorkerStatus *s, const char *id)
+{
+  memset(s, 0, sizeof(*s));
+  ys__strlcpy(s->worker_id, id, sizeof(s->worker_id));
+  ys__strlcpy(s->host, "hostile-host", sizeof(s->host));
+  s->pid = 4242;
+  s->protocol = yawsweep_PROTOCOL_VERSION;
+  ys__strlcpy(s->version, "6.6.6", sizeof(s->version));
+  s->state = yawsweep_WORKER_READY;
+  s->capacity = 1;
+  s->heartbeat = 1;
+  s->heartbeat_period = 0.5;
+}
+
+static void put_status(const yawsweep_WorkerStatus *s, const char *what)
+{
+  dds_return_t ret = dds_write(w_status, s);
+  if (ret < 0) {
+    fprintf(stderr, "hostile: writing status (%s): %s\n", what ? what : "heartbeat",
+            dds_strretcode(ret));
+    exit(1);
+  }
+  if (what != NULL) {
+    n_statuses++;
+    printf("hostile: status %s\n", what);
+  }
+}
+
+static void ghost_heartbeat(void)
+{
+  yawsweep_WorkerStatus s;
+  base_status(&s, GHOST);
+  s.heartbeat = ++ghost_beat;
+  put_status(&s, NULL);
+}
+
+/* Waits up to `timeout` s for a sample on r that `pick` accepts; the ghost
+ * keeps beating meanwhile. The sample stays on loan in *buf. */
+static int wait_sample(dds_entity_t r, int (*pick)(const void *, void *), void *arg, double timeout,
+                       void **keep)
+{
+  double t_end = ys__now() + timeout, t_beat = 0;
+  while (ys__now() < t_end) {
+    if (ys__now() - t_beat >= 0.5) {
+      ghost_heartbeat();
+      t_beat = ys__now();
+    }
+    void *buf[16] = {NULL};
+    dds_sample_info_t si[16];
+    int n = dds_take(r, buf, si, 16, 16);
+    int found = -1;
+    for (int i = 0; i < n && found < 0; i++)
+      if (si[i].valid_data && pick(buf[i], arg))
+        found = i;
+    if (found >= 0) {
+      /* Keep the one we want: copy its pointer; the rest go back. Cyclone
+       * loans the whole batch, so the batch is held until the end. */
+      *keep = buf[found];
+      return 1;
+    }
+    if (n > 0)
+      dds_return_loan(r, buf, n);
+    ys__sleep(0.05);
+  }
+  return 0;
+}
+
+static int pick_job(const void *s, void *arg)
+{
+  const yawsweep_Job *j = s;
+  return strcmp(j->job_id, (const char *)arg) == 0 && j->state == yawsweep_JOB_RUNNING;
+}
+
+static int pick_assignment(const void *s, void *arg)
+{
+  const yawsweep_Assignment *a = s;
+  return strcmp(a->job_id, (const char *)arg) == 0 && strcmp(a->worker_id, GHOST) != 0;
+}
+
+static int pick_result(const void *s, void *arg)
+{
+  const yawsweep_Result *r = s;
+  return strcmp(r->job_id, (const char *)arg) == 0 && r->status == 0 && r->cells._length > 0;
+}
+
+int main(int argc, char **argv)
+{
+  ys__dds_opts o;
+  ys__dds_opts_init(&o);
+  const char *job_id = NULL;
+  double timeout = 20;
+  for (int i = 1; i + 1 < argc; i += 2) {
+    if (strcmp(argv[i], "--domain") == 0)
+      o.domain = atoi(argv[i + 1]);
+    else if (strcmp(argv[i], "--dds-config") == 0)
+      o.config = argv[i + 1];
+    else if (strcmp(argv[i], "--dds-tag") == 0)
+      o.tag = argv[i + 1];
+    else if (strcmp(argv[i], "--job") == 0)
+      job_id = argv[i + 1];
+    else if (strcmp(argv[i], "--timeout") == 0)
+      timeout = atof(argv[i + 1]);
+  }
+  if (job_id == NULL) {
+    fprintf(stderr, "usage: hostile --domain D --dds-config FILE --dds-tag TAG --job ID\n");
+    return 2;
+  }
+  setvbuf(stdout, NULL, _IOLBF, 0);
+  ys_diag d;
+  ys_diag_clear(&d);
+  if (ys__bus_open(&bus, &o, "yawsweep hostile test publisher", &d) != YS_OK)
+    die("cannot join the bus");
+  w_result = ys__writer(&bus, YS__T_RESULT);
+  w_status = ys__status_writer(&bus, 1.0);
+  w_assign = ys__writer(&bus, YS__T_ASSIGN);
+  r_job = ys__reader(&bus, YS__T_JOB, 0);
+  r_assign = ys__reader_keep_all(&bus, YS__T_ASSIGN, 4096);
+  /* Our own Result reader must not match our own writer. */
+  dds_qos_t *q = dds_create_qos();
+  dds_qset_reliability(q, DDS_RELIABILITY_RELIABLE, DDS_SECS(5));
+  dds_qset_durability(q, DDS_DURABILITY_TRANSIENT_LOCAL);
+  dds_qset_history(q, DDS_HISTORY_KEEP_ALL, 0);
+  dds_qset_ignorelocal(q, DDS_IGNORELOCAL_PARTICIPANT);
+  r_result = dds_create_reader(bus.participant, bus.topic[YS__T_RESULT], q, NULL);
+  dds_delete_qos(q);
+  if (w_result < 0 || w_status < 0 || w_assign < 0 || r_job < 0 || r_assign < 0 || r_result < 0)
+    die("cannot create readers and writers");
+
+  /* The ghost is on the bus before the coordinator hands anything out. */
+  ghost_heartbeat();
+  void *js = NULL, *as = NULL, *rs = NULL;
+  if (!wait_sample(r_job, pick_job, (void *)job_id, timeout, &js))
+    die("the job never appeared");
+  const yawsweep_Job *job = js;
+  if (!wait_sample(r_assign, pick_assignment, (void *)job_id, timeout, &as))
+    die("no assignment of the job appeared");
+  const yawsweep_Assignment *a = as;
+  if (!wait_sample(r_result, pick_result, (void *)job_id, timeout, &rs))
+    die("no result of the job appeared");
+  const yawsweep_Result *genuine = rs;
+  printf("hostile: job %s hash %016llx, %u items; assignment of item %u to %s, seq %llu\n",
+         job->job_id, (unsigned long long)job->job_hash, (unsigned)job->n_items,
+         (unsigned)a->item, a->worker_id, (unsigned long long)a->seq);
+
+  /* A well-formed answer to that assignment, to be spoilt one way at a time. */
+  uint32_t npairs = a->pair_end - a->pair_begin;
+  uint32_t ppp = (uint32_t)(job->yaw._length * job->gain._length);
+  yawsweep_Cell *ref = calloc(npairs + 1, sizeof(*ref));
+  yawsweep_Cell *cells = calloc((size_t)npairs * ppp + 1, sizeof(*cells));
+  if (ref == NULL || cells == NULL)
+    die("out of memory");
+  for (uint32_t i = 0; i < npairs * ppp; i++) {
+    yawsweep_Cell *x = &cells[i];
+    x->power_ratio = x->rotor_speed_ratio = x->torque_ratio = x->thrust_ratio = 0.5;
+    x->omega = x->power = x->torque = x->thrust = 1.0;
+  }
+  for (uint32_t i = 0; i < npairs; i++)
+    ref[i].omega = ref[i].power = ref[i].torque = ref[i].thrust = 2.0;
+  yawsweep_Result base;
+  memset(&base, 0, sizeof(base));
+  ys__strlcpy(base.job_id, job->job_id, sizeof(base.job_id));
+  base.item = a->item;
+  base.job_hash = job->job_hash;
+  ys__strlcpy(base.worker_id, a->worker_id, sizeof(base.worker_id));
+  base.seq = a->seq;
+  base.pair_begin = a->pair_begin;
+  base.pair_end = a->pair_end;
+  base.compute_seconds = 0.01;
+  base.reference._buffer = ref;
+  base.reference._length = base.reference._maximum = npairs;
+  base.cells._buffer = cells;
+  base.cells._length = base.cells._maximum = npairs * ppp;
+  yawsweep_Result r;
+
+  r = base;
+  ys__strlcpy(r.job_id, "hostile-other-job", sizeof(r.job_id));
+  put_result(&r, "for another job");
+  r = base;
+  r.job_hash ^= 0x5a5a;
+  put_result(&r, "with a wrong job hash");
+  r = base;
+  r.item = job->n_items + 7;
+  put_result(&r, "for an item out of range");
+  r = base;
+  r.pair_end += 1;
+  put_result(&r, "with a wrong pair range");
+  r = base;
+  ys__strlcpy(r.worker_id, "impostor/666", sizeof(r.worker_id));
+  put_result(&r, "from an unknown worker");
+  r = base;
+  r.seq += 1000000;
+  put_result(&r, "for an assignment never made (sequence number)");
+  r = base;
+  r.item = (a->item + 1) % job->n_items;
+  r.pair_begin = r.item * job->pairs_per_item;
+  r.pair_end = r.pair_begin + npairs; /* the test cuts the grid evenly */
+  put_result(&r, "for an assignment never made (another item)");
+  r = base;
+  r.seq = 5;
+  put_result(&r, "answering an assignment from before the coordinator");
+  r = base;
+  r.cells._length -= 1;
+  put_result(&r, "with one cell too few");
+  r = base;
+  r.reference._length = 0;
+  put_result(&r, "without its reference");
+  cells[1].power_ratio = NAN;
+  r = base;
+  put_result(&r, "with a NaN cell and status 0");
+  cells[1].power_ratio = 0.5;
+  cells[2].status = 42;
+  put_result(&r, "with an unknown cell status");
+  cells[2].status = 0;
+  ref[0].power = INFINITY;
+  put_result(&r, "with an infinite reference");
+  ref[0].power = 2.0;
+  r.compute_seconds = NAN;
+  put_result(&r, "with a NaN compute time");
+  r = base;
+  r.status = -7;
+  put_result(&r, "with a failure status and values");
+  /* A genuine result sent again, twice: duplicates, whichever copy comes first. */
+  put_result(genuine, "replayed (1)");
+  put_result(genuine, "replayed (2)");
+
+  yawsweep_WorkerStatus s;
+  base_status(&s, "fake-protocol");
+  s.protocol = 99;
+  put_status(&s, "with protocol 99");
+  base_status(&s, "fake\033[31mred");
+  put_status(&s, "with an escape sequence in its id");
+  base_status(&s, "fake-pid");
+  s.pid = -1;
+  put_status(&s, "with pid -1");
+  base_status(&s, "fake-version");
+  s.version[0] = '\0';
+  put_status(&s, "without a version");
+  base_status(&s, "fake-state");
+  s.state = 7;
+  put_status(&s, "in state 7");
+  base_status(&s, "fake-capacity-0");
+  s.capacity = 0;
+  put_status(&s, "with capacity 0");
+  base_status(&s, "fake-capacity-huge");
+  s.capacity = 100000;
+  put_status(&s, "with capacity 100000");
+  base_status(&s, "fake-load");
+  s.load = 5;
+  put_status(&s, "with load 5 on capacity 1");
+  base_status(&s, "fake-period");
+  s.heartbeat_period = NAN;
+  put_status(&s, "with a NaN heartbeat period");
+  base_status(&s, "fake-beat-0");
+  s.heartbeat = 0;
+  put_status(&s, "with heartbeat 0");
+  base_status(&s, "fake-totals");
+  s.compute_seconds = -1;
+  put_status(&s, "with negative compute time");
+  base_status(&s, a->worker_id);
+  s.pid = 1;
+  ys__strlcpy(s.host, "elsewhere", sizeof(s.host));
+  s.heartbeat = 1u << 30;
+  put_status(&s, "claiming a live worker's id");
+  base_status(&s, GHOST);
+  s.heartbeat = 5;
+  put_status(&s, "of the ghost with its heartbeat going backwards");
+
+  yawsweep_Assignment bad = *a;
+  bad.item = job->n_items + 3;
+  bad.pair_begin = 0;
+  bad.pair_end = 4000000000u;
+  bad.seq = a->seq + 2000000;
+  ys__strlcpy(bad.coordinator_id, "hostile", sizeof(bad.coordinator_id));
+  if (dds_write(w_assign, &bad) < 0)
+    die("writing the bad assignment");
+  printf("hostile: assignment to %s for item %u, pairs 0..4000000000\n", bad.worker_id,
+         (unsigned)bad.item);
+
+  if (dds_wait_for_acks(w_result, DDS_SECS(10)) < 0 || dds_wait_for_acks(w_status, DDS_SECS(10)) < 0 ||
+      dds_wait_for_acks(w_assign, DDS_SECS(10)) < 0)
+    die("not everything was acknowledged");
+  printf("hostile: sent %u results and %u statuses, all acknowledged\n", n_results, n_statuses);
+
+  /* The ghost keeps beating (and holding on to what it is given) until the
+   * job is over or the time is up. */
+  double t_end = ys__now() + timeout;
+  int over = 0;
+  while (!over && ys__now() < t_end) {
+    ghost_heartbeat();
+    ys__sleep(0.5);
+    void *buf[16] = {NULL};
+    dds_sample_info_t si[16];
+    int n = dds_take(r_job, buf, si, 16, 16);
+    for (int i = 0; i < n; i++)
+      if (si[i].instance_state != DDS_ALIVE_INSTANCE_STATE)
+        over = 1;
+    if (n > 0)
+      dds_return_loan(r_job, buf, n);
+  }
+  printf("hostile: %s\n", over ? "the job is over" : "time is up");
+  free(ref);
+  free(cells);
+  ys__bus_close(&bus);
+  return 0;
+}
