@@ -138,7 +138,8 @@ static int create_layout(ys__journal *j, size_t nf, const ys__journal_field *f, 
 }
 
 /* Compares the stored identity with the given one; lists every difference. */
-static int check_identity(ys__journal *j, size_t nf, const ys__journal_field *f, char *msg, size_t n)
+static int check_identity(ys__journal *j, size_t nf, const ys__journal_field *f, char *msg,
+                          size_t n)
 {
   char diff[3072] = "";
   sqlite3_stmt *st = NULL;
@@ -223,8 +224,9 @@ int ys__journal_open(const char *path, size_t nf, const ys__journal_field *f, ys
     rc = YS__JOURNAL_ERR_IO;
     goto fail;
   }
-  if ((rc = exec(j, sync == YS__JOURNAL_SYNC_FULL ? "PRAGMA synchronous = FULL"
-                                                  : "PRAGMA synchronous = NORMAL",
+  if ((rc = exec(j,
+                 sync == YS__JOURNAL_SYNC_FULL ? "PRAGMA synchronous = FULL"
+                                               : "PRAGMA synchronous = NORMAL",
                  "setting the sync level", msg, n)) != YS__JOURNAL_OK)
     goto fail;
   if ((rc = exec(j, "BEGIN IMMEDIATE", "locking the journal", msg, n)) != YS__JOURNAL_OK)

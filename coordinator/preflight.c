@@ -19,7 +19,8 @@
 /* Bytes per grid point the coordinator holds: the table (a ys_cell and a
  * filled flag), the Table sample published at the end (eight doubles and a
  * status), and one double of NetCDF staging while the file is written. */
-#define BYTES_PER_POINT (sizeof(ys_cell) + 1 + 8 * sizeof(double) + sizeof(int32_t) + sizeof(double))
+#define BYTES_PER_POINT                                                                            \
+  (sizeof(ys_cell) + 1 + 8 * sizeof(double) + sizeof(int32_t) + sizeof(double))
 /* Per (shear, veer) pair: the reference in the table and in the sample. */
 #define BYTES_PER_PAIR (2 * (4 * sizeof(double) + sizeof(int32_t)))
 /* Per item: the coordinator's bookkeeping (generous). */
@@ -219,7 +220,8 @@ int ys__preflight(const ys_job *job, const char *output, const char *csv, const 
   int rc;
   if ((rc = ys__check_writable(output, "table", m, sizeof(m))) != YS_OK)
     goto fail;
-  if (csv != NULL && csv[0] != '\0' && (rc = ys__check_writable(csv, "CSV export", m, sizeof(m))) != YS_OK)
+  if (csv != NULL && csv[0] != '\0' &&
+      (rc = ys__check_writable(csv, "CSV export", m, sizeof(m))) != YS_OK)
     goto fail;
   if (journal != NULL && journal[0] != '\0' &&
       (rc = ys__check_writable(journal, "journal", m, sizeof(m))) != YS_OK)

@@ -22,7 +22,7 @@ enum {
   YS__JOURNAL_ERR_BUSY = -3,     /* another process holds it */
   YS__JOURNAL_ERR_CORRUPT = -4,  /* not a yawsweep journal, or a malformed record */
   YS__JOURNAL_ERR_NOMEM = -5,
-  YS__JOURNAL_ERR_INVAL = -6     /* bad argument */
+  YS__JOURNAL_ERR_INVAL = -6 /* bad argument */
 };
 
 /* How hard a commit pushes to the disk (PRAGMA synchronous in WAL mode).
@@ -30,7 +30,10 @@ enum {
  * WAL file when ys__journal_put returns); after an operating-system crash or
  * power loss the last commits may be missing but the database is consistent.
  * FULL: fsync at every commit, so a commit survives power loss too. */
-typedef enum ys__journal_sync { YS__JOURNAL_SYNC_NORMAL = 0, YS__JOURNAL_SYNC_FULL = 1 } ys__journal_sync;
+typedef enum ys__journal_sync {
+  YS__JOURNAL_SYNC_NORMAL = 0,
+  YS__JOURNAL_SYNC_FULL = 1
+} ys__journal_sync;
 
 /* One identity field: what the journal was written for. Every field whose
  * `informational` is 0 must be equal, byte for byte, for an existing journal
@@ -61,16 +64,15 @@ typedef struct ys__journal ys__journal;
  *         YS__JOURNAL_ERR_BUSY, YS__JOURNAL_ERR_CORRUPT, YS__JOURNAL_ERR_NOMEM,
  *         YS__JOURNAL_ERR_INVAL */
 int ys__journal_open(const char *path, size_t n_fields, const ys__journal_field *fields,
-                     ys__journal_sync sync, ys__journal **out, int *created /* NULL if not needed */,
-                     char *msg, size_t n_msg);
+                     ys__journal_sync sync, ys__journal **out,
+                     int *created /* NULL if not needed */, char *msg, size_t n_msg);
 
 /* Calls fn for every record in key order; fn returns 0 to go on, non-zero to
  * stop (ys__journal_scan then returns that value). The data pointer is valid
  * during the call only.
  * @retval YS__JOURNAL_OK, YS__JOURNAL_ERR_IO, fn's non-zero value */
-int ys__journal_scan(ys__journal *j,
-                     int (*fn)(void *arg, const ys__journal_rec *rec), void *arg, char *msg,
-                     size_t n_msg);
+int ys__journal_scan(ys__journal *j, int (*fn)(void *arg, const ys__journal_rec *rec), void *arg,
+                     char *msg, size_t n_msg);
 
 /* Stores n records in one transaction (a record with an existing key
  * replaces it); returns once the transaction is committed at the journal's

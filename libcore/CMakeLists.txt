@@ -11,6 +11,7 @@ add_library(yawsweep_core STATIC
   src/rotor.c
   src/induction.c
   src/solve.c
+  src/yamlcheck.c
   src/job.c
   src/table.c
   src/sweep.c

@@ -605,6 +605,34 @@ static void job_bad_yaml_syntax(void **state)
   expect_bad("", YS_ERR_PARSE, 0, "");
 }
 
+/* Hostile YAML found by fuzzing: deep flow nesting (libyaml is quadratic in
+ * the depth) is refused at once, for job and turbine files alike, and a NUL
+ * inside a value is not silently cut. */
+static void job_bad_hostile_yaml(void **state)
+{
+  (void)state;
+  static char deep[4096];
+  size_t k = (size_t)snprintf(deep, sizeof(deep), "name: t\nturbine: builtin\ngrid:\n  shear: ");
+  for (int i = 0; i < 200; i++)
+    deep[k++] = '[';
+  deep[k] = '\0';
+  expect_bad(deep, YS_ERR_RANGE, 4, "");
+  write_file("deep-turbine.yaml", deep);
+  ys_turbine t;
+  ys_diag d;
+  assert_int_equal(ys_turbine_load_yaml("deep-turbine.yaml", &t, &d), YS_ERR_RANGE);
+  assert_non_null(strstr(d.msg, "nest deeper"));
+  FILE *f = fopen("nul.yaml", "wb");
+  assert_non_null(f);
+  const char nul[] = "name: t\nturbine: builtin\n" GRID_OK "output:\n  table: \"o.nc\\0junk\"\n";
+  fwrite(nul, 1, sizeof(nul) - 1, f);
+  fclose(f);
+  ys_job job;
+  const int rc = ys_job_load_yaml("nul.yaml", &job, &d);
+  assert_int_equal(rc, YS_ERR_PARSE);
+  assert_string_equal(d.field, "output.table");
+}
+
 /* A turbine file's own diagnostic comes through unchanged. */
 static void job_bad_turbine(void **state)
 {
@@ -1031,24 +1059,43 @@ int main(int argc, char **argv)
 {
 #define T(f) cmocka_unit_test_setup_teardown(f, setup_dir, teardown_dir)
   const struct CMUnitTest tests[] = {
-      T(job_parse_demo_yaml),       T(job_parse_paper_canonical),
-      T(job_parse_farm_builtin),    T(job_parse_full_schema),
-      T(job_demo_builtin),          T(axis_range_inclusive),
-      T(job_range_in_yaml),         T(angle_deg_roundtrip),
-      T(job_bad_unknown_key),       T(job_bad_duplicate_key),
-      T(job_bad_missing_key),       T(job_bad_wrong_type),
-      T(job_bad_nonfinite),         T(job_bad_not_increasing),
-      T(job_bad_duplicate_value),   T(job_bad_empty_axis),
-      T(job_bad_yaw_range),         T(job_bad_veer_range),
-      T(job_bad_shear_range),       T(job_bad_gain),
-      T(job_bad_axis_too_long),     T(job_bad_too_many_points),
-      T(job_bad_output_unwritable), T(job_bad_name),
-      T(job_bad_model_range),       T(job_bad_yaml_syntax),
-      T(job_bad_turbine),           T(netcdf_roundtrip),
-      T(netcdf_absolute_gain),      T(netcdf_ncdump),
-      T(netcdf_atomic_write),       T(netcdf_read_missing),
-      T(csv_header_rows),           T(determinism_order),
-      T(k1_power_is_speed_cubed),   T(sweep_reference_failure),
+      T(job_parse_demo_yaml),
+      T(job_parse_paper_canonical),
+      T(job_parse_farm_builtin),
+      T(job_parse_full_schema),
+      T(job_demo_builtin),
+      T(axis_range_inclusive),
+      T(job_range_in_yaml),
+      T(angle_deg_roundtrip),
+      T(job_bad_unknown_key),
+      T(job_bad_duplicate_key),
+      T(job_bad_missing_key),
+      T(job_bad_wrong_type),
+      T(job_bad_nonfinite),
+      T(job_bad_not_increasing),
+      T(job_bad_duplicate_value),
+      T(job_bad_empty_axis),
+      T(job_bad_yaw_range),
+      T(job_bad_veer_range),
+      T(job_bad_shear_range),
+      T(job_bad_gain),
+      T(job_bad_axis_too_long),
+      T(job_bad_too_many_points),
+      T(job_bad_output_unwritable),
+      T(job_bad_name),
+      T(job_bad_model_range),
+      T(job_bad_yaml_syntax),
+      T(job_bad_hostile_yaml),
+      T(job_bad_turbine),
+      T(netcdf_roundtrip),
+      T(netcdf_absolute_gain),
+      T(netcdf_ncdump),
+      T(netcdf_atomic_write),
+      T(netcdf_read_missing),
+      T(csv_header_rows),
+      T(determinism_order),
+      T(k1_power_is_speed_cubed),
+      T(sweep_reference_failure),
       T(axis_range_tiny_step),
   };
 #undef T

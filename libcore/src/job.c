@@ -20,6 +20,7 @@
 #include <yaml.h>
 
 #include "yawsweep/job.h"
+#include "ys__yaml.h"
 
 /* Valid ranges of the axes in file units (MODEL.md): the shear exponent as
  * ys_profile_check() accepts it, veer short of a half turn, yaw strictly
@@ -366,6 +367,8 @@ static int get_string(jp *p, const yaml_node_t *n, const char *field, char *buf,
   if (n->data.scalar.length >= len)
     return ys_diag_set(p->d, YS_ERR_RANGE, p->path, line_of(n), field, "longer than %zu characters",
                        len - 1);
+  if (strlen(scalar(n)) != n->data.scalar.length)
+    return ys_diag_set(p->d, YS_ERR_PARSE, p->path, line_of(n), field, "contains a NUL character");
   memcpy(buf, scalar(n), n->data.scalar.length + 1);
   return YS_OK;
 }
@@ -900,6 +903,10 @@ int ys_job_load_yaml(const char *path, ys_job *out, ys_diag *d)
   FILE *f = fopen(path, "rb");
   if (f == NULL)
     return ys_diag_set(d, YS_ERR_IO, path, 0, "", "cannot open: %s", strerror(errno));
+  if ((rc = ys__yaml_precheck(f, path, d)) != YS_OK) {
+    fclose(f);
+    return rc;
+  }
   yaml_parser_t parser;
   yaml_document_t doc;
   if (!yaml_parser_initialize(&parser)) {

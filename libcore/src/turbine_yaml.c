@@ -15,6 +15,7 @@
 
 #include "yawsweep/turbine.h"
 #include "ys__openfast.h"
+#include "ys__yaml.h"
 
 #define DEG_TO_RAD (M_PI / 180.0)
 
@@ -813,6 +814,10 @@ int ys_turbine_load_yaml(const char *path, ys_turbine *out, ys_diag *d)
   FILE *f = fopen(path, "rb");
   if (!f)
     return ys__io_error(path, NULL, errno, "cannot open", d);
+  if ((rc = ys__yaml_precheck(f, path, d)) != YS_OK) {
+    fclose(f);
+    return rc;
+  }
   yaml_parser_t parser;
   yaml_document_t doc, extra;
   if (!yaml_parser_initialize(&parser)) {

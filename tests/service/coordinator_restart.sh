@@ -33,7 +33,8 @@ cat c2.log
 RESUMED=$(sed -n 's/.*resuming from journal resume.nc.journal.sqlite: \([0-9]*\) of 20 items.*/\1/p' c2.log)
 [ -n "$RESUMED" ] || fail "the restarted coordinator did not resume from the journal"
 RECOMPUTED=$((20 - RESUMED))
-echo "coordinator killed after $ACCEPTED accepted items: $RESUMED resumed from the journal, $RECOMPUTED recomputed"
+STALE=$(sed -n 's/.*rejected \([0-9]*\) results\{0,1\}: answers an assignment older than this coordinator/\1/p' c2.log)
+echo "coordinator killed after $ACCEPTED accepted items: $RESUMED resumed from the journal, $RECOMPUTED computed after the restart, of which ${STALE:-0} had been computed before the kill but not journaled"
 # Nothing accepted was lost (one more may have been committed just before the kill).
 [ "$RESUMED" -ge "$ACCEPTED" ] || fail "$ACCEPTED items were accepted but only $RESUMED journaled"
 expect_line c2.log "job many: $RESUMED items? from the journal, $RECOMPUTED computed now"

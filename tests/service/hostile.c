@@ -199,8 +199,8 @@ int main(int argc, char **argv)
     die("no result of the job appeared");
   const yawsweep_Result *genuine = rs;
   printf("hostile: job %s hash %016llx, %u items; assignment of item %u to %s, seq %llu\n",
-         job->job_id, (unsigned long long)job->job_hash, (unsigned)job->n_items,
-         (unsigned)a->item, a->worker_id, (unsigned long long)a->seq);
+         job->job_id, (unsigned long long)job->job_hash, (unsigned)job->n_items, (unsigned)a->item,
+         a->worker_id, (unsigned long long)a->seq);
 
   /* A well-formed answer to that assignment, to be spoilt one way at a time. */
   uint32_t npairs = a->pair_end - a->pair_begin;
@@ -336,7 +336,8 @@ int main(int argc, char **argv)
   printf("hostile: assignment to %s for item %u, pairs 0..4000000000\n", bad.worker_id,
          (unsigned)bad.item);
 
-  if (dds_wait_for_acks(w_result, DDS_SECS(10)) < 0 || dds_wait_for_acks(w_status, DDS_SECS(10)) < 0 ||
+  if (dds_wait_for_acks(w_result, DDS_SECS(10)) < 0 ||
+      dds_wait_for_acks(w_status, DDS_SECS(10)) < 0 ||
       dds_wait_for_acks(w_assign, DDS_SECS(10)) < 0)
     die("not everything was acknowledged");
   printf("hostile: sent %u results and %u statuses, all acknowledged\n", n_results, n_statuses);
