@@ -110,7 +110,18 @@ static int common_opt(const char *verb, int c, ys__dds_opts *dds)
     dds->domain = (int)v;
     return 1;
   case OPT_DDS_CONFIG: dds->config = optarg; return 1;
-  case OPT_DDS_TAG: dds->tag = optarg; return 1;
+  case OPT_DDS_TAG:
+    /* It goes into Cyclone's XML configuration: only characters that need
+     * no escaping there (and in a file name or a log line). */
+    if (optarg[0] == '\0' || strlen(optarg) > 100 ||
+        strspn(optarg, "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789_.-") !=
+            strlen(optarg)) {
+      usage_error(verb, "--dds-tag: '%s' must be 1 to 100 characters of A-Z, a-z, 0-9, '_', '.' and '-'",
+                  optarg);
+      return -1;
+    }
+    dds->tag = optarg;
+    return 1;
   default: return 0;
   }
 }

@@ -84,6 +84,7 @@ int ys__job_to_sample(const ys_job *job, const char *coordinator_id, uint32_t pa
   s->model.pitch = m->pitch;
   s->model.xtol_rel = m->xtol_rel;
   s->model.maxeval = m->maxeval;
+  s->model.solver = (int32_t)m->solver;
 
   SEQ_REF(s->shear, job->shear.v, job->shear.n);
   SEQ_REF(s->veer, job->veer.v, job->veer.n);
@@ -212,6 +213,7 @@ int ys__job_from_sample(const yawsweep_Job *s, ys_job *job, ys_diag *d)
   m->pitch = s->model.pitch;
   m->xtol_rel = s->model.xtol_rel;
   m->maxeval = s->model.maxeval;
+  m->solver = (ys_solver_method)s->model.solver;
   if (s->model.induction != yawsweep_INDUCTION_CONSTANT &&
       s->model.induction != yawsweep_INDUCTION_BEM) {
     rc = ys_diag_set(d, YS_ERR_UNSUPPORTED, "<job>", 0, "model.induction", "unknown kind %d",
@@ -284,6 +286,12 @@ void ys__cell_from_sample(const yawsweep_Cell *s, ys_cell *c)
   c->torque = s->torque;
   c->thrust = s->thrust;
   c->status = s->status;
+  /* A failed cell has no values, whatever the sample carried: the same NaNs
+   * as libcore's own failed cells (sweep.c), so the table stays the same
+   * bits as an in-process one and nobody reads a failed cell as a result. */
+  if (c->status != YS_OK)
+    c->power_ratio = c->rotor_speed_ratio = c->torque_ratio = c->thrust_ratio = c->omega =
+        c->power = c->torque = c->thrust = NAN;
 }
 
 /* The Table sample's variable arrays, in the order of the IDL. */

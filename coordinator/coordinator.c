@@ -176,6 +176,7 @@ typedef struct cjob {
   int journal_created; /* this process made the journal file */
   counter rej[RR_COUNT];
   double t_start, t_done, compute;
+  int clock_started; /* t_start is the first assignment (until then, the publication) */
   double slowest; /* s, longest assignment-to-acceptance time seen */
   int state;      /* yawsweep_JOB_* */
   dds_instance_handle_t job_ih;
@@ -1032,6 +1033,13 @@ static int assign(coord *c, cjob *j, uint32_t k, int32_t slot)
   it->ih = ih;
   it->seq = a.seq;
   it->t_assigned = ys__now();
+  /* The job's clock starts with its first assignment, not its publication:
+   * time spent waiting for the first worker is not computing time, and
+   * would only lower points/s. */
+  if (!j->clock_started) {
+    j->clock_started = 1;
+    j->t_start = it->t_assigned;
+  }
   it->att[it->n_att % N_ATTEMPTS].worker = slot;
   it->att[it->n_att % N_ATTEMPTS].seq = a.seq;
   if (it->n_att < UINT8_MAX)

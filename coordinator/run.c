@@ -9,6 +9,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/prctl.h>
 #include <sys/types.h>
 #include <sys/wait.h>
 #include <time.h>
@@ -30,6 +31,7 @@ typedef struct child {
 
 static pid_t spawn(const char *exe, char *const argv[])
 {
+  pid_t parent = getpid();
   pid_t pid = fork();
   if (pid != 0)
     return pid; /* parent, or -1 */
@@ -37,25 +39,31 @@ static pid_t spawn(const char *exe, char *const argv[])
   sigset_t none;
   sigemptyset(&none);
   sigprocmask(SIG_SETMASK, &none, NULL);
+  /* When run dies (even by SIGKILL), its children are told to leave. The
+   * getppid check closes the race of run dying before the prctl. */
+  if (prctl(PR_SET_PDEATHSIG, SIGTERM) != 0 || getppid() != parent)
+    _exit(127);
   execv(exe, argv);
   fprintf(stderr, "yawsweep run: cannot start %s: %s\n", exe, strerror(errno));
   _exit(127);
 }
 
+/* Collects the children of c that have ended. Each is waited for by its own
+ * pid (never waitpid(-1): that would take, and lose, the status of a child
+ * of another set), so a pid is signalled only while it is still ours. */
 static int reap(child *c, size_t n)
 {
   int any = 0;
-  for (;;) {
+  for (size_t i = 0; i < n; i++) {
+    if (c[i].pid <= 0 || c[i].done)
+      continue;
     int st;
-    pid_t pid = waitpid(-1, &st, WNOHANG);
-    if (pid <= 0)
-      break;
-    for (size_t i = 0; i < n; i++)
-      if (c[i].pid == pid) {
-        c[i].done = 1;
-        c[i].status = st;
-        any = 1;
-      }
+    pid_t pid = waitpid(c[i].pid, &st, WNOHANG);
+    if (pid == c[i].pid || (pid < 0 && errno == ECHILD)) {
+      c[i].done = 1;
+      c[i].status = pid == c[i].pid ? st : 0;
+      any = 1;
+    }
   }
   return any;
 }

@@ -74,6 +74,12 @@ int ys__serve_main(const ys__serve_opts *o)
     goto out;
   }
   for (size_t i = 0; i < n_read; i++) {
+    /* A table named again in a later file: only the later one is served. */
+    int later = 0;
+    for (size_t k = i + 1; k < n_read; k++)
+      later |= strcmp(tables[k].job_name, tables[i].job_name) == 0;
+    if (later)
+      continue;
     yawsweep_Table s;
     int rc = ys__table_to_sample(&tables[i], &s);
     if (rc != YS_OK) {
@@ -331,21 +337,40 @@ int ys__status_main(const ys__status_opts *o)
   int n = dds_read_mask(r_status, buf, si, MAX_READ, MAX_READ,
                         DDS_ANY_SAMPLE_STATE | DDS_ANY_VIEW_STATE | DDS_ALIVE_INSTANCE_STATE);
   live = 0;
-  printf("%-40s %-8s %8s %5s %6s %10s %12s %10s\n", "worker", "state", "capacity", "load", "queued",
-         "items", "points", "compute_s");
+  int stale = 0;
+  dds_time_t t_now = dds_time();
+  printf("%-40s %-8s %8s %5s %6s %10s %12s %10s %7s\n", "worker", "state", "capacity", "load",
+         "queued", "items", "points", "compute_s", "beat_s");
   for (int i = 0; i < n; i++) {
     const yawsweep_WorkerStatus *s = buf[i];
     if (!si[i].valid_data)
       continue;
     live++;
-    printf("%-40s %-8s %8u %5u %6u %10" PRIu64 " %12" PRIu64 " %10.1f\n", s->worker_id,
+    /* Heartbeat age: since the writer stamped its last status (the clocks
+     * of two hosts may differ by their skew). Stale: more than three of the
+     * worker's own periods (the coordinator's shortest deadline) and 0.5 s:
+     * alive for DDS, but not beating (stopped, hung, or a slow link). */
+    double age = (double)(t_now - si[i].source_timestamp) / 1e9;
+    double limit = 3 * s->heartbeat_period;
+    int is_stale = age > (limit > 0.5 ? limit : 0.5);
+    stale += is_stale;
+    char id[64];
+    size_t m = 0;
+    for (const char *q = s->worker_id; *q && m + 1 < sizeof(id); q++)
+      id[m++] = (unsigned char)*q < 0x20 || (unsigned char)*q >= 0x7f ? '?' : *q;
+    id[m] = '\0';
+    printf("%-40s %-8s %8u %5u %6u %10" PRIu64 " %12" PRIu64 " %10.1f %7.1f%s\n", id,
            s->state == yawsweep_WORKER_READY ? "ready" : "stopping", (unsigned)s->capacity,
            (unsigned)s->load, (unsigned)s->queued, s->items_done, s->points_done,
-           s->compute_seconds);
+           s->compute_seconds, age, is_stale ? " STALE" : "");
   }
   if (n > 0)
     dds_return_loan(r_status, buf, n);
-  printf("%d live worker%s\n", live, live == 1 ? "" : "s");
+  if (stale > 0)
+    printf("%d live worker%s, %d stale (no heartbeat for more than 3 periods)\n", live,
+           live == 1 ? "" : "s", stale);
+  else
+    printf("%d live worker%s\n", live, live == 1 ? "" : "s");
 
   memset(buf, 0, sizeof(buf));
   n = dds_read(r_progress, buf, si, MAX_READ, MAX_READ);

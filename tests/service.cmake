@@ -9,6 +9,10 @@ if(TARGET yawsweep_service)
   # The hostile publisher of service/hostile.sh.
   add_executable(ys_hostile service/hostile.c)
   target_link_libraries(ys_hostile PRIVATE yawsweep::service)
+  # A failed Result cell is stored with NaN values (no DDS: no domain id).
+  add_executable(ys_cell_failed service/cell_failed.c)
+  target_link_libraries(ys_cell_failed PRIVATE yawsweep::service)
+  add_test(NAME service.cell_failed COMMAND ys_cell_failed)
 endif()
 
 set(YS_SERVICE_DOMAIN_BASE 100 CACHE STRING "First DDS domain id used by the service tests")
@@ -50,6 +54,12 @@ if(TARGET yawsweep_service)
   ys_add_service_test(coordinator_restart TIMEOUT 60)
   ys_add_service_test(journal TIMEOUT 60)
   ys_add_service_test(soak_short TIMEOUT 120)
+  ys_add_service_test(worker_refuse TIMEOUT 60)
+  ys_add_service_test(run_worker_crash TIMEOUT 90)
+  ys_add_service_test(run_killed TIMEOUT 60)
+  ys_add_service_test(serve_twice TIMEOUT 40)
+  ys_add_service_test(job_clock TIMEOUT 60)
+  ys_add_service_test(status_stale TIMEOUT 60)
   # Root only (network namespaces); skipped (77) elsewhere.
   ys_add_service_test(failover DIR netns TIMEOUT 120)
   ys_add_cli_fail_test(service_bad_job "grid.yaw_deg" coordinator
@@ -60,6 +70,9 @@ if(TARGET yawsweep_service)
   ys_add_cli_fail_test(service_bad_dds_config "no-such-file.xml" worker
     --dds-config /nonexistent/no-such-file.xml)
   ys_add_cli_fail_test(service_bad_workers "--workers" run --workers 0)
+  ys_add_cli_fail_test(service_bad_dds_tag
+    "yawsweep worker: --dds-tag: 'a</Tag><x>' must be 1 to 100 characters of A-Z, a-z, 0-9"
+    worker --dds-tag "a</Tag><x>")
   ys_add_cli_fail_test(service_serve_no_file "no table" serve)
   # Pre-flight: a clear error before any work is sent (the service tests
   # check that nothing is published; here, the message and the exit code).

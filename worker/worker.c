@@ -5,8 +5,10 @@
  *
  * A result stays in the Result writer's transient-local history until the
  * coordinator disposes the assignment (its acknowledgement), so a coordinator
- * whose reader matched late, or restarted, still gets it; then the worker
- * unregisters it and the history forgets it. The main thread does all DDS
+ * whose reader matched late still gets it; then the worker unregisters it
+ * and the history forgets it. (A restarted coordinator receives it too, but
+ * rejects it: it answers an assignment of the dead coordinator. Only the
+ * journal carries results over a coordinator restart.) The main thread does all DDS
  * reading and the heartbeat; compute threads only compute and write results,
  * so a long item never delays the heartbeat. */
 #include <inttypes.h>
@@ -183,11 +185,9 @@ static void item_refuse(worker *w, witem *it, int status)
   r.item = it->item;
   r.job_hash = it->job_hash;
   ys__strlcpy(r.worker_id, w->id, sizeof(r.worker_id));
-  /* The item may have been assigned to us again meanwhile: answer the
-   * latest assignment. */
-  pthread_mutex_lock(&w->lock);
+  /* The caller holds w->lock (which guards it->seq): the item may have been
+   * assigned to us again meanwhile, and this answers the latest assignment. */
   r.seq = it->seq;
-  pthread_mutex_unlock(&w->lock);
   r.pair_begin = it->pair_begin;
   r.pair_end = it->pair_end;
   r.status = status;

@@ -410,7 +410,12 @@ int ys_table_write_netcdf(const ys_table *t, const char *path, ys_diag *d)
   /* Global attributes: what made the table, so a controller can tell two
    * tables apart and a person can reproduce one. */
   char created[32], text[1024];
-  iso_now(created, sizeof(created));
+  /* A table read from a file or received keeps its own creation time
+   * (listen --output, serve): only a new table gets the current time. */
+  if (t->created[0] != '\0')
+    snprintf(created, sizeof(created), "%s", t->created);
+  else
+    iso_now(created, sizeof(created));
   const int G = NC_GLOBAL;
   NC_TRY(put_text(ncid, G, "Conventions", "CF-1.8"), "Conventions");
   NC_TRY(put_text(ncid, G, "title", "yawsweep power-ratio table of a yawed wind turbine"), "title");

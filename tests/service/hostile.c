@@ -24,7 +24,12 @@
  * It learns what it needs (job hash, item cut, one real assignment and one
  * real result) from the bus, as a hostile peer could. Usage:
  *   hostile --domain D --dds-config FILE --dds-tag TAG --job ID [--timeout S]
- * Prints what it sent; exit 0 when everything went out, 1 otherwise. */
+ * Prints what it sent; exit 0 when everything went out, 1 otherwise.
+ *
+ * With --refuse WORKER it does something else (worker_refuse.sh): it
+ * publishes a job ID the worker must refuse (protocol 99), then an
+ * assignment of item 0 of it to WORKER, and waits for the worker's refusal
+ * (a Result with a negative status and no values); exit 0 once it came. */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -143,11 +148,57 @@ static int pick_result(const void *s, void *arg)
   return strcmp(r->job_id, (const char *)arg) == 0 && r->status == 0 && r->cells._length > 0;
 }
 
+static int pick_refusal(const void *s, void *arg)
+{
+  const yawsweep_Result *r = s;
+  return strcmp(r->worker_id, (const char *)arg) == 0 && r->status < 0 && r->cells._length == 0;
+}
+
+/* --refuse: a job the worker cannot take, then an assignment of it. */
+static int refuse_main(const char *job_id, const char *worker_id, double timeout)
+{
+  dds_entity_t w_job = ys__writer(&bus, YS__T_JOB);
+  if (w_job < 0)
+    die("cannot create the job writer");
+  yawsweep_Job j;
+  memset(&j, 0, sizeof(j));
+  ys__strlcpy(j.job_id, job_id, sizeof(j.job_id));
+  j.protocol = 99;
+  j.job_hash = 0x1234567890abcdefull;
+  ys__strlcpy(j.coordinator_id, "hostile", sizeof(j.coordinator_id));
+  j.state = yawsweep_JOB_RUNNING;
+  j.pairs_per_item = 1;
+  j.n_items = 1;
+  if (dds_write(w_job, &j) < 0)
+    die("writing the job");
+  /* The worker refuses the job on arrival; the assignment comes after. */
+  ys__sleep(1.0);
+  yawsweep_Assignment a;
+  memset(&a, 0, sizeof(a));
+  ys__strlcpy(a.worker_id, worker_id, sizeof(a.worker_id));
+  ys__strlcpy(a.job_id, job_id, sizeof(a.job_id));
+  a.item = 0;
+  a.job_hash = j.job_hash;
+  ys__strlcpy(a.coordinator_id, "hostile", sizeof(a.coordinator_id));
+  a.seq = 1;
+  a.pair_begin = 0;
+  a.pair_end = 1;
+  if (dds_write(w_assign, &a) < 0)
+    die("writing the assignment");
+  printf("hostile: job %s (protocol 99) and an assignment of it to %s\n", job_id, worker_id);
+  void *rs = NULL;
+  if (!wait_sample(r_result, pick_refusal, (void *)worker_id, timeout, &rs))
+    die("no refusal from the worker");
+  printf("hostile: refusal from %s, status %d\n", worker_id, (int)((const yawsweep_Result *)rs)->status);
+  ys__bus_close(&bus);
+  return 0;
+}
+
 int main(int argc, char **argv)
 {
   ys__dds_opts o;
   ys__dds_opts_init(&o);
-  const char *job_id = NULL;
+  const char *job_id = NULL, *refuse_worker = NULL;
   double timeout = 20;
   for (int i = 1; i + 1 < argc; i += 2) {
     if (strcmp(argv[i], "--domain") == 0)
@@ -160,6 +211,8 @@ int main(int argc, char **argv)
       job_id = argv[i + 1];
     else if (strcmp(argv[i], "--timeout") == 0)
       timeout = atof(argv[i + 1]);
+    else if (strcmp(argv[i], "--refuse") == 0)
+      refuse_worker = argv[i + 1];
   }
   if (job_id == NULL) {
     fprintf(stderr, "usage: hostile --domain D --dds-config FILE --dds-tag TAG --job ID\n");
@@ -185,6 +238,9 @@ int main(int argc, char **argv)
   dds_delete_qos(q);
   if (w_result < 0 || w_status < 0 || w_assign < 0 || r_job < 0 || r_assign < 0 || r_result < 0)
     die("cannot create readers and writers");
+
+  if (refuse_worker != NULL)
+    return refuse_main(job_id, refuse_worker, timeout);
 
   /* The ghost is on the bus before the coordinator hands anything out. */
   ghost_heartbeat();

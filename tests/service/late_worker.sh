@@ -13,7 +13,7 @@ grep -q "job many done" coord.log && fail "the job finished before the late work
 start late "$YS_EXE" worker $DDS --id late --item-delay 0.25
 wait_exit $COORD 30
 [ "$EXIT_CODE" -eq 0 ] || fail "coordinator exited $EXIT_CODE"
-grep -q "job many from" late.log 2>/dev/null || true
+expect_line late.log "job many from "
 grep -Eq "worker late: [1-9][0-9]* items" coord.log || fail "the late worker got no work"
 same_table local.nc late.nc
 echo "ok"

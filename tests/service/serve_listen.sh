@@ -15,6 +15,15 @@ grep -q "^table small: " listen.log || fail "no summary of small"
 grep -q "^table farm-a: " listen.log || fail "no summary of farm-a"
 same_table small.nc heard-small.nc
 same_table farm-a.nc heard-farm-a.nc
+# The received table keeps its own creation time (and history), at least a
+# second older than the listener's file.
+if command -v ncdump >/dev/null 2>&1; then
+  for _a in date_created history; do
+    _orig=$(ncdump -h small.nc | grep ":$_a = ")
+    _heard=$(ncdump -h heard-small.nc | grep ":$_a = ")
+    [ -n "$_orig" ] && [ "$_orig" = "$_heard" ] || fail "$_a not kept: '$_orig' vs '$_heard'"
+  done
+fi
 
 "$YS_EXE" listen $DDS --count 1 --job small --csv - --timeout 20 >csv.log 2>&1 ||
   fail "listen --csv exited $?"
