@@ -233,7 +233,11 @@ awk -v last="$INCARNATION" -v judge="$JUDGE" '
         how = "RSS over kills alone"
       }
       printf "soak: coordinator %d: RSS %d kB after warm-up, %d kB at the end; %d kills and %d items in %d samples; fit %s: %.1f kB per kill, %.2f kB per item\n", c, r[c, 1], r[c, n[c]], k[c, n[c]] - k[c, 1], m[c, n[c]] - m[c, 1], n[c], how, per_kill, per_item
-      if (judge && c == last && per_kill > 64) bad = 1
+      # A slope from a handful of kills is noise (the 20 s CTest run sees 3);
+      # judge only with enough kills in the last life.
+      if (judge && c == last && k[c, n[c]] - k[c, 1] < 8)
+        printf "soak: coordinator %d: %d kills, too few to judge the memory slope\n", c, k[c, n[c]] - k[c, 1]
+      else if (judge && c == last && per_kill > 64) bad = 1
     }
     exit bad
   }' rss.dat || die "the coordinator's memory grew with the kills (rss.dat)"
