@@ -54,7 +54,7 @@ domain=$((domain + 1))
 wpid=$!
 /usr/bin/time -f '%M' -o "$work/cmem" "$ys" coordinator --demo --domain $domain \
   --dds-config "$cfg" --dds-tag bench$$ --no-progress -q --output "$work/mem.nc" >/dev/null 2>&1
-pkill -TERM -f "worker --domain $domain " 2>/dev/null || true
+pkill -TERM -P $wpid 2>/dev/null || true # the worker is /usr/bin/time's child
 wait $wpid 2>/dev/null || true
 echo "coordinator $(tail -n 1 "$work/cmem") KiB, worker $(tail -n 1 "$work/wmem") KiB (max RSS)"
 echo
@@ -72,6 +72,15 @@ output:
   table: $1.nc
 YAML
 }
+
+echo "== 1 against 2 workers on a larger job (4 shear x 4 veer x 61 yaws x 30 gains, 16 items)"
+grid scale4 4 4
+for n in 1 2; do
+  (cd "$work" && "$ys" run "$work/scale4.yaml" --workers $n --no-progress --output "$work/s4_$n.nc" \
+    >"$work/s4_$n.log" 2>&1)
+  printf '%d worker(s): %s\n' $n "$(summary "$work/s4_$n.log")"
+done
+echo
 
 echo "== cost against grid size (yawsweep run, $jobs workers, 61 yaws x 30 gains)"
 for s in 2 4 8; do

@@ -146,7 +146,7 @@ static int is_yaml_nonfinite(const char *s)
 
 static int y_number(const loader *L, const yaml_node_t *n, const char *field, double *v)
 {
-  const char *s;
+  const char *s = NULL;
   int rc = y_scalar(L, n, field, &s);
   if (rc != YS_OK)
     return rc;
@@ -170,7 +170,7 @@ static int collect_keys(loader *L, const yaml_node_t *root)
   for (const yaml_node_pair_t *p = root->data.mapping.pairs.start; p < root->data.mapping.pairs.top;
        p++) {
     const yaml_node_t *k = node(L, p->key);
-    const char *name;
+    const char *name = NULL;
     int rc = y_scalar(L, k, "", &name);
     if (rc != YS_OK)
       return rc;
@@ -195,7 +195,7 @@ static int collect_keys(loader *L, const yaml_node_t *root)
 /* The path under key `id`, resolved against the YAML's folder. */
 static int key_path(const loader *L, int id, char **out)
 {
-  const char *s;
+  const char *s = NULL;
   int rc = y_scalar(L, L->val[id], key_name[id], &s);
   if (rc != YS_OK)
     return rc;
@@ -494,7 +494,7 @@ static int inline_airfoil(const loader *L, const yaml_node_t *item, size_t k, ys
   for (const yaml_node_pair_t *q = item->data.mapping.pairs.start; q < item->data.mapping.pairs.top;
        q++) {
     const yaml_node_t *kn = node(L, q->key);
-    const char *ks;
+    const char *ks = NULL;
     if ((rc = y_scalar(L, kn, "airfoils", &ks)) != YS_OK)
       return rc;
     int e = 0;
@@ -519,7 +519,7 @@ static int inline_airfoil(const loader *L, const yaml_node_t *item, size_t k, ys
   char pname[sizeof(p->name)];
   snprintf(pname, sizeof(pname), "airfoil%zu", k + 1);
   if (name) {
-    const char *s;
+    const char *s = NULL;
     if ((rc = y_scalar(L, name, "airfoils.name", &s)) != YS_OK)
       return rc;
     if (*s == '\0' || strlen(s) >= sizeof(p->name))
@@ -528,7 +528,7 @@ static int inline_airfoil(const loader *L, const yaml_node_t *item, size_t k, ys
     snprintf(pname, sizeof(pname), "%s", s);
   }
   if (file) {
-    const char *rel;
+    const char *rel = NULL;
     if ((rc = y_scalar(L, file, "airfoils.file", &rel)) != YS_OK)
       return rc;
     char *path = ys__path_resolve(L->path, rel);
@@ -610,7 +610,7 @@ fail_airfoil:
  * quoted, so that an airfoil may be called "1"). */
 static int row_airfoil(const loader *L, const ys_turbine *t, const yaml_node_t *n, size_t *out)
 {
-  const char *s;
+  const char *s = NULL;
   int rc = y_scalar(L, n, "blade.airfoil", &s);
   if (rc != YS_OK)
     return rc;
@@ -753,7 +753,7 @@ static int load(loader *L, ys_turbine *out)
   ys_turbine t;
   memset(&t, 0, sizeof(t));
   if (L->val[K_NAME]) {
-    const char *s;
+    const char *s = NULL;
     if ((rc = y_scalar(L, L->val[K_NAME], "name", &s)) != YS_OK)
       return rc;
     if (*s == '\0' || strlen(s) >= sizeof(t.name))
