@@ -71,46 +71,13 @@ static size_t parse_count(const char *opt, const char *s)
   return (size_t)v;
 }
 
-static void parse_rotor_speed(const char *s, ys_model *m)
+/* The model's text forms are parsed by libcore (shared with job files). */
+static void parse_model_text(const char *opt, int (*set)(ys_model *, const char *, char *, size_t),
+                             const char *s, ys_model *m)
 {
-  if (strcmp(s, "torque") == 0) {
-    m->speed_mode = YS_SPEED_TORQUE;
-  } else if (strcmp(s, "cos") == 0) {
-    m->speed_mode = YS_SPEED_COS;
-  } else if (strncmp(s, "ratio:", 6) == 0) {
-    m->speed_mode = YS_SPEED_RATIO;
-    m->speed_value = parse_num("--rotor-speed", s + 6);
-  } else if (strncmp(s, "measured:", 9) == 0) {
-    m->speed_mode = YS_SPEED_MEASURED;
-    m->speed_value = parse_num("--rotor-speed", s + 9);
-  } else {
-    die_opt("--rotor-speed", "'%s' is not one of torque, cos, ratio:X, measured:RAD_S", s);
-  }
-}
-
-static void parse_induction(const char *s, ys_model *m)
-{
-  if (strcmp(s, "none") == 0) {
-    m->induction = YS_INDUCTION_CONSTANT;
-    m->induction_a = 0.0;
-  } else if (strcmp(s, "bem") == 0) {
-    m->induction = YS_INDUCTION_BEM;
-    m->bem_tangential = 1;
-  } else if (strcmp(s, "bem:axial") == 0) {
-    m->induction = YS_INDUCTION_BEM;
-    m->bem_tangential = 0;
-  } else if (strcmp(s, "constant:1/3") == 0) {
-    m->induction = YS_INDUCTION_CONSTANT;
-    m->induction_a = 1.0 / 3.0;
-  } else if (strncmp(s, "constant:", 9) == 0) {
-    m->induction = YS_INDUCTION_CONSTANT;
-    m->induction_a = parse_num("--induction", s + 9);
-  } else if (strcmp(s, "constant") == 0) {
-    m->induction = YS_INDUCTION_CONSTANT;
-    m->induction_a = 1.0 / 3.0;
-  } else {
-    die_opt("--induction", "'%s' is not one of constant:A, none, bem, bem:axial", s);
-  }
+  char why[256];
+  if (set(m, s, why, sizeof(why)) != YS_OK)
+    die_opt(opt, "%s", why);
 }
 
 /* FROM:TO:STEP (inclusive of TO within rounding) or a single value. */
@@ -249,22 +216,13 @@ static int parse_opts(int argc, char **argv, cli_opts *o, int curve)
       o->gain_abs = 1;
       have_gain = 1;
       break;
-    case 'r': parse_rotor_speed(optarg, &o->model); break;
-    case 'i': parse_induction(optarg, &o->model); break;
+    case 'r': parse_model_text("--rotor-speed", ys_model_set_rotor_speed, optarg, &o->model); break;
+    case 'i': parse_model_text("--induction", ys_model_set_induction, optarg, &o->model); break;
     case 'u': o->model.u_hub = parse_num("--wind-speed", optarg); break;
     case 'P': o->model.pitch = parse_num("--pitch", optarg) * DEG; break;
     case 'R': o->model.n_radial = parse_count("--radial", optarg); break;
     case 'A': o->model.n_azimuth = parse_count("--azimuth", optarg); break;
-    case 'S':
-      if (strcmp(optarg, "fast") == 0)
-        o->model.solver = YS_SOLVER_FAST;
-      else if (strcmp(optarg, "reference") == 0)
-        o->model.solver = YS_SOLVER_REFERENCE;
-      else if (strcmp(optarg, "neldermead") == 0)
-        o->model.solver = YS_SOLVER_NELDERMEAD;
-      else
-        die_opt("--solver", "'%s' is not one of fast, reference, neldermead", optarg);
-      break;
+    case 'S': parse_model_text("--solver", ys_model_set_solver, optarg, &o->model); break;
     case 'f':
       if (strcmp(optarg, "text") == 0)
         o->format = FMT_TEXT;

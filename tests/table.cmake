@@ -30,7 +30,7 @@ ys_add_cmocka_test(test_table SOURCES test_table.c TIMEOUT 120
   job_bad_output_unwritable
   job_bad_name
   job_bad_model_range
-  job_bad_yaml_syntax job_bad_hostile_yaml
+  job_bad_yaml_syntax job_bad_hostile_yaml job_model_text_forms
   job_bad_turbine
   netcdf_roundtrip
   netcdf_absolute_gain

@@ -633,6 +633,22 @@ static void job_bad_hostile_yaml(void **state)
   assert_string_equal(d.field, "output.table");
 }
 
+/* The model's text forms are the command line's (one parser in libcore):
+ * constant:1/3 as the README shows it, and the solver method. */
+static void job_model_text_forms(void **state)
+{
+  (void)state;
+  write_file("forms.yaml", "name: t\nturbine: builtin\nmodel:\n  induction: constant:1/3\n"
+                           "  rotor_speed: ratio:0.9\n  solver: {method: neldermead}\n" GRID_OK);
+  ys_job job;
+  ys_diag d;
+  assert_int_equal(ys_job_load_yaml("forms.yaml", &job, &d), YS_OK);
+  assert_true(job.model.induction == YS_INDUCTION_CONSTANT && job.model.induction_a == 1.0 / 3.0);
+  assert_true(job.model.speed_mode == YS_SPEED_RATIO && job.model.speed_value == 0.9);
+  assert_int_equal(job.model.solver, YS_SOLVER_NELDERMEAD);
+  ys_job_free(&job);
+}
+
 /* A turbine file's own diagnostic comes through unchanged. */
 static void job_bad_turbine(void **state)
 {
@@ -1059,43 +1075,25 @@ int main(int argc, char **argv)
 {
 #define T(f) cmocka_unit_test_setup_teardown(f, setup_dir, teardown_dir)
   const struct CMUnitTest tests[] = {
-      T(job_parse_demo_yaml),
-      T(job_parse_paper_canonical),
-      T(job_parse_farm_builtin),
-      T(job_parse_full_schema),
-      T(job_demo_builtin),
-      T(axis_range_inclusive),
-      T(job_range_in_yaml),
-      T(angle_deg_roundtrip),
-      T(job_bad_unknown_key),
-      T(job_bad_duplicate_key),
-      T(job_bad_missing_key),
-      T(job_bad_wrong_type),
-      T(job_bad_nonfinite),
-      T(job_bad_not_increasing),
-      T(job_bad_duplicate_value),
-      T(job_bad_empty_axis),
-      T(job_bad_yaw_range),
-      T(job_bad_veer_range),
-      T(job_bad_shear_range),
-      T(job_bad_gain),
-      T(job_bad_axis_too_long),
-      T(job_bad_too_many_points),
-      T(job_bad_output_unwritable),
-      T(job_bad_name),
-      T(job_bad_model_range),
-      T(job_bad_yaml_syntax),
-      T(job_bad_hostile_yaml),
-      T(job_bad_turbine),
-      T(netcdf_roundtrip),
-      T(netcdf_absolute_gain),
-      T(netcdf_ncdump),
-      T(netcdf_atomic_write),
-      T(netcdf_read_missing),
-      T(csv_header_rows),
-      T(determinism_order),
-      T(k1_power_is_speed_cubed),
-      T(sweep_reference_failure),
+      T(job_parse_demo_yaml),       T(job_parse_paper_canonical),
+      T(job_parse_farm_builtin),    T(job_parse_full_schema),
+      T(job_demo_builtin),          T(axis_range_inclusive),
+      T(job_range_in_yaml),         T(angle_deg_roundtrip),
+      T(job_bad_unknown_key),       T(job_bad_duplicate_key),
+      T(job_bad_missing_key),       T(job_bad_wrong_type),
+      T(job_bad_nonfinite),         T(job_bad_not_increasing),
+      T(job_bad_duplicate_value),   T(job_bad_empty_axis),
+      T(job_bad_yaw_range),         T(job_bad_veer_range),
+      T(job_bad_shear_range),       T(job_bad_gain),
+      T(job_bad_axis_too_long),     T(job_bad_too_many_points),
+      T(job_bad_output_unwritable), T(job_bad_name),
+      T(job_bad_model_range),       T(job_bad_yaml_syntax),
+      T(job_bad_hostile_yaml),      T(job_model_text_forms),
+      T(job_bad_turbine),           T(netcdf_roundtrip),
+      T(netcdf_absolute_gain),      T(netcdf_ncdump),
+      T(netcdf_atomic_write),       T(netcdf_read_missing),
+      T(csv_header_rows),           T(determinism_order),
+      T(k1_power_is_speed_cubed),   T(sweep_reference_failure),
       T(axis_range_tiny_step),
   };
 #undef T

@@ -416,72 +416,28 @@ typedef struct model_lines {
   long model, induction, rotor_speed, wind_speed, radial, azimuth, pitch, xtol_rel, maxeval;
 } model_lines;
 
-static int parse_ratio_suffix(jp *p, const yaml_node_t *n, const char *field, const char *s,
-                              double *v)
+/* A model text form (induction, rotor speed, solver method), parsed by
+ * libcore's ys_model_set_* as the command line does. */
+static int parse_model_text(jp *p, const yaml_node_t *n, const char *field,
+                            int (*set)(ys_model *, const char *, char *, size_t), ys_model *m)
 {
-  char *end;
-  errno = 0;
-  *v = strtod(s, &end);
-  if (end == s || *end != '\0')
-    return ys_diag_set(p->d, YS_ERR_PARSE, p->path, line_of(n), field,
-                       "'%s' after the colon is not a number", s);
-  if (!isfinite(*v))
-    return ys_diag_set(p->d, YS_ERR_NONFINITE, p->path, line_of(n), field,
-                       "'%s' is not a finite number", s);
+  char s[128], why[256];
+  int rc = get_string(p, n, field, s, sizeof(s));
+  if (rc != YS_OK)
+    return rc;
+  if ((rc = set(m, s, why, sizeof(why))) != YS_OK)
+    return ys_diag_set(p->d, rc, p->path, line_of(n), field, "%s", why);
   return YS_OK;
 }
 
 static int parse_induction(jp *p, const yaml_node_t *n, ys_model *m)
 {
-  static const char *const field = "model.induction";
-  char s[128];
-  int rc = get_string(p, n, field, s, sizeof(s));
-  if (rc != YS_OK)
-    return rc;
-  if (strcmp(s, "none") == 0) {
-    m->induction = YS_INDUCTION_CONSTANT;
-    m->induction_a = 0.0;
-  } else if (strcmp(s, "constant") == 0) {
-    m->induction = YS_INDUCTION_CONSTANT;
-    m->induction_a = 1.0 / 3.0;
-  } else if (strncmp(s, "constant:", 9) == 0) {
-    m->induction = YS_INDUCTION_CONSTANT;
-    return parse_ratio_suffix(p, n, field, s + 9, &m->induction_a);
-  } else if (strcmp(s, "bem") == 0) {
-    m->induction = YS_INDUCTION_BEM;
-    m->bem_tangential = 1;
-  } else if (strcmp(s, "bem:axial") == 0) {
-    m->induction = YS_INDUCTION_BEM;
-    m->bem_tangential = 0;
-  } else {
-    return ys_diag_set(p->d, YS_ERR_PARSE, p->path, line_of(n), field,
-                       "'%s' is not one of constant:A, constant, none, bem, bem:axial", s);
-  }
-  return YS_OK;
+  return parse_model_text(p, n, "model.induction", ys_model_set_induction, m);
 }
 
 static int parse_rotor_speed(jp *p, const yaml_node_t *n, ys_model *m)
 {
-  static const char *const field = "model.rotor_speed";
-  char s[128];
-  int rc = get_string(p, n, field, s, sizeof(s));
-  if (rc != YS_OK)
-    return rc;
-  if (strcmp(s, "torque") == 0) {
-    m->speed_mode = YS_SPEED_TORQUE;
-  } else if (strcmp(s, "cos") == 0) {
-    m->speed_mode = YS_SPEED_COS;
-  } else if (strncmp(s, "ratio:", 6) == 0) {
-    m->speed_mode = YS_SPEED_RATIO;
-    return parse_ratio_suffix(p, n, field, s + 6, &m->speed_value);
-  } else if (strncmp(s, "measured:", 9) == 0) {
-    m->speed_mode = YS_SPEED_MEASURED;
-    return parse_ratio_suffix(p, n, field, s + 9, &m->speed_value);
-  } else {
-    return ys_diag_set(p->d, YS_ERR_PARSE, p->path, line_of(n), field,
-                       "'%s' is not one of torque, cos, ratio:X, measured:RAD_S", s);
-  }
-  return YS_OK;
+  return parse_model_text(p, n, "model.rotor_speed", ys_model_set_rotor_speed, m);
 }
 
 static int parse_model(jp *p, yaml_node_t *n, ys_model *m, model_lines *ml)
@@ -535,19 +491,9 @@ static int parse_model(jp *p, yaml_node_t *n, ys_model *m, model_lines *ml)
     key s[] = {{.name = "xtol_rel"}, {.name = "maxeval"}, {.name = "method"}};
     if ((rc = collect(p, k[5].value, "model.solver", s, 3)) != YS_OK)
       return rc;
-    if (s[2].value) {
-      const yaml_node_t *n = s[2].value;
-      const char *v = n->type == YAML_SCALAR_NODE ? (const char *)n->data.scalar.value : "";
-      if (strcmp(v, "fast") == 0)
-        m->solver = YS_SOLVER_FAST;
-      else if (strcmp(v, "reference") == 0)
-        m->solver = YS_SOLVER_REFERENCE;
-      else if (strcmp(v, "neldermead") == 0)
-        m->solver = YS_SOLVER_NELDERMEAD;
-      else
-        return ys_diag_set(p->d, YS_ERR_PARSE, p->path, line_of(n), "model.solver.method",
-                           "'%s' is not one of fast, reference, neldermead", v);
-    }
+    if (s[2].value && (rc = parse_model_text(p, s[2].value, "model.solver.method",
+                                             ys_model_set_solver, m)) != YS_OK)
+      return rc;
     if (s[0].value) {
       ml->xtol_rel = line_of(s[0].value);
       if ((rc = get_number(p, s[0].value, "model.solver.xtol_rel", &m->xtol_rel)) != YS_OK)

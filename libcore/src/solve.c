@@ -3,6 +3,7 @@
  * paper's Sec. "Wind turbine generator torque control"), solved as the paper
  * did by derivative-free minimisation of the squared residual, here with
  * NLopt's BOBYQA inside a bracket of the stable root, or is prescribed. */
+#include <errno.h>
 #include <float.h>
 #include <math.h>
 #include <stdio.h>
@@ -110,6 +111,81 @@ int ys_model_check(const ys_model *m, const char *where, ys_diag *d)
                        (int)m->solver);
   if (m->maxeval < 10 || m->maxeval > 1000000)
     return ys_diag_set(d, YS_ERR_RANGE, where, 0, "maxeval", "%d is outside [10, 1e6]", m->maxeval);
+  return YS_OK;
+}
+
+/* A number after "name:", whole string, finite. */
+static int suffix_number(const char *s, double *v, char *why, size_t n)
+{
+  char *end;
+  errno = 0;
+  *v = strtod(s, &end);
+  if (end == s || *end != '\0' || errno == ERANGE) {
+    snprintf(why, n, "'%s' after the colon is not a number", s);
+    return YS_ERR_PARSE;
+  }
+  if (!isfinite(*v)) {
+    snprintf(why, n, "'%s' is not a finite number", s);
+    return YS_ERR_NONFINITE;
+  }
+  return YS_OK;
+}
+
+int ys_model_set_induction(ys_model *m, const char *s, char *why, size_t n)
+{
+  if (strcmp(s, "none") == 0) {
+    m->induction = YS_INDUCTION_CONSTANT;
+    m->induction_a = 0.0;
+  } else if (strcmp(s, "constant") == 0 || strcmp(s, "constant:1/3") == 0) {
+    m->induction = YS_INDUCTION_CONSTANT;
+    m->induction_a = 1.0 / 3.0;
+  } else if (strncmp(s, "constant:", 9) == 0) {
+    m->induction = YS_INDUCTION_CONSTANT;
+    return suffix_number(s + 9, &m->induction_a, why, n);
+  } else if (strcmp(s, "bem") == 0) {
+    m->induction = YS_INDUCTION_BEM;
+    m->bem_tangential = 1;
+  } else if (strcmp(s, "bem:axial") == 0) {
+    m->induction = YS_INDUCTION_BEM;
+    m->bem_tangential = 0;
+  } else {
+    snprintf(why, n, "'%s' is not one of constant:A, constant, none, bem, bem:axial", s);
+    return YS_ERR_PARSE;
+  }
+  return YS_OK;
+}
+
+int ys_model_set_rotor_speed(ys_model *m, const char *s, char *why, size_t n)
+{
+  if (strcmp(s, "torque") == 0) {
+    m->speed_mode = YS_SPEED_TORQUE;
+  } else if (strcmp(s, "cos") == 0) {
+    m->speed_mode = YS_SPEED_COS;
+  } else if (strncmp(s, "ratio:", 6) == 0) {
+    m->speed_mode = YS_SPEED_RATIO;
+    return suffix_number(s + 6, &m->speed_value, why, n);
+  } else if (strncmp(s, "measured:", 9) == 0) {
+    m->speed_mode = YS_SPEED_MEASURED;
+    return suffix_number(s + 9, &m->speed_value, why, n);
+  } else {
+    snprintf(why, n, "'%s' is not one of torque, cos, ratio:X, measured:RAD_S", s);
+    return YS_ERR_PARSE;
+  }
+  return YS_OK;
+}
+
+int ys_model_set_solver(ys_model *m, const char *s, char *why, size_t n)
+{
+  if (strcmp(s, "fast") == 0)
+    m->solver = YS_SOLVER_FAST;
+  else if (strcmp(s, "reference") == 0)
+    m->solver = YS_SOLVER_REFERENCE;
+  else if (strcmp(s, "neldermead") == 0)
+    m->solver = YS_SOLVER_NELDERMEAD;
+  else {
+    snprintf(why, n, "'%s' is not one of fast, reference, neldermead", s);
+    return YS_ERR_PARSE;
+  }
   return YS_OK;
 }
 

@@ -64,6 +64,16 @@ void ys_model_default(ys_model *m);
  * `where` names the input. @retval YS_OK, YS_ERR_RANGE, YS_ERR_NONFINITE */
 int ys_model_check(const ys_model *m, const char *where, ys_diag *d);
 
+/* The text forms of the CLI and job files, parsed in one place:
+ * induction "constant:A" | "constant" (= 1/3) | "constant:1/3" | "none" |
+ * "bem" | "bem:axial"; rotor speed "torque" | "cos" | "ratio:X" |
+ * "measured:W"; solver "fast" | "reference" | "neldermead". On error `why`
+ * (n bytes) says what is wrong with the text; ranges are ys_model_check's.
+ * @retval YS_OK, YS_ERR_PARSE, YS_ERR_NONFINITE */
+int ys_model_set_induction(ys_model *m, const char *text, char *why, size_t n);
+int ys_model_set_rotor_speed(ys_model *m, const char *text, char *why, size_t n);
+int ys_model_set_solver(ys_model *m, const char *text, char *why, size_t n);
+
 /* "constant:0.333333", "none" or "bem"; writes into buf and returns it. */
 const char *ys_induction_describe(const ys_model *m, char *buf, size_t n);
 /* "torque", "cos", "ratio:0.9", "measured:1.1". */
