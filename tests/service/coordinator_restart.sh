@@ -26,7 +26,12 @@ grep -q "job many done" c1.log && fail "the job finished before the kill"
 [ -e resume.nc ] && fail "a table exists under the real name after the kill"
 [ -s resume.nc.journal.sqlite ] || fail "no journal after the kill"
 
-start c2 "$YS_EXE" coordinator "$YS_DATA/many.yaml" --output resume.nc --no-progress $DDS
+# Under a loaded machine (seen once in the sanitizer pass of ctest -j2) an
+# assignment made in the restart window can be lost between the dead and
+# the new coordinator; the item timeout is the designed recovery, so it is
+# short here rather than the 60 s default.
+start c2 "$YS_EXE" coordinator "$YS_DATA/many.yaml" --output resume.nc --no-progress \
+  --item-timeout 5 $DDS
 wait_exit $LAST_PID 40
 [ "$EXIT_CODE" -eq 0 ] || fail "the restarted coordinator exited $EXIT_CODE"
 cat c2.log
