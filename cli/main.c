@@ -464,6 +464,19 @@ static int cmd_point_curve(int argc, char **argv)
   ys_induction_describe(&o.model, ind, sizeof(ind));
   ys_speed_describe(&o.model, spd, sizeof(spd));
 
+  /* Say when the measured gates do not cover the rotor: outside them the
+   * nearest gate is held, which is a modelling choice the user should see. */
+  if (p.kind == YS_PROFILE_MEASURED && p.n > 0 &&
+      (t.z_hub - t.r_tip < p.z[0] || t.z_hub + t.r_tip > p.z[p.n - 1]))
+    fprintf(stderr,
+            "yawsweep: warning: %s: gates span %g-%g m, the rotor %g-%g m; outside the gates the "
+            "nearest gate's speed and direction are held\n",
+            o.profile, p.z[0], p.z[p.n - 1], t.z_hub - t.r_tip, t.z_hub + t.r_tip);
+  if (o.model.n_azimuth % 2)
+    fprintf(stderr,
+            "yawsweep: warning: --azimuth %zu is odd: the yaw-symmetry identities hold "
+            "exactly only on an even azimuth grid\n",
+            o.model.n_azimuth);
   double fitted_shear = NAN;
   (void)ys_profile_fit_shear(&p, t.z_hub, t.r_tip, &fitted_shear);
   const double rotor_veer = ys_profile_veer(&p, t.z_hub, t.r_tip);

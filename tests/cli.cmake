@@ -42,3 +42,10 @@ ys_add_cli_fail_test(turbine_unknown_key "unknown_key\\.yaml:3: colour:"
 ys_add_cli_fail_test(profile_nan "bad_profile\\.csv:3: speed:"
   point --profile ${YS_CLI_DATA}/bad_profile.csv)
 ys_add_cli_fail_test(point_range_yaw "point takes one angle" point --yaw -10:10:5)
+
+# A measured profile that does not cover the rotor works, with a warning
+# naming the file and both height ranges.
+add_test(NAME cli.profile_coverage_warning COMMAND yawsweep point --yaw 5
+  --profile ${PROJECT_SOURCE_DIR}/examples/profiles/lidar_synthetic_stable.csv)
+set_tests_properties(cli.profile_coverage_warning PROPERTIES TIMEOUT 30
+  PASS_REGULAR_EXPRESSION "warning: .*lidar_synthetic_stable\\.csv: gates span 40-200 m, the rotor 28-156 m")
