@@ -116,7 +116,8 @@ static int common_opt(const char *verb, int c, ys__dds_opts *dds)
     if (optarg[0] == '\0' || strlen(optarg) > 100 ||
         strspn(optarg, "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789_.-") !=
             strlen(optarg)) {
-      usage_error(verb, "--dds-tag: '%s' must be 1 to 100 characters of A-Z, a-z, 0-9, '_', '.' and '-'",
+      usage_error(verb,
+                  "--dds-tag: '%s' must be 1 to 100 characters of A-Z, a-z, 0-9, '_', '.' and '-'",
                   optarg);
       return -1;
     }
@@ -149,8 +150,7 @@ static int parse_size(const char *verb, const char *opt, const char *s, uint64_t
     if (mult > 0 && end[1] != '\0' && !((end[1] == 'B' || end[1] == 'b') && end[2] == '\0'))
       mult = 0;
   }
-  if (errno != 0 || end == s || mult == 0 || !isfinite(v) || v * mult < 1 ||
-      v * mult > 9.0e18) {
+  if (errno != 0 || end == s || mult == 0 || !isfinite(v) || v * mult < 1 || v * mult > 9.0e18) {
     fprintf(stderr, "yawsweep %s: %s: '%s' is not a size (e.g. 512M, 2G)\n", verb, opt, s);
     return 2;
   }

@@ -49,17 +49,17 @@
 #define RATE_WINDOW         10.0 /* s over which points/s is measured */
 #define RATE_SAMPLES        64
 #define MAX_CAPACITY        256
-#define MAX_WORKERS         4096  /* worker ids known at once; beyond, new ones are refused */
-#define WORKER_REUSE        60.0  /* s after which the slot of a lost worker may be reused */
-#define REFUSE_HOLD         30.0  /* s a worker that refused a job gets no items of it */
-#define ITEM_TIMEOUT_MIN    60.0  /* the automatic item timeout is at least this, */
-#define ITEM_TIMEOUT_FACTOR 10.0  /* and this many times the slowest turnaround seen */
-#define SCAN_DT             0.25  /* s between item-timeout scans */
-#define READER_DEPTH        1024  /* samples a KEEP_ALL reader holds untaken */
-#define LOG_BURST           3     /* rejections logged per reason before rate limiting */
-#define LOG_EVERY           10.0  /* s between rate-limited reports of one reason */
-#define CELL_BYTES          68    /* a journal cell: 8 doubles and an int32, little-endian */
-#define MAX_PERIOD          60.0  /* s, longest plausible heartbeat period */
+#define MAX_WORKERS         4096 /* worker ids known at once; beyond, new ones are refused */
+#define WORKER_REUSE        60.0 /* s after which the slot of a lost worker may be reused */
+#define REFUSE_HOLD         30.0 /* s a worker that refused a job gets no items of it */
+#define ITEM_TIMEOUT_MIN    60.0 /* the automatic item timeout is at least this, */
+#define ITEM_TIMEOUT_FACTOR 10.0 /* and this many times the slowest turnaround seen */
+#define SCAN_DT             0.25 /* s between item-timeout scans */
+#define READER_DEPTH        1024 /* samples a KEEP_ALL reader holds untaken */
+#define LOG_BURST           3    /* rejections logged per reason before rate limiting */
+#define LOG_EVERY           10.0 /* s between rate-limited reports of one reason */
+#define CELL_BYTES          68   /* a journal cell: 8 doubles and an int32, little-endian */
+#define MAX_PERIOD          60.0 /* s, longest plausible heartbeat period */
 #define MAX_QUEUED          1000000
 
 enum { ITEM_PENDING = 0, ITEM_ASSIGNED = 1, ITEM_DONE = 2 };
@@ -177,8 +177,8 @@ typedef struct cjob {
   counter rej[RR_COUNT];
   double t_start, t_done, compute;
   int clock_started; /* t_start is the first assignment (until then, the publication) */
-  double slowest; /* s, longest assignment-to-acceptance time seen */
-  int state;      /* yawsweep_JOB_* */
+  double slowest;    /* s, longest assignment-to-acceptance time seen */
+  int state;         /* yawsweep_JOB_* */
   dds_instance_handle_t job_ih;
   double t_progress;
 } cjob;
@@ -312,8 +312,10 @@ static double get_f64(const unsigned char *p)
 /* Bit for bit, NaN payloads included, in a byte order fixed by the format. */
 static void cell_encode(const yawsweep_Cell *x, unsigned char *p)
 {
-  const double v[8] = {x->power_ratio, x->rotor_speed_ratio, x->torque_ratio, x->thrust_ratio,
-                       x->omega,       x->power,             x->torque,       x->thrust};
+  const double v[8] = {x->power_ratio,  x->rotor_speed_ratio,
+                       x->torque_ratio, x->thrust_ratio,
+                       x->omega,        x->power,
+                       x->torque,       x->thrust};
   for (int i = 0; i < 8; i++)
     put_f64(p + 8 * i, v[i]);
   uint32_t s = (uint32_t)x->status;
@@ -371,8 +373,8 @@ static void describe_axis(const ys_axis *a, int degrees, const char *unit, char 
     lo = ys_angle_deg(lo);
     hi = ys_angle_deg(hi);
   }
-  snprintf(buf, n, "%zu values, %.17g to %.17g%s%s, bits %016" PRIx64, a->n, lo, hi, unit[0] ? " " : "",
-           unit, h);
+  snprintf(buf, n, "%zu values, %.17g to %.17g%s%s, bits %016" PRIx64, a->n, lo, hi,
+           unit[0] ? " " : "", unit, h);
 }
 
 static void journal_identity(const cjob *j, jident *id)
@@ -400,9 +402,9 @@ static void journal_identity(const cjob *j, jident *id)
   ys__strlcpy(id->version, ys_version(), sizeof(id->version));
   ys__strlcpy(id->table, j->output, sizeof(id->table));
   const ys__journal_field f[10] = {
-      {"job_hash", id->hash, 0},      {"turbine", id->turbine, 0},  {"model", id->model, 0},
+      {"job_hash", id->hash, 0},      {"turbine", id->turbine, 0},   {"model", id->model, 0},
       {"grid.shear", id->axis[0], 0}, {"grid.veer", id->axis[1], 0}, {"grid.yaw", id->axis[2], 0},
-      {"grid.gain", id->axis[3], 0},  {"record", id->cells, 0},     {"job", id->name, 1},
+      {"grid.gain", id->axis[3], 0},  {"record", id->cells, 0},      {"job", id->name, 1},
       {"software", id->version, 1},
   };
   memcpy(id->f, f, sizeof(f));
@@ -807,8 +809,9 @@ static void worker_lost(coord *c, cworker *w, const char *why)
   w->lost_at = now;
   c->workers_lost++;
   unsigned requeued = worker_requeue_all(c, w);
-  LOG(c, requeued ? 1 : 2, "worker %s lost (%s) %.2f s after its last heartbeat; %u item%s reassigned",
-      w->id, why, now - w->last_seen, requeued, requeued == 1 ? "" : "s");
+  LOG(c, requeued ? 1 : 2,
+      "worker %s lost (%s) %.2f s after its last heartbeat; %u item%s reassigned", w->id, why,
+      now - w->last_seen, requeued, requeued == 1 ? "" : "s");
 }
 
 static int status_reason(const yawsweep_WorkerStatus *s)
@@ -1512,9 +1515,8 @@ static void job_finish(coord *c, cjob *j)
     LOG(c, 1,
         "  job %s: %u item%s reassigned (%u after the item timeout), %" PRIu64
         " late result%s accepted, %" PRIu64 " refusal%s",
-        j->job.name, (unsigned)j->reassigned, j->reassigned == 1 ? "" : "s",
-        (unsigned)j->timed_out, j->late, j->late == 1 ? "" : "s", j->refusals,
-        j->refusals == 1 ? "" : "s");
+        j->job.name, (unsigned)j->reassigned, j->reassigned == 1 ? "" : "s", (unsigned)j->timed_out,
+        j->late, j->late == 1 ? "" : "s", j->refusals, j->refusals == 1 ? "" : "s");
   log_rejections(c, j);
 }
 

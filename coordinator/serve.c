@@ -385,8 +385,7 @@ int ys__status_main(const ys__status_opts *o)
            (unsigned)p->items_in_flight, p->results_rejected, p->results_duplicate,
            p->output[0] ? ", table " : "", p->output);
     printf("  %u item%s from the journal%s%s, %u reassigned, %" PRIu64 " late result%s accepted, "
-           "%u worker loss%s, %" PRIu64 " status%s rejected, %" PRIu64
-           " result%s for other jobs\n",
+           "%u worker loss%s, %" PRIu64 " status%s rejected, %" PRIu64 " result%s for other jobs\n",
            (unsigned)p->items_journaled, p->items_journaled == 1 ? "" : "s",
            p->journal[0] ? " " : "", p->journal, (unsigned)p->items_reassigned, p->results_late,
            p->results_late == 1 ? "" : "s", (unsigned)p->workers_lost,

@@ -209,9 +209,9 @@ typedef struct ys__run_opts {
   ys__dds_opts dds;
   const char *job_file; /* NULL = demo */
   const char *output;
-  unsigned workers; /* 0 = one per core */
-  int progress;     /* as in ys__coord_opts */
-  const char *self; /* the yawsweep executable, NULL = /proc/self/exe */
+  unsigned workers;    /* 0 = one per core */
+  int progress;        /* as in ys__coord_opts */
+  const char *self;    /* the yawsweep executable, NULL = /proc/self/exe */
   uint64_t max_memory; /* as in ys__coord_opts */
 } ys__run_opts;
 

@@ -36,8 +36,8 @@ typedef struct wjob {
   ys_job job;
   ys_rotor *rotor;
   uint32_t ppi, n_items, n_pairs; /* how the coordinator cuts the grid */
-  int refs; /* compute threads using it */
-  int gone; /* the job instance went away: free when refs reaches 0 */
+  int refs;                       /* compute threads using it */
+  int gone;                       /* the job instance went away: free when refs reaches 0 */
 } wjob;
 
 typedef struct witem {
@@ -142,9 +142,10 @@ static void assignment_drop(worker *w, witem *it, int linked)
   static unsigned long n;
   n++;
   if (ys__now() - t_log > 10.0) {
-    ys__log(1, WHO, "ignoring an assignment that does not fit job %s (item %u, pairs %u..%u); "
-            "%lu so far", it->job_id, (unsigned)it->item, (unsigned)it->pair_begin,
-            (unsigned)it->pair_end, n);
+    ys__log(1, WHO,
+            "ignoring an assignment that does not fit job %s (item %u, pairs %u..%u); "
+            "%lu so far",
+            it->job_id, (unsigned)it->item, (unsigned)it->pair_begin, (unsigned)it->pair_end, n);
     t_log = ys__now();
   }
   if (linked)
@@ -260,8 +261,7 @@ static void job_received(worker *w, const yawsweep_Job *s)
   int woke = 0;
   for (witem *it = w->items, *next; it != NULL; it = next) {
     next = it->next;
-    if (it->state == WI_PENDING_JOB && strcmp(it->job_id, j->id) == 0 &&
-        it->job_hash == j->hash) {
+    if (it->state == WI_PENDING_JOB && strcmp(it->job_id, j->id) == 0 && it->job_hash == j->hash) {
       if (!assignment_fits(j, it)) {
         assignment_drop(w, it, 1);
         continue;
@@ -313,7 +313,6 @@ static void take_jobs(worker *w)
 }
 
 /* ---- assignments ---- */
-
 
 static witem *item_find(worker *w, const char *job_id, uint32_t item)
 {

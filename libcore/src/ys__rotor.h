@@ -33,11 +33,11 @@ struct ys_rotor {
   double pitch, k0; /* the turbine's below-rated pitch (rad) and gain K_0 */
   size_t n_radial, n_azimuth;
   ys__station *st;
-  double *radii;    /* copy of st[].r for ys_rotor_radii() */
-  double *cos_th;   /* cos(theta_k), n_azimuth */
-  double *sin_th;   /* sin(theta_k) */
+  double *radii;  /* copy of st[].r for ys_rotor_radii() */
+  double *cos_th; /* cos(theta_k), n_azimuth */
+  double *sin_th; /* sin(theta_k) */
   size_t n_polars;
-  ys_polar *polars; /* owned copies */
+  ys_polar *polars;      /* owned copies */
   ys__polar_index *pidx; /* one per polar */
 };
 

@@ -189,7 +189,8 @@ static int refuse_main(const char *job_id, const char *worker_id, double timeout
   void *rs = NULL;
   if (!wait_sample(r_result, pick_refusal, (void *)worker_id, timeout, &rs))
     die("no refusal from the worker");
-  printf("hostile: refusal from %s, status %d\n", worker_id, (int)((const yawsweep_Result *)rs)->status);
+  printf("hostile: refusal from %s, status %d\n", worker_id,
+         (int)((const yawsweep_Result *)rs)->status);
   ys__bus_close(&bus);
   return 0;
 }
