@@ -103,107 +103,95 @@ static int bench_item(const ys_turbine *t, ys_rotor *r, ys_solver_method method,
   return YS_OK;
 }
 
-/* Accuracy study: worst |P_r - P_r,converged| over a set of conditions on
- * the NREL-like turbine given, for several resolutions and tolerances. */
+/* The accuracy study's condition set: 4 profiles x 6 yaws x 3 gains. */
+static const double acc_prof[][2] = {{0.3, 30.0}, {-0.3, 30.0}, {0.0, 0.0}, {0.2, -15.0}};
+static const double acc_yaw[] = {-30.0, -20.0, -10.0, 10.0, 20.0, 30.0};
+static const double acc_gain[] = {0.8, 1.0, 1.2};
+enum { ACC_NP = 4, ACC_NY = 6, ACC_NG = 3, ACC_N = ACC_NP * ACC_NY * ACC_NG };
+
+/* P_r over the condition set at the model's resolution and tolerance. With
+ * fill, stores it as the reference; otherwise returns the worst deviation
+ * from ref (INFINITY if a point failed). *evals gets evaluations per point. */
+static double condition_set(const ys_turbine *t, const ys_model *m, double *ref, int fill,
+                            double *evals)
+{
+  ys_rotor *r = NULL;
+  if (ys_rotor_create(t, m->n_radial, m->n_azimuth, &r) != YS_OK)
+    return INFINITY;
+  double worst = 0.0;
+  long ev = 0;
+  size_t k = 0;
+  for (int i = 0; i < ACC_NP; i++) {
+    ys_profile p = ys_profile_power_law(acc_prof[i][0], acc_prof[i][1] * DEG);
+    ys_case *c = NULL;
+    if (ys_case_create(r, t->k0, m, &p, &c, NULL) != YS_OK) {
+      worst = INFINITY;
+      k += ACC_NY * ACC_NG;
+      continue;
+    }
+    for (int y = 0; y < ACC_NY; y++)
+      for (int g = 0; g < ACC_NG; g++, k++) {
+        ys_point pt;
+        ys_case_point(c, acc_yaw[y] * DEG, acc_gain[g] * t->k0, &pt);
+        ev += pt.info.n_eval;
+        if (fill)
+          ref[k] = pt.power_ratio;
+        else if (!(fabs(pt.power_ratio - ref[k]) <= worst))
+          worst = isnan(pt.power_ratio) ? INFINITY : fabs(pt.power_ratio - ref[k]);
+      }
+    ys_case_destroy(c);
+  }
+  ys_rotor_destroy(r);
+  if (evals)
+    *evals = (double)ev / (double)ACC_N;
+  return worst;
+}
+
+/* Accuracy study: worst |P_r - P_r,converged| over the condition set for
+ * several resolutions, then for several solver tolerances. */
 static void accuracy_study(const ys_turbine *t)
 {
-  const double prof[][2] = {{0.3, 30.0}, {-0.3, 30.0}, {0.0, 0.0}, {0.2, -15.0}};
-  const double yaws[] = {-30.0, -20.0, -10.0, 10.0, 20.0, 30.0};
-  const double gains[] = {0.8, 1.0, 1.2};
-  enum { NP = 4, NY = 6, NG = 3 };
-  static double ref[NP][NY][NG];
-  const size_t nr_ref = 512, nt_ref = 256;
+  static double ref[ACC_N];
+  static const size_t nrs[] = {16, 24, 32, 48, 64, 96};
+  static const size_t nts[] = {16, 24, 32, 48, 64};
   ys_model m;
   ys_model_default(&m);
   m.solver = YS_SOLVER_REFERENCE;
   m.xtol_rel = 1e-13;
-
-  /* P_r for the whole condition set at a resolution and tolerance; returns
-   * the worst deviation from ref (or fills ref when fill is set). */
-  for (int pass = 0; pass < 2; pass++) {
-    static const size_t nrs[] = {16, 24, 32, 48, 64, 96};
-    static const size_t nts[] = {16, 24, 32, 48, 64};
-    if (pass == 1) {
-      printf("\naccuracy: max |P_r - P_r(%zu x %zu)| over 4 profiles x 6 yaws x 3 gains\n", nr_ref,
-             nt_ref);
-      printf("  n_radial \\ n_azimuth");
-      for (size_t b = 0; b < sizeof(nts) / sizeof(nts[0]); b++)
-        printf("  %8zu", nts[b]);
-      printf("\n");
+  m.n_radial = 512;
+  m.n_azimuth = 256;
+  condition_set(t, &m, ref, 1, NULL);
+  printf("\naccuracy: max |P_r - P_r(%zu x %zu)| over 4 profiles x 6 yaws x 3 gains\n", m.n_radial,
+         m.n_azimuth);
+  printf("  n_radial \\ n_azimuth");
+  for (size_t b = 0; b < sizeof(nts) / sizeof(nts[0]); b++)
+    printf("  %8zu", nts[b]);
+  printf("\n");
+  for (size_t a = 0; a < sizeof(nrs) / sizeof(nrs[0]); a++) {
+    printf("  %20zu", nrs[a]);
+    for (size_t b = 0; b < sizeof(nts) / sizeof(nts[0]); b++) {
+      m.n_radial = nrs[a];
+      m.n_azimuth = nts[b];
+      printf("  %8.1e", condition_set(t, &m, ref, 0, NULL));
     }
-    const size_t na = pass == 0 ? 1 : sizeof(nrs) / sizeof(nrs[0]);
-    const size_t nb = pass == 0 ? 1 : sizeof(nts) / sizeof(nts[0]);
-    for (size_t ia = 0; ia < na; ia++) {
-      if (pass == 1)
-        printf("  %20zu", nrs[ia]);
-      for (size_t ib = 0; ib < nb; ib++) {
-        m.n_radial = pass == 0 ? nr_ref : nrs[ia];
-        m.n_azimuth = pass == 0 ? nt_ref : nts[ib];
-        ys_rotor *r = NULL;
-        if (ys_rotor_create(t, m.n_radial, m.n_azimuth, &r) != YS_OK)
-          return;
-        double worst = 0.0;
-        for (int i = 0; i < NP; i++) {
-          ys_profile p = ys_profile_power_law(prof[i][0], prof[i][1] * DEG);
-          ys_case *c = NULL;
-          if (ys_case_create(r, t->k0, &m, &p, &c, NULL) != YS_OK)
-            continue;
-          for (int y = 0; y < NY; y++)
-            for (int g = 0; g < NG; g++) {
-              ys_point pt;
-              ys_case_point(c, yaws[y] * DEG, gains[g] * t->k0, &pt);
-              if (pass == 0)
-                ref[i][y][g] = pt.power_ratio;
-              else if (fabs(pt.power_ratio - ref[i][y][g]) > worst)
-                worst = fabs(pt.power_ratio - ref[i][y][g]);
-            }
-          ys_case_destroy(c);
-        }
-        ys_rotor_destroy(r);
-        if (pass == 1)
-          printf("  %8.1e", worst);
-      }
-      if (pass == 1)
-        printf("\n");
-    }
+    printf("\n");
   }
 
   /* Solver tolerance at the default resolution (reference path). */
   printf("\naccuracy: reference path, max |P_r(xtol_rel) - P_r(1e-13)| at %d x %d\n",
          YS_DEFAULT_N_RADIAL, YS_DEFAULT_N_AZIMUTH);
-  ys_rotor *r = NULL;
-  if (ys_rotor_create(t, YS_DEFAULT_N_RADIAL, YS_DEFAULT_N_AZIMUTH, &r) != YS_OK)
-    return;
-  static const double tols[] = {1e-13, 1e-3, 1e-4, 1e-6, 1e-8, 1e-10};
+  m.n_radial = YS_DEFAULT_N_RADIAL;
+  m.n_azimuth = YS_DEFAULT_N_AZIMUTH;
+  m.xtol_rel = 1e-13;
+  condition_set(t, &m, ref, 1, NULL);
+  static const double tols[] = {1e-3, 1e-4, 1e-6, 1e-8, 1e-10};
   for (size_t it = 0; it < sizeof(tols) / sizeof(tols[0]); it++) {
-    m.n_radial = YS_DEFAULT_N_RADIAL;
-    m.n_azimuth = YS_DEFAULT_N_AZIMUTH;
     m.xtol_rel = tols[it];
-    double worst = 0.0;
-    long ev = 0, n = 0;
-    for (int i = 0; i < NP; i++) {
-      ys_profile p = ys_profile_power_law(prof[i][0], prof[i][1] * DEG);
-      ys_case *c = NULL;
-      if (ys_case_create(r, t->k0, &m, &p, &c, NULL) != YS_OK)
-        continue;
-      for (int y = 0; y < NY; y++)
-        for (int g = 0; g < NG; g++) {
-          ys_point pt;
-          ys_case_point(c, yaws[y] * DEG, gains[g] * t->k0, &pt);
-          if (it == 0)
-            ref[i][y][g] = pt.power_ratio;
-          else if (fabs(pt.power_ratio - ref[i][y][g]) > worst || isnan(pt.power_ratio))
-            worst = isnan(pt.power_ratio) ? INFINITY : fabs(pt.power_ratio - ref[i][y][g]);
-          ev += pt.info.n_eval;
-          n++;
-        }
-      ys_case_destroy(c);
-    }
-    if (it > 0)
-      printf("  xtol_rel %7.0e: max error %8.1e, %5.1f torque evaluations per point\n", tols[it],
-             worst, (double)ev / (double)n);
+    double ev;
+    const double worst = condition_set(t, &m, ref, 0, &ev);
+    printf("  xtol_rel %7.0e: max error %8.1e, %5.1f torque evaluations per point\n", tols[it],
+           worst, ev);
   }
-  ys_rotor_destroy(r);
 }
 
 static void bench_usage(FILE *f)
