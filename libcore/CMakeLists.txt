@@ -34,6 +34,7 @@ add_library(yawsweep_core_objects OBJECT
   src/job.c
   src/table.c
   src/sweep.c
+  src/case_ref.c
   src/lut.c
   src/summary.c
 )

@@ -124,6 +124,11 @@ ys_add_cmocka_test(test_parsers SOURCES test_parsers.c)
 ys_add_cmocka_test(test_table SOURCES test_table.c TIMEOUT 120 LIBS PkgConfig::NETCDF)
 target_compile_definitions(test_table PRIVATE YS_EXAMPLES_DIR="${PROJECT_SOURCE_DIR}/examples")
 
+# Yaw sub-ranges of a pair (libcore/src/sweep.c, case_ref.c): bit for bit
+# the whole pair's cells for every cut and every model and solver, with the
+# aligned reference solved per run or given; a table stored in pieces.
+ys_add_cmocka_test(test_sweep SOURCES test_sweep.c TIMEOUT 180)
+
 # Lookups for controllers: interpolation, the failed/flagged/outside rule,
 # the table slot under concurrent readers, and the per-(shear, veer)
 # summaries against the model (libcore/src/lut.c, summary.c).

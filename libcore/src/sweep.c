@@ -1,12 +1,15 @@
 /* sweep.c: computing table cells with libcore. The unit of work is one
- * (shear, veer) pair: its aligned reference is solved once, each yaw's
- * inflow field once for all gains, and nothing carries over from one pair to
- * the next, so a cell's bits do not depend on which process computed it or
- * in which order (issue 3, point 9). */
+ * (shear, veer) pair, or a run of its yaws (yawsweep/sweep.h): its aligned
+ * reference is solved once (or given), each yaw's inflow field once for all
+ * gains, and nothing carries over from one yaw or pair to the next, so a
+ * cell's bits do not depend on which process computed it, in which order, or
+ * how the pair was cut (issue 3, point 9; issue 12, point 4). */
 #include <math.h>
 #include <string.h>
 
+#include "yawsweep/sweep.h"
 #include "yawsweep/table.h"
+#include "ys__case_ref.h"
 
 /* Zeroed first so that padding is the same in every process: tables and
  * tests compare cells as bytes. */
@@ -26,21 +29,32 @@ static void cell_state(ys_cell *c, const ys_state *s)
   c->thrust = s->thrust;
 }
 
-int ys_sweep_pair(const ys_rotor *rotor, const ys_job *job, size_t is, size_t iv, ys_cell *cells,
-                  ys_cell *ref)
+int ys_sweep_yaws(const ys_rotor *rotor, const ys_job *job, size_t is, size_t iv, size_t yaw_begin,
+                  size_t yaw_end, const ys_cell *ref_in, ys_cell *cells, ys_cell *ref)
 {
   if (rotor == NULL || job == NULL || cells == NULL || ref == NULL)
     return YS_ERR_INVAL;
-  if (is >= job->shear.n || iv >= job->veer.n)
+  if (is >= job->shear.n || iv >= job->veer.n || yaw_begin >= yaw_end || yaw_end > job->yaw.n)
     return YS_ERR_RANGE;
-  const size_t ny = job->yaw.n, ng = job->gain.n;
+  const size_t ny = yaw_end - yaw_begin, ng = job->gain.n;
+  int rc;
+  if (ref_in != NULL && ref_in->status != YS_OK) {
+    /* The pair's reference did not solve: no point of it can. */
+    rc = ref_in->status;
+    *ref = *ref_in;
+    for (size_t i = 0; i < ny * ng; i++)
+      cell_failed(&cells[i], rc);
+    return rc;
+  }
   const ys_profile p = ys_profile_power_law(job->shear.v[is], job->veer.v[iv]);
   ys_case *c = NULL;
   /* A worker gets its job over the bus, not from ys_job_load_yaml(), so the
    * profile is checked here too; the case checks the model. */
-  int rc = ys_profile_check(&p, NULL, NULL);
+  rc = ys_profile_check(&p, NULL, NULL);
   if (rc == YS_OK)
-    rc = ys_case_create(rotor, job->turbine.k0, &job->model, &p, &c, NULL);
+    rc = ref_in == NULL
+             ? ys_case_create(rotor, job->turbine.k0, &job->model, &p, &c, NULL)
+             : ys__case_with_reference(rotor, job->turbine.k0, &job->model, &p, ref_in, &c);
   if (rc != YS_OK) {
     cell_failed(ref, rc);
     for (size_t i = 0; i < ny * ng; i++)
@@ -48,19 +62,23 @@ int ys_sweep_pair(const ys_rotor *rotor, const ys_job *job, size_t is, size_t iv
     return rc;
   }
 
-  const ys_state *a = ys_case_aligned(c);
-  cell_failed(ref, YS_OK);
-  ref->power_ratio = ref->rotor_speed_ratio = ref->torque_ratio = ref->thrust_ratio = 1.0;
-  cell_state(ref, a);
-  ref->flags = ys_case_aligned_flags(c);
+  if (ref_in != NULL) {
+    *ref = *ref_in;
+  } else {
+    const ys_state *a = ys_case_aligned(c);
+    cell_failed(ref, YS_OK);
+    ref->power_ratio = ref->rotor_speed_ratio = ref->torque_ratio = ref->thrust_ratio = 1.0;
+    cell_state(ref, a);
+    ref->flags = ys_case_aligned_flags(c);
+  }
 
   /* Yaw outer, gain inner: the case keeps the last yaw's inflow field, so
    * each field is computed once per yaw. */
-  for (size_t iy = 0; iy < ny; iy++)
+  for (size_t k = 0; k < ny; k++)
     for (size_t ig = 0; ig < ng; ig++) {
-      ys_cell *cell = &cells[iy * ng + ig];
+      ys_cell *cell = &cells[k * ng + ig];
       ys_point pt;
-      const int st = ys_case_point(c, job->yaw.v[iy], ys_job_gain_abs(job, ig), &pt);
+      const int st = ys_case_point(c, job->yaw.v[yaw_begin + k], ys_job_gain_abs(job, ig), &pt);
       cell_failed(cell, st);
       if (st != YS_OK)
         continue;
@@ -72,6 +90,37 @@ int ys_sweep_pair(const ys_rotor *rotor, const ys_job *job, size_t is, size_t iv
       cell_state(cell, &pt.yawed);
     }
   ys_case_destroy(c);
+  return YS_OK;
+}
+
+int ys_sweep_pair(const ys_rotor *rotor, const ys_job *job, size_t is, size_t iv, ys_cell *cells,
+                  ys_cell *ref)
+{
+  if (job == NULL)
+    return YS_ERR_INVAL;
+  return ys_sweep_yaws(rotor, job, is, iv, 0, job->yaw.n, NULL, cells, ref);
+}
+
+int ys_table_set_yaws(ys_table *t, size_t is, size_t iv, size_t yaw_begin, size_t yaw_end,
+                      const ys_cell *cells, const ys_cell *ref)
+{
+  if (t == NULL || cells == NULL || ref == NULL)
+    return YS_ERR_INVAL;
+  if (is >= t->n_shear || iv >= t->n_veer || yaw_begin >= yaw_end || yaw_end > t->n_yaw)
+    return YS_ERR_RANGE;
+  const size_t i0 = ys_table_index(t, is, iv, yaw_begin, 0);
+  const size_t n = (yaw_end - yaw_begin) * t->n_gain;
+  memmove(&t->cells[i0], cells, n * sizeof(ys_cell));
+  memset(&t->filled[i0], 1, n);
+  /* The same stores as ys_table_set_pair(), so that a pair stored in
+   * pieces is the table a pair stored whole is. */
+  const size_t r = is * t->n_veer + iv;
+  t->ref_omega[r] = ref->omega;
+  t->ref_power[r] = ref->power;
+  t->ref_torque[r] = ref->torque;
+  t->ref_thrust[r] = ref->thrust;
+  t->ref_status[r] = ref->status;
+  t->ref_flags[r] = ref->flags;
   return YS_OK;
 }
 

@@ -10,6 +10,8 @@
  *   solve.h    model settings, the torque balance and a yawed point's ratios
  *   job.h      sweep jobs (YAML) and their grids
  *   table.h    lookup tables in memory, NetCDF and CSV; in-process sweeps
+ *   sweep.h    a run of one pair's yaws, with the aligned reference given
+ *              or solved (the sweep service's sub-range items)
  *   lut.h      lookups in a finished table (multilinear, monotone cubic), and
  *              a slot that swaps tables under concurrent readers
  *   summary.h  per-(shear, veer) quantities for controllers: cosine exponent,
@@ -44,6 +46,7 @@
 #include "yawsweep/rotor.h"
 #include "yawsweep/solve.h"
 #include "yawsweep/summary.h"
+#include "yawsweep/sweep.h"
 #include "yawsweep/table.h"
 #include "yawsweep/turbine.h"
 

@@ -1,0 +1,63 @@
+/* yawsweep/sweep.h: computing part of one (shear, veer) pair, a run of its
+ * yaws, with the aligned reference solved here or given. A sweep service
+ * cuts a pair into such yaw sub-ranges when a job has too few pairs to keep
+ * every core busy; the reference is solved by whoever computes the pair
+ * first and handed to the others, so it is not solved again for each
+ * sub-range.
+ *
+ * Why a sub-range gives the bits of the whole pair: the cells of one yaw
+ * depend only on the rotor, the model, the profile, the aligned reference
+ * (its omega, power, torque, thrust and flags, all of which a ys_cell
+ * carries) and that yaw's gains. Nothing carries over from one yaw to the
+ * next (the inflow field and the cached torque curve are made again for
+ * each yaw), so where a run of yaws starts does not change them. Whoever
+ * changes the solvers keeps it so (warm starts within one yaw only);
+ * test_sweep.c checks it for every model. */
+#ifndef YAWSWEEP_SWEEP_H
+#define YAWSWEEP_SWEEP_H
+
+#include <stddef.h>
+
+#include "yawsweep/job.h"
+#include "yawsweep/rotor.h"
+#include "yawsweep/status.h"
+#include "yawsweep/table.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/* Computes yaws yaw_begin <= iy < yaw_end of the pair (is, iv), every gain:
+ * (yaw_end - yaw_begin) * n_gain cells, yaw-major then gain, into `cells`.
+ * `ref_in` NULL: the aligned reference is solved here, as ys_sweep_pair()
+ * does. Otherwise it is the pair's reference as a sweep made it (a ys_cell
+ * with the aligned omega, power, torque, thrust, flags and status, e.g. from
+ * another process's ys_sweep_yaws or ys_sweep_pair): it is not solved again.
+ * A reference with a failure status fails every cell with that status, as
+ * a failed solve does. *ref gets the reference used (a copy of *ref_in, or
+ * the solved one). The cells are bit for bit those ys_sweep_pair() writes
+ * for these yaws, whatever the range and wherever the reference came from.
+ * @retval YS_OK (per-cell failures are in the cells' status)
+ * @retval the reference's failure (every cell has it)
+ * @retval YS_ERR_RANGE   an index outside the job, or an empty yaw range
+ * @retval YS_ERR_INVAL   NULL argument, or a solved ref_in with a speed
+ *                        that is not positive and finite or non-finite loads
+ * @retval YS_ERR_NOMEM */
+int ys_sweep_yaws(const ys_rotor *rotor, const ys_job *job, size_t is, size_t iv, size_t yaw_begin,
+                  size_t yaw_end, const ys_cell *ref_in /* NULL: solve it */,
+                  ys_cell *cells /* out, (yaw_end - yaw_begin) * n_gain */, ys_cell *ref /* out */);
+
+/* Stores yaws yaw_begin <= iy < yaw_end of the pair (is, iv) as
+ * ys_sweep_yaws() made them, and the pair's reference; marks those cells
+ * filled. Storing every sub-range of a pair gives the table
+ * ys_table_set_pair() gives.
+ * @retval YS_OK, YS_ERR_RANGE (outside the table, or an empty range),
+ *         YS_ERR_INVAL */
+int ys_table_set_yaws(ys_table *t, size_t is, size_t iv, size_t yaw_begin, size_t yaw_end,
+                      const ys_cell *cells /* (yaw_end - yaw_begin) * n_gain */,
+                      const ys_cell *ref);
+
+#ifdef __cplusplus
+}
+#endif
+#endif

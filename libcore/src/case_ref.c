@@ -1,0 +1,53 @@
+/* case_ref.c: a ys_case built around a given aligned reference
+ * (ys__case_ref.h). A sweep that cuts a (shear, veer) pair into yaw
+ * sub-ranges solves the reference once and gives it to every sub-range; this
+ * file puts it into the case exactly where ys_case_create() puts a solved
+ * one, so that the yawed points cannot tell the difference. It reads the
+ * case's inside (ys__case.h) but changes nothing of case.c. */
+#include <math.h>
+#include <stdio.h>
+#include <string.h>
+
+#include "ys__case.h"
+#include "ys__case_ref.h"
+
+int ys__case_with_reference(const ys_rotor *rotor, double k0, const ys_model *m,
+                            const ys_profile *p, const ys_cell *ref, ys_case **out)
+{
+  if (out == NULL)
+    return YS_ERR_INVAL;
+  *out = NULL;
+  if (ref == NULL || ref->status != YS_OK || !isfinite(ref->omega) || !(ref->omega > 0.0) ||
+      !isfinite(ref->power) || !isfinite(ref->torque) || !isfinite(ref->thrust))
+    return YS_ERR_INVAL;
+  ys_case *c;
+  int rc = ys__case_new(rotor, k0, m, p, &c);
+  if (rc != YS_OK)
+    return rc;
+  /* The aligned state as case.c's fill_state() writes it, from the same
+   * values in the same operations: the points use omega, power, torque and
+   * thrust; tsr, cp and ct are there for callers of ys_case_aligned(). */
+  const double q = 0.5 * ys_rotor_density(rotor) * ys_rotor_area(rotor);
+  const double u = m->u_hub;
+  ys_state *s = &c->aligned;
+  s->omega = ref->omega;
+  s->tsr = ref->omega * c->radius / u;
+  s->torque = ref->torque;
+  s->thrust = ref->thrust;
+  s->power = ref->power;
+  s->cp = ref->power / (q * u * u * u);
+  s->ct = ref->thrust / (q * u * u);
+  s->gain = k0;
+  c->aligned_flags = ref->flags;
+  /* The element count is not in a cell; only "some" matters (the flag). */
+  c->aligned_unsolved = (ref->flags & YS_FLAG_MOMENTUM_UNSOLVED) ? 1 : 0;
+  memset(&c->aligned_info, 0, sizeof(c->aligned_info));
+  c->aligned_info.residual = NAN;
+  snprintf(c->aligned_info.reason, sizeof(c->aligned_info.reason),
+           "given: solved by an earlier sweep of the pair");
+  /* The yawed points' grid, anchored at the aligned speed as
+   * ys_case_create() anchors it after its solve. */
+  ys__grid_set(c, ref->omega);
+  *out = c;
+  return YS_OK;
+}
