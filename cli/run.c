@@ -23,13 +23,14 @@ typedef struct run_opts {
   ys__dds_opts dds;
   const char *job_file; /* NULL = demo */
   const char *output;
-  unsigned workers;    /* 0 = one per core */
-  int progress;        /* -1 auto (on a terminal), 0 never, 1 always */
-  const char *self;    /* the yawsweep executable, NULL = /proc/self/exe */
-  uint64_t max_memory; /* --max-memory bytes, 0 = what is available */
+  unsigned workers;          /* 0 = one per core */
+  int progress;              /* -1 auto (on a terminal), 0 never, 1 always */
+  const char *self;          /* the yawsweep executable, NULL = /proc/self/exe */
+  uint64_t max_memory;       /* --max-memory bytes, 0 = what is available */
+  const char *yaws_per_item; /* --yaws-per-item, passed to the coordinator; NULL = auto */
 } run_opts;
 
-enum { OPT_PROGRESS = YS__OPT_VERB, OPT_NO_PROGRESS, OPT_MAX_MEMORY };
+enum { OPT_PROGRESS = YS__OPT_VERB, OPT_NO_PROGRESS, OPT_MAX_MEMORY, OPT_YAWS };
 
 #define WHO         "run"
 #define STOP_GRACE  10.0 /* s for workers to leave after SIGTERM before SIGKILL */
@@ -292,6 +293,16 @@ static int run_main(const run_opts *o)
       argv[k++] = "--security";
       argv[k++] = (char *)o->dds.security;
     }
+    /* The coordinator cuts a small job for the workers run starts, without
+     * waiting to see them join. */
+    char expect[16];
+    snprintf(expect, sizeof(expect), "%u", n_workers);
+    argv[k++] = "--expect-workers";
+    argv[k++] = expect;
+    if (o->yaws_per_item != NULL) {
+      argv[k++] = "--yaws-per-item";
+      argv[k++] = (char *)o->yaws_per_item;
+    }
     if (ys__verbosity == 0)
       argv[k++] = "--quiet";
     else if (ys__verbosity >= 2)
@@ -367,6 +378,7 @@ int ys_cli_run(int argc, char **argv)
                                        {"progress", required_argument, NULL, OPT_PROGRESS},
                                        {"no-progress", no_argument, NULL, OPT_NO_PROGRESS},
                                        {"max-memory", required_argument, NULL, OPT_MAX_MEMORY},
+                                       {"yaws-per-item", required_argument, NULL, OPT_YAWS},
                                        {NULL, 0, NULL, 0}};
   run_opts o;
   memset(&o, 0, sizeof(o));
@@ -393,6 +405,10 @@ int ys_cli_run(int argc, char **argv)
              "  --no-progress      same as --progress never\n"
              "  --max-memory SIZE  refuse a job whose table needs more (default: what is\n"
              "                     available: MemAvailable, cgroup and ulimit limits)\n"
+             "  --yaws-per-item N|auto|off\n"
+             "                     cut each (shear, veer) pair into items of N yaws; auto\n"
+             "                     (default): only a job with few pairs for the workers;\n"
+             "                     off: whole pairs (see 'yawsweep coordinator --help')\n"
              "With --security DIR the coordinator and the workers join with their roles'\n"
              "identities under DIR (yawsweep security init DIR).\n"
              "The table's journal (TABLE.journal.sqlite) lets a rerun of an interrupted job\n"
@@ -410,6 +426,19 @@ int ys_cli_run(int argc, char **argv)
       o.workers = (unsigned)v;
       break;
     case 'o': o.output = optarg; break;
+    case OPT_YAWS:
+      if (strcmp(optarg, "auto") != 0 && strcmp(optarg, "off") != 0) {
+        char *end;
+        errno = 0;
+        v = strtol(optarg, &end, 10);
+        if (errno != 0 || end == optarg || *end != '\0' || v < 1 || v > 100000)
+          return ys__usage_error("run",
+                                 "--yaws-per-item: '%s' is not auto, off or a number of yaws in "
+                                 "[1, 100000]",
+                                 optarg);
+      }
+      o.yaws_per_item = optarg;
+      break;
     case OPT_PROGRESS:
       if (ys__parse_progress("run", optarg, &o.progress) != 0)
         return 2;

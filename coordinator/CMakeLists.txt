@@ -11,6 +11,7 @@ add_library(yawsweep_coordinator STATIC
   dispatch.c
   results.c
   progress.c
+  rate.c
   journal.c
   preflight.c
   serve.c

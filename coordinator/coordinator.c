@@ -56,6 +56,12 @@
 #define PROGRESS_DT  0.5  /* s between Progress samples */
 #define READER_DEPTH 1024 /* samples a KEEP_ALL reader holds untaken */
 #define STANDBY_DT   0.1  /* s between a standby's tries of the journals */
+/* Before cutting a job for the workers there are: statuses are taken for at
+ * most CUT_SETTLE s, and no longer than CUT_QUIET s after the last worker
+ * joined (a running worker's status reaches a new coordinator with
+ * discovery, within a few hundred ms on a LAN). */
+#define CUT_SETTLE 1.0
+#define CUT_QUIET  0.3
 
 static int open_bus(coord *c)
 {
@@ -214,6 +220,55 @@ static int standby(coord *c)
   }
 }
 
+/* Compute threads of the live workers. */
+static uint32_t live_slots(const coord *c)
+{
+  uint64_t slots = 0;
+  for (size_t i = 0; i < c->n_workers; i++) {
+    const cworker *w = &c->workers[i];
+    if (w->used && w->alive && w->ready)
+      slots += w->capacity;
+  }
+  return slots > UINT32_MAX ? UINT32_MAX : (uint32_t)slots;
+}
+
+/* Cuts every running job into items. A job that the automatic rule cuts by
+ * the number of compute threads is cut for --expect-workers, or for the
+ * workers that join in the first CUT_SETTLE s (a standby has been watching
+ * them already). */
+static int cut_jobs(coord *c)
+{
+  int wait = 0;
+  for (size_t i = 0; i < c->n_jobs; i++)
+    wait |= ys__jobs_cut_wants_slots(c, &c->jobs[i]);
+  if (wait && c->n_workers == 0) {
+    double t0 = ys__now(), t_join = t0;
+    size_t seen = 0;
+    for (;;) {
+      double now = ys__now();
+      if (now - t0 >= CUT_SETTLE || (seen > 0 && now - t_join >= CUT_QUIET) || ys__stop_requested())
+        break;
+      dds_attach_t trig[4];
+      dds_waitset_wait(c->ws, trig, 4, DDS_MSECS(50));
+      ys__workers_take_status(c);
+      if (ys__workers_live(c) > seen) {
+        seen = ys__workers_live(c);
+        t_join = ys__now();
+      }
+    }
+  }
+  uint32_t slots = c->o->expect_workers ? c->o->expect_workers : live_slots(c);
+  for (size_t i = 0; i < c->n_jobs; i++) {
+    cjob *j = &c->jobs[i];
+    if (j->state != yawsweep_JOB_RUNNING)
+      continue;
+    int rc = ys__jobs_cut(c, j, slots);
+    if (rc != YS_OK)
+      return rc;
+  }
+  return YS_OK;
+}
+
 int ys__coordinator_main(const ys__coord_opts *o)
 {
   coord c;
@@ -275,6 +330,8 @@ int ys__coordinator_main(const ys__coord_opts *o)
     ys__svc_set_state(&c.svc, yawsweep_SERVICE_ACTIVE);
     ys__svc_beat(&c.svc, ys__now(), 1);
   }
+  if (cut_jobs(&c) != YS_OK)
+    goto out;
   for (size_t i = 0; i < c.n_jobs; i++)
     if (c.jobs[i].state == yawsweep_JOB_RUNNING && ys__jobs_publish(&c, &c.jobs[i]) != YS_OK)
       goto out;
@@ -343,10 +400,10 @@ int ys__coordinator_main(const ys__coord_opts *o)
   uint64_t points_failed = 0;
   for (size_t i = 0; i < c.n_jobs; i++)
     points_failed += c.jobs[i].points_failed;
-  exit_code = interrupted      ? 128 + ys__stop_requested()
-              : failed != 0    ? 1
+  exit_code = interrupted          ? 128 + ys__stop_requested()
+              : failed != 0        ? 1
               : points_failed != 0 ? YS__EXIT_POINTS_FAILED
-                               : 0;
+                                   : 0;
 
 out:
   ys__svc_close(&c.svc);

@@ -1,4 +1,6 @@
-/* dispatch.c: handing items to workers, with flow control. A worker
+/* dispatch.c: handing items to workers, with flow control. An item is a
+ * run of whole pairs, or a run of one pair's yaws (with the pair's aligned
+ * reference when the coordinator has it, ys__bus.h's ys__cut). A worker
  * advertises its capacity (compute threads); it gets at most capacity +
  * prefetch items in flight, so that it always has the next item at hand
  * while computing one, and no worker idles while items remain; jobs and
@@ -129,8 +131,19 @@ static int assign(coord *c, cjob *j, uint32_t k, int32_t slot)
   a.job_hash = j->hash;
   ys__strlcpy(a.coordinator_id, c->id, sizeof(a.coordinator_id));
   a.seq = ++c->seq;
-  a.pair_begin = k * j->ppi;
-  a.pair_end = a.pair_begin + j->ppi > j->n_pairs ? j->n_pairs : a.pair_begin + j->ppi;
+  const ys__range r = ys__cut_item(&j->cut, k);
+  a.pair_begin = r.pair_begin;
+  a.pair_end = r.pair_end;
+  a.yaw_begin = r.yaw_begin;
+  a.yaw_end = r.yaw_end;
+  /* A yaw run gets its pair's reference when an earlier run of the pair
+   * brought it (or the journal held it): the worker does not solve it again. */
+  yawsweep_Cell ref;
+  if (j->cut.yaws_per_item > 0 && ys__results_table_ref(j, r.pair_begin, &ref)) {
+    a.reference._buffer = &ref;
+    a.reference._length = a.reference._maximum = 1;
+    a.reference._release = false;
+  }
 
   dds_instance_handle_t ih = 0;
   dds_return_t ret = dds_register_instance(c->w_assign, &ih, &a);
@@ -152,6 +165,8 @@ static int assign(coord *c, cjob *j, uint32_t k, int32_t slot)
   if (!j->clock_started) {
     j->clock_started = 1;
     j->t_start = it->t_assigned;
+    ys__rate_start(&j->rate, it->t_assigned);
+    ys__rate_start(&c->rate, it->t_assigned);
   }
   it->att[it->n_att % N_ATTEMPTS].worker = slot;
   it->att[it->n_att % N_ATTEMPTS].seq = a.seq;

@@ -72,18 +72,14 @@ int ys__jobs_prepare(coord *c, cjob *j, const char *file)
   c->mem_committed += ys__job_memory_estimate(job, j->ppi);
   j->n_pairs = (uint32_t)pairs;
   j->points_per_pair = (uint32_t)ppp;
-  j->n_items = ys__job_items(job, j->ppi);
   j->points_total = (uint64_t)pairs * ppp;
   j->hash = ys_job_hash(job);
-  j->items = calloc(j->n_items, sizeof(*j->items));
-  j->retry = calloc(j->n_items, sizeof(*j->retry));
+  /* The items are made by ys__jobs_cut, once the workers are known. */
   j->scratch = calloc(ppp, sizeof(*j->scratch));
-  if (j->items == NULL || j->retry == NULL || j->scratch == NULL) {
+  if (j->scratch == NULL) {
     ERR(c, "job %s: out of memory", job->name);
     return YS_ERR_NOMEM;
   }
-  for (uint32_t k = 0; k < j->n_items; k++)
-    j->items[k].worker = -1;
   if ((rc = ys_table_init(&j->table, job)) != YS_OK) {
     ERR(c, "job %s: cannot allocate the table: %s", job->name, ys_strerror(rc));
     return rc;
@@ -102,6 +98,101 @@ int ys__jobs_prepare(coord *c, cjob *j, const char *file)
   return YS_OK;
 }
 
+/* Yaws per run for `slots` compute threads: a job with fewer than
+ * YS__SPLIT_ITEMS_PER_SLOT pairs per slot has its pairs cut into yaw runs,
+ * so that it has about that many items per slot and no slot idles at the
+ * end while another finishes a long item (9 whole pairs on 2 workers are 5
+ * against 4: at most 1.8x). One slot, or items of several pairs, are never
+ * cut: there is nothing to balance. 0: whole pairs. */
+static uint32_t auto_yaws_per_item(const cjob *j, uint32_t slots)
+{
+  const uint64_t pairs = j->n_pairs, ny = j->job.yaw.n;
+  const uint64_t target = (uint64_t)YS__SPLIT_ITEMS_PER_SLOT * slots;
+  if (slots < 2 || j->ppi > 1 || ny < 2 || pairs >= target || pairs >= YS__CUT_MAX_SPLIT_PAIRS)
+    return 0;
+  uint64_t runs = (target + pairs - 1) / pairs;
+  if (runs > ny)
+    runs = ny;
+  const uint64_t ypi = (ny + runs - 1) / runs;
+  return ypi < ny ? (uint32_t)ypi : 0;
+}
+
+int ys__jobs_cut_wants_slots(const coord *c, const cjob *j)
+{
+  return c->o->yaws_per_item < 0 && c->o->expect_workers == 0 && j->ppi == 1 && j->job.yaw.n >= 2 &&
+         j->state == yawsweep_JOB_RUNNING;
+}
+
+int ys__jobs_cut(coord *c, cjob *j, uint32_t slots)
+{
+  const ys_job *job = &j->job;
+  const uint32_t ypi = c->o->yaws_per_item < 0            ? auto_yaws_per_item(j, slots)
+                       : c->o->yaws_per_item > UINT32_MAX ? 0
+                                                          : (uint32_t)c->o->yaws_per_item;
+  ys_diag d;
+  ys_diag_clear(&d);
+  int rc = ys__cut_make(job, j->ppi, ypi, &j->cut, &d);
+  if (rc != YS_OK) {
+    char msg[1400];
+    ERR(c, "job %s: %s", job->name, ys_diag_format(&d, msg, sizeof(msg)));
+    return rc;
+  }
+  j->n_items = j->cut.n_items;
+  j->items = calloc(j->n_items, sizeof(*j->items));
+  j->retry = calloc(j->n_items, sizeof(*j->retry));
+  if (j->items == NULL || j->retry == NULL) {
+    ERR(c, "job %s: out of memory", job->name);
+    return YS_ERR_NOMEM;
+  }
+  for (uint32_t k = 0; k < j->n_items; k++)
+    j->items[k].worker = -1;
+  if (!j->journal_resumed)
+    return YS_OK;
+  /* What the journal holds: an item is done when it covers every one of its
+   * (pair, yaw); a partly covered one (the journal was cut differently) is
+   * computed again, to the same bits. */
+  const uint32_t ny = j->cut.n_yaw, ng = j->cut.n_gain;
+  for (uint32_t k = 0; k < j->n_items; k++) {
+    const ys__range r = ys__cut_item(&j->cut, k);
+    int all = j->covered != NULL;
+    for (uint32_t p = r.pair_begin; p < r.pair_end && all; p++)
+      for (uint32_t y = r.yaw_begin; y < r.yaw_end && all; y++)
+        all = j->covered[(size_t)p * ny + y];
+    if (!all)
+      continue;
+    const uint64_t npts = ys__range_points(&j->cut, &r);
+    j->items[k].state = ITEM_DONE;
+    j->items_done++;
+    j->journaled++;
+    j->points_done += npts;
+    j->points_journaled += npts;
+    for (uint32_t p = r.pair_begin; p < r.pair_end; p++) {
+      const size_t base =
+          ys_table_index(&j->table, p / j->table.n_veer, p % j->table.n_veer, r.yaw_begin, 0);
+      for (size_t q = 0; q < (size_t)(r.yaw_end - r.yaw_begin) * ng; q++) {
+        const ys_cell *cell = &j->table.cells[base + q];
+        j->failed_journaled += cell->status != YS_OK;
+        j->flagged_journaled += cell->status == YS_OK && cell->flags != 0;
+      }
+    }
+  }
+  j->points_failed += j->failed_journaled;
+  uint32_t pairs = 0;
+  for (uint32_t p = 0; p < j->n_pairs && j->covered != NULL; p++) {
+    int all = 1;
+    for (uint32_t y = 0; y < ny && all; y++)
+      all = j->covered[(size_t)p * ny + y];
+    pairs += all;
+  }
+  LOG(c, 1,
+      "job %s: resuming from journal %s: %u of %u items (%u pairs) already done, %u to compute",
+      job->name, j->journal_path, (unsigned)j->journaled, (unsigned)j->n_items, (unsigned)pairs,
+      (unsigned)(j->n_items - j->journaled));
+  free(j->covered);
+  j->covered = NULL;
+  return YS_OK;
+}
+
 void ys__jobs_free(coord *c, cjob *j)
 {
   ys__ledger_close(c, j, 0);
@@ -112,12 +203,13 @@ void ys__jobs_free(coord *c, cjob *j)
   free(j->retry);
   free(j->scratch);
   free(j->jbuf);
+  free(j->covered);
 }
 
 int ys__jobs_publish(coord *c, cjob *j)
 {
   yawsweep_Job s;
-  int rc = ys__job_to_sample(&j->job, c->id, j->ppi, &s);
+  int rc = ys__job_to_sample(&j->job, c->id, &j->cut, &s);
   if (rc != YS_OK) {
     ERR(c, "job %s: %s", j->job.name, ys_strerror(rc));
     return rc;
@@ -131,9 +223,13 @@ int ys__jobs_publish(coord *c, cjob *j)
     return YS_ERR_DDS;
   }
   j->t_start = ys__now();
-  LOG(c, 1, "job %s: %zu x %zu x %zu x %zu = %" PRIu64 " points in %u items, table %s", j->job.name,
-      j->job.shear.n, j->job.veer.n, j->job.yaw.n, j->job.gain.n, j->points_total,
-      (unsigned)j->n_items, j->output);
+  char runs[96] = "";
+  if (j->cut.yaws_per_item > 0)
+    snprintf(runs, sizeof(runs), " (each pair in %u runs of up to %u yaws)",
+             (unsigned)j->cut.yaw_runs, (unsigned)j->cut.yaws_per_item);
+  LOG(c, 1, "job %s: %zu x %zu x %zu x %zu = %" PRIu64 " points in %u items%s, table %s",
+      j->job.name, j->job.shear.n, j->job.veer.n, j->job.yaw.n, j->job.gain.n, j->points_total,
+      (unsigned)j->n_items, runs, j->output);
   return YS_OK;
 }
 

@@ -20,6 +20,7 @@
  * that is not a yawsweep journal YS_ERR_PARSE, another layout revision
  * YS_ERR_UNSUPPORTED, another job's journal YS_ERR_MISMATCH. Never prints. */
 #include <errno.h>
+#include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -269,12 +270,12 @@ int ys__journal_scan(ys__journal *j, int (*fn)(void *arg, const ys__journal_rec 
     r.seconds = sqlite3_column_double(st, 2);
     const unsigned char *src = sqlite3_column_text(st, 3);
     r.source = src != NULL ? (const char *)src : "";
-    if (key < 0 || key > (sqlite3_int64)UINT32_MAX) {
+    if (key < 0) {
       rc = ys_diag_set(d, YS_ERR_PARSE, j->path, 0, "", "record key %lld out of range",
                        (long long)key);
       break;
     }
-    r.key = (uint32_t)key;
+    r.key = (uint64_t)key;
     if ((rc = fn(arg, &r)) != 0)
       break;
   }
@@ -292,6 +293,10 @@ int ys__journal_put(ys__journal *j, size_t nr, const ys__journal_rec *recs, ys_d
   if (rc != YS_OK)
     return rc;
   for (size_t i = 0; i < nr; i++) {
+    if (recs[i].key > (uint64_t)INT64_MAX) {
+      sqlite3_exec(j->db, "ROLLBACK", NULL, NULL, NULL);
+      return ys_diag_set(d, YS_ERR_INVAL, j->path, 0, "", "record key out of range");
+    }
     sqlite3_bind_int64(j->put, 1, (sqlite3_int64)recs[i].key);
     sqlite3_bind_blob64(j->put, 2, recs[i].data, (sqlite3_uint64)recs[i].size, SQLITE_STATIC);
     sqlite3_bind_double(j->put, 3, recs[i].seconds);

@@ -1,9 +1,10 @@
 /* ledger.c: the coordinator's ledger of accepted results in the job's
  * journal (ys__journal.h): the identity a journal must have been written
- * for, the record of one (shear, veer) pair (bit for bit, in a byte order
- * fixed by the format), taking a journal's results back into the table at
- * start, committing each accepted result before it counts, and closing or
- * removing the journal at the end. */
+ * for, the record of one (shear, veer) pair or of a run of its yaws (bit for
+ * bit, in a byte order fixed by the format), taking a journal's results back
+ * into the table at start (whatever cut wrote them: what they cover becomes
+ * done items once the job is cut), committing each accepted result before it
+ * counts, and closing or removing the journal at the end. */
 #include <errno.h>
 #include <inttypes.h>
 #include <math.h>
@@ -11,9 +12,18 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "yawsweep/sweep.h"
 #include "ys__coord.h"
 
 #define CELL_BYTES 72 /* a journal cell: 8 doubles, status and flags, little-endian */
+/* A run of one pair's yaws (a job cut into yaw runs) is a record of its own:
+ * key RUN_KEY_BASE | pair << 34 | yaw_begin << 17 | yaw_end (pairs below
+ * 2^28, yaw indices below 2^17: ys__cut_make's limits), data RUN_HEADER
+ * bytes (pair, yaw_begin, yaw_end, n_gain, each a little-endian u32), the
+ * reference and the run's cells. A whole pair keeps the record it always
+ * had: key = pair, data the reference and all n_yaw x n_gain cells. */
+#define RUN_KEY_BASE (UINT64_C(1) << 62)
+#define RUN_HEADER   16
 
 static void put_u64(unsigned char *p, uint64_t u)
 {
@@ -58,6 +68,25 @@ static void cell_encode(const yawsweep_Cell *x, unsigned char *p)
     p[64 + i] = (unsigned char)(s >> (8 * i));
     p[68 + i] = (unsigned char)(x->flags >> (8 * i));
   }
+}
+
+static void put_u32(unsigned char *p, uint32_t u)
+{
+  for (int i = 0; i < 4; i++)
+    p[i] = (unsigned char)(u >> (8 * i));
+}
+
+static uint32_t get_u32(const unsigned char *p)
+{
+  uint32_t u = 0;
+  for (int i = 0; i < 4; i++)
+    u |= (uint32_t)p[i] << (8 * i);
+  return u;
+}
+
+static uint64_t run_key(uint32_t pair, uint32_t yb, uint32_t ye)
+{
+  return RUN_KEY_BASE | (uint64_t)pair << 34 | (uint64_t)yb << 17 | (uint64_t)ye;
 }
 
 static void cell_decode(const unsigned char *p, yawsweep_Cell *x)
@@ -139,45 +168,68 @@ static void journal_identity(const cjob *j, jident *id)
 typedef struct restore {
   coord *c;
   cjob *j;
-  uint8_t *pair_done;
-  double seconds;
-  uint32_t pairs;
   ys_diag *d;
 } restore;
 
+/* One record: its cells into the table (and its reference, the same bits as
+ * the pair's other records), what it covers into j->covered. */
 static int restore_rec(void *arg, const ys__journal_rec *rec)
 {
   restore *rs = arg;
   cjob *j = rs->j;
-  size_t ppp = j->points_per_pair;
-  if (rec->key >= j->n_pairs || rec->size != (1 + ppp) * CELL_BYTES) {
-    return ys_diag_set(rs->d, YS_ERR_PARSE, "", 0, "", "record %u: %s", (unsigned)rec->key,
-                       rec->key >= j->n_pairs ? "pair out of range" : "wrong size");
-  }
+  const uint32_t ny = (uint32_t)j->job.yaw.n, ng = (uint32_t)j->job.gain.n;
   const unsigned char *p = rec->data;
-  yawsweep_Cell x;
+  uint32_t pair, yb, ye;
+  if (rec->key < RUN_KEY_BASE) {
+    pair = (uint32_t)(rec->key < UINT32_MAX ? rec->key : UINT32_MAX);
+    yb = 0;
+    ye = ny;
+    if (rec->key >= j->n_pairs || rec->size != (1 + (size_t)ny * ng) * CELL_BYTES)
+      return ys_diag_set(rs->d, YS_ERR_PARSE, "", 0, "", "record %llu: %s",
+                         (unsigned long long)rec->key,
+                         rec->key >= j->n_pairs ? "pair out of range" : "wrong size");
+  } else {
+    if (rec->size < RUN_HEADER)
+      return ys_diag_set(rs->d, YS_ERR_PARSE, "", 0, "", "record %llu: wrong size",
+                         (unsigned long long)rec->key);
+    pair = get_u32(p);
+    yb = get_u32(p + 4);
+    ye = get_u32(p + 8);
+    if (pair >= j->n_pairs || yb >= ye || ye > ny || get_u32(p + 12) != ng ||
+        run_key(pair, yb, ye) != rec->key)
+      return ys_diag_set(rs->d, YS_ERR_PARSE, "", 0, "", "record %llu: %s",
+                         (unsigned long long)rec->key,
+                         "a yaw run outside the grid, or not the run its key names");
+    if (rec->size != RUN_HEADER + (1 + (size_t)(ye - yb) * ng) * CELL_BYTES)
+      return ys_diag_set(rs->d, YS_ERR_PARSE, "", 0, "", "record %llu: wrong size",
+                         (unsigned long long)rec->key);
+    p += RUN_HEADER;
+  }
+  yawsweep_Cell x, known;
   ys_cell ref;
   cell_decode(p, &x);
-  if (!ys__results_cell_ok(&x, 1)) {
-    return ys_diag_set(rs->d, YS_ERR_PARSE, "", 0, "", "record %u: malformed reference",
-                       (unsigned)rec->key);
-  }
+  if (!ys__results_cell_ok(&x, 1))
+    return ys_diag_set(rs->d, YS_ERR_PARSE, "", 0, "", "record %llu: malformed reference",
+                       (unsigned long long)rec->key);
+  if (ys__results_table_ref(j, pair, &known) && !ys__cell_same_reference(&known, &x))
+    return ys_diag_set(rs->d, YS_ERR_PARSE, "", 0, "", "record %llu: %s",
+                       (unsigned long long)rec->key,
+                       "the pair's reference differs from the one of its other records");
   ys__cell_from_sample(&x, &ref);
-  for (size_t q = 0; q < ppp; q++) {
+  const size_t n = (size_t)(ye - yb) * ng;
+  for (size_t q = 0; q < n; q++) {
     cell_decode(p + (1 + q) * CELL_BYTES, &x);
-    if (!ys__results_cell_ok(&x, 0)) {
-      return ys_diag_set(rs->d, YS_ERR_PARSE, "", 0, "", "record %u: malformed cell %zu",
-                         (unsigned)rec->key, q);
-    }
+    if (!ys__results_cell_ok(&x, 0))
+      return ys_diag_set(rs->d, YS_ERR_PARSE, "", 0, "", "record %llu: malformed cell %zu",
+                         (unsigned long long)rec->key, q);
     ys__cell_from_sample(&x, &j->scratch[q]);
   }
-  ys_table_set_pair(&j->table, rec->key / j->table.n_veer, rec->key % j->table.n_veer, j->scratch,
+  ys_table_set_yaws(&j->table, pair / j->table.n_veer, pair % j->table.n_veer, yb, ye, j->scratch,
                     &ref);
-  if (!rs->pair_done[rec->key])
-    rs->pairs++;
-  rs->pair_done[rec->key] = 1;
-  if (isfinite(rec->seconds) && rec->seconds > 0)
-    rs->seconds += rec->seconds;
+  if (j->covered == NULL && (j->covered = calloc((size_t)j->n_pairs * ny, 1)) == NULL)
+    return ys_diag_set(rs->d, YS_ERR_NOMEM, "", 0, "", "out of memory");
+  memset(&j->covered[(size_t)pair * ny + yb], 1, ye - yb);
+  j->journal_records++;
   return 0;
 }
 
@@ -238,54 +290,36 @@ int ys__ledger_open(coord *c, cjob *j)
     LOG(c, 2, "job %s: new journal %s", j->job.name, j->journal_path);
     return YS_OK;
   }
-  restore rs = {c, j, calloc(j->n_pairs, 1), 0, 0, &d};
-  if (rs.pair_done == NULL)
-    return YS_ERR_NOMEM;
+  j->journal_resumed = 1;
+  restore rs = {c, j, &d};
   ys_diag_clear(&d);
   rc = ys__journal_scan(j->journal, restore_rec, &rs, &d);
+  if (rc == YS_ERR_NOMEM) {
+    ERR(c, "job %s: out of memory reading the journal %s", j->job.name, j->journal_path);
+    return rc;
+  }
   if (rc != YS_OK) {
     ERR(c, "job %s: journal %s is damaged (%s); refusing to use it: remove it to start afresh",
         j->job.name, j->journal_path, ys_diag_format(&d, msg, sizeof(msg)));
-    free(rs.pair_done);
     return YS_ERR_PARSE;
   }
-  for (uint32_t k = 0; k < j->n_items; k++) {
-    uint32_t pb = k * j->ppi, pe = pb + j->ppi > j->n_pairs ? j->n_pairs : pb + j->ppi;
-    int all = 1;
-    for (uint32_t p = pb; p < pe && all; p++)
-      all = rs.pair_done[p];
-    if (!all)
-      continue; /* (a partial item: the journal was cut differently) computed again */
-    j->items[k].state = ITEM_DONE;
-    j->items_done++;
-    j->journaled++;
-    j->points_done += (uint64_t)(pe - pb) * j->points_per_pair;
-    j->points_journaled += (uint64_t)(pe - pb) * j->points_per_pair;
-    for (uint32_t p = pb; p < pe; p++) {
-      size_t base = ys_table_index(&j->table, p / j->table.n_veer, p % j->table.n_veer, 0, 0);
-      for (uint32_t q = 0; q < j->points_per_pair; q++) {
-        const ys_cell *cell = &j->table.cells[base + q];
-        j->failed_journaled += cell->status != YS_OK;
-        j->flagged_journaled += cell->status == YS_OK && cell->flags != 0;
-      }
-    }
-  }
-  j->points_failed += j->failed_journaled;
-  free(rs.pair_done);
-  LOG(c, 1,
-      "job %s: resuming from journal %s: %u of %u items (%u pairs) already done, %u to compute",
-      j->job.name, j->journal_path, (unsigned)j->journaled, (unsigned)j->n_items,
-      (unsigned)rs.pairs, (unsigned)(j->n_items - j->journaled));
+  /* ys__jobs_cut marks the items these records cover as done. */
+  LOG(c, 2, "job %s: %u records in the journal %s", j->job.name, (unsigned)j->journal_records,
+      j->journal_path);
   return YS_OK;
 }
 
-/* Commits an accepted result: one record per pair, in one transaction. */
+/* Commits an accepted result: one record per pair (whole pairs), or the
+ * run's record (a yaw run), in one transaction. */
 int ys__ledger_put(coord *c, cjob *j, const yawsweep_Result *r)
 {
   if (j->journal == NULL)
     return YS_OK;
-  uint32_t npairs = r->pair_end - r->pair_begin, ppp = j->points_per_pair;
-  size_t rec = (1 + (size_t)ppp) * CELL_BYTES, need = rec * npairs;
+  const int run = j->cut.yaws_per_item > 0;
+  const uint32_t npairs = r->pair_end - r->pair_begin;
+  const uint32_t ppp = (r->yaw_end - r->yaw_begin) * j->cut.n_gain;
+  const size_t head = run ? RUN_HEADER : 0, rec = head + (1 + (size_t)ppp) * CELL_BYTES;
+  const size_t need = rec * npairs;
   if (need > j->jbuf_cap) {
     unsigned char *b = realloc(j->jbuf, need);
     if (b == NULL)
@@ -298,10 +332,17 @@ int ys__ledger_put(coord *c, cjob *j, const yawsweep_Result *r)
     return YS_ERR_NOMEM;
   for (uint32_t k = 0; k < npairs; k++) {
     unsigned char *p = j->jbuf + rec * k;
-    cell_encode(&r->reference._buffer[k], p);
+    const uint32_t pair = r->pair_begin + k;
+    if (run) {
+      put_u32(p, pair);
+      put_u32(p + 4, r->yaw_begin);
+      put_u32(p + 8, r->yaw_end);
+      put_u32(p + 12, j->cut.n_gain);
+    }
+    cell_encode(&r->reference._buffer[k], p + head);
     for (uint32_t q = 0; q < ppp; q++)
-      cell_encode(&r->cells._buffer[(size_t)k * ppp + q], p + (1 + q) * CELL_BYTES);
-    rp[k].key = r->pair_begin + k;
+      cell_encode(&r->cells._buffer[(size_t)k * ppp + q], p + head + (1 + q) * CELL_BYTES);
+    rp[k].key = run ? run_key(pair, r->yaw_begin, r->yaw_end) : pair;
     rp[k].data = p;
     rp[k].size = rec;
     rp[k].seconds = r->compute_seconds / npairs;

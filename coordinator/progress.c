@@ -1,8 +1,8 @@
 /* progress.c: what the coordinator tells about its work: the Progress
  * sample of each job (with the robustness counters and one count per
- * rejection reason), the progress bar on a terminal (points per second over
- * a sliding window), the rate-limited counting of rejections, and the
- * summary of a finished job. */
+ * rejection reason), the progress bar on a terminal (points per second and
+ * ETA over a moving window of results, ys__rate.h), the rate-limited
+ * counting of rejections, and the summary of a finished job. */
 #include <inttypes.h>
 #include <math.h>
 #include <stdio.h>
@@ -10,10 +10,9 @@
 
 #include "ys__coord.h"
 
-#define BAR_DT      0.2  /* s between progress bar redraws */
-#define RATE_WINDOW 10.0 /* s over which points/s is measured */
-#define LOG_BURST   3    /* rejections logged per reason before rate limiting */
-#define LOG_EVERY   10.0 /* s between rate-limited reports of one reason */
+#define BAR_DT    0.2  /* s between progress bar redraws */
+#define LOG_BURST 3    /* rejections logged per reason before rate limiting */
+#define LOG_EVERY 10.0 /* s between rate-limited reports of one reason */
 
 void ys__progress_bar_clear(coord *c)
 {
@@ -68,14 +67,18 @@ void ys__progress_publish(coord *c, cjob *j)
   p.results_duplicate = j->duplicate;
   double end = j->state == yawsweep_JOB_RUNNING ? now : j->t_done;
   p.elapsed_seconds = end - j->t_start;
-  /* The rate of this run: points taken from the journal came for free. */
-  p.points_per_second = p.elapsed_seconds > 0
-                            ? (double)(j->points_done - j->points_journaled) / p.elapsed_seconds
-                            : 0;
-  p.eta_seconds = j->state != yawsweep_JOB_RUNNING ? 0
-                  : p.points_per_second > 0
-                      ? (double)(j->points_total - j->points_done) / p.points_per_second
-                      : NAN;
+  /* The rate of this run (points taken from the journal came for free):
+   * while running over the moving window, at the end over the whole run. */
+  if (j->state == yawsweep_JOB_RUNNING) {
+    double rate = ys__rate_get(&j->rate, now);
+    p.points_per_second = isfinite(rate) ? rate : 0;
+    p.eta_seconds = ys__rate_eta(&j->rate, now, j->points_total - j->points_done);
+  } else {
+    p.points_per_second = p.elapsed_seconds > 0
+                              ? (double)(j->points_done - j->points_journaled) / p.elapsed_seconds
+                              : 0;
+    p.eta_seconds = 0;
+  }
   p.compute_seconds = j->compute;
   if (j->state == yawsweep_JOB_DONE)
     ys__strlcpy(p.output, j->output, sizeof(p.output));
@@ -106,32 +109,6 @@ void ys__progress_publish(coord *c, cjob *j)
   j->t_progress = now;
 }
 
-static void rate_sample(coord *c, double now, uint64_t done)
-{
-  c->rate_t[c->rate_head] = now;
-  c->rate_done[c->rate_head] = done;
-  c->rate_head = (c->rate_head + 1) % RATE_SAMPLES;
-  if (c->rate_n < RATE_SAMPLES)
-    c->rate_n++;
-}
-
-/* Points per second over the last RATE_WINDOW seconds. */
-static double rate_now(const coord *c, double now, uint64_t done)
-{
-  double t0 = now, best = 0;
-  uint64_t d0 = done;
-  for (size_t i = 0; i < c->rate_n; i++) {
-    size_t k = (c->rate_head + RATE_SAMPLES - 1 - i) % RATE_SAMPLES;
-    if (now - c->rate_t[k] > RATE_WINDOW)
-      break;
-    t0 = c->rate_t[k];
-    d0 = c->rate_done[k];
-  }
-  if (now - t0 > 0.5)
-    best = (double)(done - d0) / (now - t0);
-  return best;
-}
-
 static void fmt_duration(char *buf, size_t n, double s)
 {
   if (!isfinite(s) || s < 0)
@@ -142,6 +119,31 @@ static void fmt_duration(char *buf, size_t n, double s)
     snprintf(buf, n, "%d:%02d:%02d", (int)s / 3600, ((int)s / 60) % 60, (int)s % 60);
 }
 
+void ys__progress_line(char *buf, size_t n, uint64_t done, uint64_t total, double rate, double eta,
+                       size_t live, uint64_t rejected)
+{
+  char eta_s[32], rate_s[32];
+  fmt_duration(eta_s, sizeof(eta_s), eta);
+  if (isfinite(rate) && rate > 0)
+    snprintf(rate_s, sizeof(rate_s), "%.1f", rate);
+  else
+    snprintf(rate_s, sizeof(rate_s), "--");
+  const int width = 24;
+  int fill = total ? (int)((double)width * (double)done / (double)total) : 0;
+  char bar[32];
+  for (int i = 0; i < width; i++)
+    bar[i] = i < fill ? '#' : '-';
+  bar[width] = '\0';
+  int k = snprintf(buf, n,
+                   "[%s] %3d%% %" PRIu64 "/%" PRIu64 " points  %s points/s  ETA %s  %zu worker%s",
+                   bar, total ? (int)(100.0 * (double)done / (double)total) : 0, done, total,
+                   rate_s, eta_s, live, live == 1 ? "" : "s");
+  if (k >= 0 && (size_t)k < n && rejected > 0)
+    k += snprintf(buf + k, n - (size_t)k, "  %" PRIu64 " rejected", rejected);
+  if (k >= 0 && (size_t)k < n && live == 0)
+    snprintf(buf + k, n - (size_t)k, " (waiting for workers)");
+}
+
 void ys__progress_bar(coord *c, double now)
 {
   uint64_t total = 0, done = 0, rejected = ys__progress_sum(c->srej, RS_COUNT);
@@ -150,31 +152,15 @@ void ys__progress_bar(coord *c, double now)
     done += c->jobs[i].points_done;
     rejected += ys__progress_sum(c->jobs[i].rej, RR_COUNT);
   }
-  if (now - c->t_rate >= 0.5) {
-    rate_sample(c, now, done);
-    c->t_rate = now;
-  }
   if (!c->bar || now - c->t_bar < BAR_DT)
     return;
   c->t_bar = now;
-  double rate = rate_now(c, now, done);
-  char eta[32];
-  fmt_duration(eta, sizeof(eta), rate > 0 ? (double)(total - done) / rate : NAN);
-  const int width = 24;
-  int fill = total ? (int)((double)width * (double)done / (double)total) : 0;
-  char bar[32];
-  for (int i = 0; i < width; i++)
-    bar[i] = i < fill ? '#' : '-';
-  bar[width] = '\0';
-  size_t live = ys__workers_live(c);
-  fprintf(stderr,
-          "\r\033[K[%s] %3d%% %" PRIu64 "/%" PRIu64 " points  %.1f points/s  ETA %s  %zu worker%s",
-          bar, total ? (int)(100.0 * (double)done / (double)total) : 0, done, total, rate, eta,
-          live, live == 1 ? "" : "s");
-  if (rejected > 0)
-    fprintf(stderr, "  %" PRIu64 " rejected", rejected);
-  if (live == 0)
-    fputs(" (waiting for workers)", stderr);
+  /* The rate of the points computed by this run (the journal's came for
+   * free), over the moving window. */
+  char line[256];
+  ys__progress_line(line, sizeof(line), done, total, ys__rate_get(&c->rate, now),
+                    ys__rate_eta(&c->rate, now, total - done), ys__workers_live(c), rejected);
+  fprintf(stderr, "\r\033[K%s", line);
   fflush(stderr);
   c->bar_drawn = 1;
 }

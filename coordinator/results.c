@@ -1,5 +1,6 @@
 /* results.c: every Result sample is checked before it touches the table:
- * a known job with its hash, an item in range with the item's pair range,
+ * a known job with its hash, an item in range with the item's pair and yaw
+ * range, the pair's reference the same bits as the one the table holds,
  * a sequence number this coordinator issued, from the worker the item was
  * assigned to, the right reference and cell counts, finite values or an
  * explicit failure status, a finite compute time. A sample that fails is
@@ -11,6 +12,7 @@
 #include <math.h>
 #include <string.h>
 
+#include "yawsweep/sweep.h"
 #include "ys__coord.h"
 
 #define REFUSE_HOLD 30.0 /* s a worker that refused a job gets no items of it */
@@ -19,6 +21,7 @@ const char *const ys__rr_text[RR_COUNT] = {
     "job hash differs from the job's",
     "item out of range",
     "pair range does not match the item",
+    "yaw range does not match the item",
     "from an unknown worker",
     "item was not assigned to that worker",
     "answers an assignment older than this coordinator",
@@ -27,22 +30,34 @@ const char *const ys__rr_text[RR_COUNT] = {
     "item status neither 0 nor a refusal",
     "compute time not finite or negative",
     "reference neither finite nor an explicit failure",
+    "reference differs from the pair's, bit for bit",
     "a cell has an unknown status code",
     "a cell is neither finite nor an explicit failure",
 };
 
 int ys__results_cell_ok(const yawsweep_Cell *x, int reference)
 {
-  if (!ys_status_known(x->status) || (x->flags & ~YS_FLAGS_KNOWN))
+  return ys__cell_sample_ok(x, reference);
+}
+
+int ys__results_table_ref(const cjob *j, uint32_t pair, yawsweep_Cell *out)
+{
+  const ys_table *t = &j->table;
+  if (pair >= j->n_pairs || t->ref_status[pair] == YS_CELL_NOT_COMPUTED)
     return 0;
-  if (x->status != YS_OK)
-    return x->flags == 0; /* an explicit failure: the values are not used */
-  if (!isfinite(x->omega) || !isfinite(x->power) || !isfinite(x->torque) || !isfinite(x->thrust))
-    return 0;
-  if (reference)
-    return 1;
-  return isfinite(x->power_ratio) && isfinite(x->rotor_speed_ratio) && isfinite(x->torque_ratio) &&
-         isfinite(x->thrust_ratio);
+  /* As sweep.c makes a reference cell: ratios 1 when solved; a failed one
+   * carries no values. */
+  memset(out, 0, sizeof(*out));
+  const int solved = t->ref_status[pair] == YS_OK;
+  out->power_ratio = out->rotor_speed_ratio = out->torque_ratio = out->thrust_ratio =
+      solved ? 1.0 : NAN;
+  out->omega = solved ? t->ref_omega[pair] : NAN;
+  out->power = solved ? t->ref_power[pair] : NAN;
+  out->torque = solved ? t->ref_torque[pair] : NAN;
+  out->thrust = solved ? t->ref_thrust[pair] : NAN;
+  out->status = t->ref_status[pair];
+  out->flags = solved ? t->ref_flags[pair] : 0;
+  return 1;
 }
 
 /* What a Result sample is, once checked. */
@@ -69,10 +84,11 @@ static verdict result_check(coord *c, cjob *j, const yawsweep_Result *r, cworker
     return reject(reason, RR_HASH);
   if (r->item >= j->n_items)
     return reject(reason, RR_ITEM);
-  uint32_t pb = r->item * j->ppi;
-  uint32_t pe = pb + j->ppi > j->n_pairs ? j->n_pairs : pb + j->ppi;
-  if (r->pair_begin != pb || r->pair_end != pe)
+  const ys__range range = ys__cut_item(&j->cut, r->item);
+  if (r->pair_begin != range.pair_begin || r->pair_end != range.pair_end)
     return reject(reason, RR_PAIRS);
+  if (r->yaw_begin != range.yaw_begin || r->yaw_end != range.yaw_end)
+    return reject(reason, RR_YAWS);
   if (r->seq <= c->seq_base)
     return reject(reason, RR_STALE);
   cworker *w = ys__workers_find(c, r->worker_id);
@@ -88,7 +104,7 @@ static verdict result_check(coord *c, cjob *j, const yawsweep_Result *r, cworker
     return reject(reason, RR_NOT_ASSIGNED);
   *wout = w;
   *current = it->state == ITEM_ASSIGNED && it->worker == slot && it->seq == r->seq;
-  uint32_t npairs = pe - pb;
+  const uint32_t npairs = range.pair_end - range.pair_begin;
   if (r->status != YS_OK && r->reference._length == 0 && r->cells._length == 0 &&
       ys_status_known(r->status))
     return V_REFUSAL; /* the worker cannot compute this job: not an error of the data */
@@ -96,13 +112,22 @@ static verdict result_check(coord *c, cjob *j, const yawsweep_Result *r, cworker
     return reject(reason, RR_STATUS);
   if (r->reference._length != npairs)
     return reject(reason, RR_REF_LEN);
-  if (r->cells._length != (uint64_t)npairs * j->points_per_pair)
+  if (r->cells._length != ys__range_points(&j->cut, &range))
     return reject(reason, RR_CELL_LEN);
   if (!isfinite(r->compute_seconds) || r->compute_seconds < 0)
     return reject(reason, RR_TIME);
-  for (uint32_t p = 0; p < npairs; p++)
+  for (uint32_t p = 0; p < npairs; p++) {
     if (!ys__results_cell_ok(&r->reference._buffer[p], 1))
       return reject(reason, RR_REF_VALUE);
+    /* Every result of a pair carries the pair's reference (a yaw run's
+     * worker got it with the assignment, or solved it itself): one that
+     * differs from the one the table holds would make the pair's ratios
+     * inconsistent (a worker whose CPU gives other bits, or a forgery). */
+    yawsweep_Cell known;
+    if (ys__results_table_ref(j, range.pair_begin + p, &known) &&
+        !ys__cell_same_reference(&known, &r->reference._buffer[p]))
+      return reject(reason, RR_REF_DIFFERS);
+  }
   for (uint32_t i = 0; i < r->cells._length; i++)
     if (!ys__results_cell_ok(&r->cells._buffer[i], 0))
       return reject(reason,
@@ -120,7 +145,8 @@ static void result_accept(coord *c, cjob *j, const yawsweep_Result *r, cworker *
     return;
   }
   ys_table *t = &j->table;
-  uint32_t ppp = j->points_per_pair;
+  /* Cells per pair in this result: its yaws x every gain. */
+  const uint32_t ppp = (r->yaw_end - r->yaw_begin) * j->cut.n_gain;
   uint64_t failed = 0, flagged = 0;
   for (uint32_t p = r->pair_begin; p < r->pair_end; p++) {
     uint32_t k = p - r->pair_begin;
@@ -132,10 +158,12 @@ static void result_accept(coord *c, cjob *j, const yawsweep_Result *r, cworker *
       failed += x->status != YS_OK;
       flagged += x->status == YS_OK && x->flags != 0;
     }
-    /* The same store as ys_table_compute_local, so both make the same table. */
-    ys_table_set_pair(t, p / t->n_veer, p % t->n_veer, j->scratch, &ref);
+    /* The same stores as ys_table_compute_local, so both make the same table. */
+    ys_table_set_yaws(t, p / t->n_veer, p % t->n_veer, r->yaw_begin, r->yaw_end, j->scratch, &ref);
   }
   uint64_t npts = (uint64_t)(r->pair_end - r->pair_begin) * ppp;
+  ys__rate_add(&j->rate, ys__now(), npts);
+  ys__rate_add(&c->rate, ys__now(), npts);
   if (it->state == ITEM_ASSIGNED) {
     double turnaround = ys__now() - it->t_assigned;
     if (current && turnaround > j->slowest)

@@ -1,9 +1,11 @@
 /* verb.c: `yawsweep coordinator`: its options, help and defaults; the
  * work is ys__coordinator_main() in coordinator.c. */
+#include <errno.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
+#include "yawsweep/job.h"
 #include "ys__coordinator.h"
 #include "ys__participant.h"
 
@@ -23,7 +25,11 @@ enum {
   OPT_ITEM_TIMEOUT,
   OPT_MAX_MEMORY,
   OPT_NO_STANDBY,
+  OPT_YAWS,
+  OPT_EXPECT,
 };
+
+_Static_assert(YS_MAX_AXIS_LEN == 100000, "--yaws-per-item's message names the limit");
 
 int ys_cli_coordinator(int argc, char **argv)
 {
@@ -44,12 +50,15 @@ int ys_cli_coordinator(int argc, char **argv)
                                        {"item-timeout", required_argument, NULL, OPT_ITEM_TIMEOUT},
                                        {"max-memory", required_argument, NULL, OPT_MAX_MEMORY},
                                        {"no-standby", no_argument, NULL, OPT_NO_STANDBY},
+                                       {"yaws-per-item", required_argument, NULL, OPT_YAWS},
+                                       {"expect-workers", required_argument, NULL, OPT_EXPECT},
                                        {NULL, 0, NULL, 0}};
   ys__coord_opts o;
   memset(&o, 0, sizeof(o));
   ys__dds_opts_init(&o.dds);
   o.dds.role = "coordinator";
   o.pairs_per_item = 1;
+  o.yaws_per_item = -1;
   o.prefetch = 1;
   o.worker_timeout = 2.0;
   o.progress = -1;
@@ -71,6 +80,12 @@ int ys_cli_coordinator(int argc, char **argv)
              "  --demo               also run the built-in demo job\n"
              "  -o, --output FILE    table file (one job only; default: the job's output)\n"
              "  --pairs-per-item N   (shear, veer) pairs per work item (default 1)\n"
+             "  --yaws-per-item N|auto|off\n"
+             "                       cut each pair into items of N yaws; auto (default): only\n"
+             "                       a job with fewer than %d pairs per compute thread, into\n"
+             "                       about %d items per thread; off: whole pairs\n"
+             "  --expect-workers N   compute threads the automatic cut plans for (default:\n"
+             "                       those of the workers that join within a second)\n"
              "  --prefetch N         items in flight per worker beyond its capacity (default 1)\n"
              "  --worker-timeout S   heartbeat silence before a worker counts as lost (default 2,\n"
              "                       at least 3 of the worker's heartbeat periods)\n"
@@ -93,7 +108,7 @@ int ys_cli_coordinator(int argc, char **argv)
              "                       (default: wait as standby and take over from the journal\n"
              "                       when that coordinator goes)\n"
              "%s",
-             ys__common_help);
+             YS__SPLIT_ITEMS_PER_SLOT, YS__SPLIT_ITEMS_PER_SLOT, ys__common_help);
       return 0;
     case OPT_DEMO: demo = 1; break;
     case 'o': o.output = optarg; break;
@@ -143,6 +158,28 @@ int ys_cli_coordinator(int argc, char **argv)
         return 2;
       break;
     case OPT_NO_STANDBY: o.no_standby = 1; break;
+    case OPT_YAWS:
+      if (strcmp(optarg, "auto") == 0)
+        o.yaws_per_item = -1;
+      else if (strcmp(optarg, "off") == 0)
+        o.yaws_per_item = 0;
+      else {
+        char *end;
+        errno = 0;
+        v = strtol(optarg, &end, 10);
+        if (errno != 0 || end == optarg || *end != '\0' || v < 1 || v > YS_MAX_AXIS_LEN)
+          return ys__usage_error("coordinator",
+                                 "--yaws-per-item: '%s' is not auto, off or a number of yaws in "
+                                 "[1, 100000]",
+                                 optarg);
+        o.yaws_per_item = v;
+      }
+      break;
+    case OPT_EXPECT:
+      if (ys__parse_long("coordinator", "--expect-workers", optarg, 1, 1 << 20, &v) != 0)
+        return 2;
+      o.expect_workers = (uint32_t)v;
+      break;
     default: return ys__usage_error("coordinator", "%s", "unknown option");
     }
   }

@@ -15,6 +15,7 @@
 #include "ys__coordinator.h"
 #include "ys__journal.h"
 #include "ys__participant.h"
+#include "ys__rate.h"
 #include "ys__service.h"
 
 #define WHO        "coordinator"
@@ -28,6 +29,7 @@ enum {
   RR_HASH,
   RR_ITEM,
   RR_PAIRS,
+  RR_YAWS,
   RR_WORKER,
   RR_NOT_ASSIGNED,
   RR_STALE,
@@ -36,6 +38,7 @@ enum {
   RR_STATUS,
   RR_TIME,
   RR_REF_VALUE,
+  RR_REF_DIFFERS,
   RR_CELL_STATUS,
   RR_CELL_VALUE,
   RR_COUNT
@@ -92,9 +95,18 @@ typedef struct cjob {
   unsigned char *jbuf;  /* encoding buffer for journal records */
   size_t jbuf_cap;
   uint64_t hash;
-  uint32_t ppi, n_pairs, n_items, points_per_pair;
+  uint32_t ppi; /* --pairs-per-item */
+  uint32_t n_pairs, points_per_pair;
+  ys__cut cut;      /* how the grid is cut into items: decided just before publication */
+  uint32_t n_items; /* cut.n_items; 0 until the cut is made */
   citem *items;
-  ys_cell *scratch; /* one pair's cells, for ys_table_set_pair */
+  ys_cell *scratch; /* one pair's cells, for ys_table_set_yaws */
+  /* What the journal held when the coordinator started, per (pair, yaw), until
+   * the cut turns it into done items; NULL when the journal held nothing. */
+  uint8_t *covered;
+  uint32_t journal_records;
+  int journal_resumed; /* the journal existed: ys__jobs_cut says what it held */
+  rate_window rate;    /* points computed by this run, for points/s and the ETA */
   uint32_t next_fresh;
   uint32_t *retry;
   uint32_t n_retry;
@@ -131,8 +143,6 @@ typedef struct cworker {
   double compute;
 } cworker;
 
-#define RATE_SAMPLES 64
-
 typedef struct coord {
   const ys__coord_opts *o;
   ys__bus bus;
@@ -153,10 +163,7 @@ typedef struct coord {
   counter srej[RS_COUNT];
   int bar, bar_drawn;
   double t_bar, t_scan;
-  double rate_t[RATE_SAMPLES];
-  uint64_t rate_done[RATE_SAMPLES];
-  size_t rate_n, rate_head;
-  double t_rate;
+  rate_window rate; /* all jobs together, for the progress bar */
 } coord;
 
 /* Log lines and errors of the coordinator: the progress bar is cleared
@@ -180,6 +187,14 @@ typedef struct coord {
  * its table and opens its journal, taking back what the journal holds.
  * Logs why it fails. @retval YS_OK or the failure's ys_status */
 int ys__jobs_prepare(coord *c, cjob *j, const char *file);
+/* Cuts the job into items for `slots` compute threads (--yaws-per-item, or
+ * the automatic rule: pairs cut into yaw runs when the job has fewer than
+ * YS__SPLIT_ITEMS_PER_SLOT pairs per slot) and marks done the items the
+ * journal holds. Logs why it fails. @retval YS_OK, YS_ERR_RANGE, YS_ERR_NOMEM */
+int ys__jobs_cut(coord *c, cjob *j, uint32_t slots);
+/* Whether a job needs the number of compute slots to be cut (then the
+ * coordinator waits a moment for the workers' statuses before cutting). */
+int ys__jobs_cut_wants_slots(const coord *c, const cjob *j);
 void ys__jobs_free(coord *c, cjob *j);
 /* Publishes the Job sample. @retval YS_OK, YS_ERR_NOMEM, YS_ERR_RANGE, YS_ERR_DDS */
 int ys__jobs_publish(coord *c, cjob *j);
@@ -196,13 +211,16 @@ int ys__jobs_all_finished(const coord *c);
 
 /* ---- the ledger: accepted results in the journal (ledger.c) ---- */
 
-/* Opens (or creates) the job's journal and takes back what it holds.
+/* Opens (or creates) the job's journal and takes back what it holds: the
+ * table gets every record, j->covered what they cover (ys__jobs_cut turns
+ * that into done items).
  * @retval YS_OK, YS_ERR_MISMATCH, YS_ERR_IO, YS_ERR_NOMEM, YS_ERR_PARSE
  * @retval YS__LEDGER_BUSY another process holds it (logged only with
  *         --no-standby; otherwise this coordinator waits as standby) */
 #define YS__LEDGER_BUSY 1
 int ys__ledger_open(coord *c, cjob *j);
-/* Commits an accepted result: one record per pair, in one transaction.
+/* Commits an accepted result: one record per pair (per yaw run for a job
+ * cut into yaw runs), in one transaction.
  * @retval YS_OK, YS_ERR_NOMEM, YS_ERR_IO */
 int ys__ledger_put(coord *c, cjob *j, const yawsweep_Result *r);
 /* Closes the journal; removes the file when remove_it (or when this run
@@ -238,6 +256,9 @@ void ys__results_take(coord *c);
 /* A cell is a known status and, when solved, finite values (a reference
  * cell has no ratios). */
 int ys__results_cell_ok(const yawsweep_Cell *x, int reference);
+/* The pair's reference as the table holds it, as a Cell (ratios 1 when
+ * solved, NaN when not); 0 when the table has none yet. */
+int ys__results_table_ref(const cjob *j, uint32_t pair, yawsweep_Cell *out);
 
 /* ---- progress (progress.c) ---- */
 
@@ -247,8 +268,12 @@ int ys__results_cell_ok(const yawsweep_Cell *x, int reference);
 int ys__progress_count(counter *k, double now, uint64_t *more);
 uint64_t ys__progress_sum(const counter *k, size_t n);
 void ys__progress_publish(coord *c, cjob *j);
-/* Redraws the progress bar (at most every BAR_DT) and samples the rate. */
+/* Redraws the progress bar (at most every BAR_DT). */
 void ys__progress_bar(coord *c, double now);
+/* The bar's text: "[####----]  45% 380/837 points  830.1 points/s  ETA 0:01
+ * 2 workers", with "--" for a rate and "--:--" for an ETA not known (NaN). */
+void ys__progress_line(char *buf, size_t n, uint64_t done, uint64_t total, double rate, double eta,
+                       size_t live, uint64_t rejected);
 void ys__progress_bar_clear(coord *c);
 /* The summary of a finished job, and the per-reason rejection counts. */
 void ys__progress_job_summary(coord *c, const cjob *j);

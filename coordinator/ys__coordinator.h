@@ -11,25 +11,34 @@
 
 #include "ys__bus.h"
 
+/* The automatic cut (--yaws-per-item auto): a job with fewer (shear, veer)
+ * pairs than this many per compute thread has its pairs cut into yaw runs,
+ * to about this many items per thread (jobs.c). */
+#define YS__SPLIT_ITEMS_PER_SLOT 8
+
 typedef struct ys__coord_opts {
   ys__dds_opts dds;
   size_t n_jobs;
   const char **job_files; /* n_jobs YAML files; NULL entry = the built-in demo job */
   const char *output;     /* --output (one job only), NULL = the job's */
   uint32_t pairs_per_item;
-  uint32_t prefetch;     /* items in flight per worker beyond its capacity */
-  double worker_timeout; /* s without a heartbeat before a worker counts as lost (at least 3
-                            of the worker's own heartbeat periods) */
-  double item_timeout;   /* s an item may stay with one worker without a result; 0 = automatic */
-  int progress;          /* -1 auto (on a terminal), 0 never, 1 always */
-  int serve;             /* keep publishing the tables until SIGTERM */
-  const char *id;        /* coordinator id, NULL = host/pid */
-  const char *journal;   /* --journal FILE (one job only), NULL = <table>.journal.sqlite */
-  int no_journal;        /* --no-journal */
-  int keep_journal;      /* --keep-journal: keep it after the table is written */
-  int journal_sync_full; /* --journal-sync full (default normal) */
-  uint64_t max_memory;   /* --max-memory bytes, 0 = what is available */
-  int no_standby;        /* --no-standby: a journal held by another process is an error */
+  int64_t yaws_per_item;   /* --yaws-per-item: -1 auto (default: cut the pairs of a small job
+                              into yaw runs, ys__jobs_cut), 0 never, N runs of N yaws */
+  uint32_t expect_workers; /* --expect-workers: compute threads the automatic cut plans for;
+                              0 = those whose workers joined in the first second */
+  uint32_t prefetch;       /* items in flight per worker beyond its capacity */
+  double worker_timeout;   /* s without a heartbeat before a worker counts as lost (at least 3
+                              of the worker's own heartbeat periods) */
+  double item_timeout;     /* s an item may stay with one worker without a result; 0 = automatic */
+  int progress;            /* -1 auto (on a terminal), 0 never, 1 always */
+  int serve;               /* keep publishing the tables until SIGTERM */
+  const char *id;          /* coordinator id, NULL = host/pid */
+  const char *journal;     /* --journal FILE (one job only), NULL = <table>.journal.sqlite */
+  int no_journal;          /* --no-journal */
+  int keep_journal;        /* --keep-journal: keep it after the table is written */
+  int journal_sync_full;   /* --journal-sync full (default normal) */
+  uint64_t max_memory;     /* --max-memory bytes, 0 = what is available */
+  int no_standby;          /* --no-standby: a journal held by another process is an error */
 } ys__coord_opts;
 
 /* Runs the jobs to the end, or until SIGTERM (coordinator.c). A job whose

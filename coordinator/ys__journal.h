@@ -2,7 +2,8 @@
  * (WAL mode) that holds every accepted result before it counts as done, so
  * that a coordinator restarted on the same job resumes instead of starting
  * over. It knows nothing of jobs or tables: it stores opaque records under
- * 32-bit keys (the coordinator uses the flat (shear, veer) pair index) and a
+ * 63-bit keys (the coordinator uses the flat (shear, veer) pair index, and
+ * keys from 2^62 up for runs of a pair's yaws, ledger.c) and a
  * list of identity fields that must match for the journal to be reused. Of
  * libcore it uses only the status type and ys_diag, its one error channel:
  * every failure is a negative ys_status with the journal file in d->file.
@@ -40,7 +41,7 @@ typedef struct ys__journal_field {
 /* One record: `size` bytes under `key`; `seconds` and `source` (NULL = "")
  * are provenance (compute time, worker id), returned by scans. */
 typedef struct ys__journal_rec {
-  uint32_t key;
+  uint64_t key; /* below 2^63 (SQLite's INTEGER PRIMARY KEY is signed) */
   const void *data;
   size_t size;
   double seconds;
@@ -81,13 +82,14 @@ int ys__journal_open(const char *path, size_t n_fields, const ys__journal_field 
 /* Calls fn for every record in key order; fn returns 0 to go on, or a
  * negative ys_status to stop (ys__journal_scan then returns that value; fn
  * fills d itself). The data pointer is valid during the call only.
- * @retval YS_OK, YS_ERR_IO, YS_ERR_PARSE (a key out of range), fn's value */
+ * @retval YS_OK, YS_ERR_IO, YS_ERR_PARSE (a negative key), fn's value */
 int ys__journal_scan(ys__journal *j, int (*fn)(void *arg, const ys__journal_rec *rec), void *arg,
                      ys_diag *d);
 
 /* Stores n records in one transaction (a record with an existing key
  * replaces it); returns once the transaction is committed at the journal's
- * sync level. @retval YS_OK, YS_ERR_IO, YS_ERR_NOMEM, YS_ERR_INVAL */
+ * sync level. @retval YS_OK, YS_ERR_IO, YS_ERR_NOMEM, YS_ERR_INVAL (also: a key
+ * of 2^63 or more) */
 int ys__journal_put(ys__journal *j, size_t n, const ys__journal_rec *recs, ys_diag *d);
 
 /* Number of records, or a negative ys_status. */

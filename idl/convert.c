@@ -16,21 +16,76 @@
     (seq)._release = false;                                                                        \
   } while (0)
 
-uint32_t ys__job_items(const ys_job *job, uint32_t pairs_per_item)
+int ys__cut_make(const ys_job *job, uint32_t pairs_per_item, uint32_t yaws_per_item, ys__cut *cut,
+                 ys_diag *d)
 {
-  size_t pairs = job->shear.n * job->veer.n;
-  if (pairs_per_item == 0)
-    pairs_per_item = 1;
-  return (uint32_t)((pairs + pairs_per_item - 1) / pairs_per_item);
+  memset(cut, 0, sizeof(*cut));
+  const size_t pairs = job->shear.n * job->veer.n, ny = job->yaw.n, ng = job->gain.n;
+  if (pairs == 0 || ny == 0 || ng == 0 || pairs > UINT32_MAX / 2 || ny > YS_MAX_AXIS_LEN ||
+      ng > YS_MAX_AXIS_LEN)
+    return ys_diag_set(d, YS_ERR_RANGE, "<job>", 0, "grid",
+                       "%zu pairs x %zu yaws x %zu gains cannot be cut into items", pairs, ny, ng);
+  cut->n_pairs = (uint32_t)pairs;
+  cut->n_yaw = (uint32_t)ny;
+  cut->n_gain = (uint32_t)ng;
+  cut->pairs_per_item = pairs_per_item ? pairs_per_item : 1;
+  cut->yaws_per_item = yaws_per_item < ny ? yaws_per_item : 0;
+  cut->yaw_runs = 1;
+  if (cut->yaws_per_item == 0) {
+    cut->n_items = (uint32_t)((pairs + cut->pairs_per_item - 1) / cut->pairs_per_item);
+    return YS_OK;
+  }
+  if (cut->pairs_per_item != 1)
+    return ys_diag_set(d, YS_ERR_RANGE, "<job>", 0, "yaws_per_item",
+                       "a job cut into yaw runs has one pair per item, not %u",
+                       (unsigned)cut->pairs_per_item);
+  if (pairs >= YS__CUT_MAX_SPLIT_PAIRS)
+    return ys_diag_set(d, YS_ERR_RANGE, "<job>", 0, "yaws_per_item",
+                       "%zu pairs are too many to cut into yaw runs (at most %u)", pairs,
+                       YS__CUT_MAX_SPLIT_PAIRS - 1);
+  cut->yaw_runs = (uint32_t)((ny + cut->yaws_per_item - 1) / cut->yaws_per_item);
+  if ((uint64_t)pairs * cut->yaw_runs > UINT32_MAX / 2)
+    return ys_diag_set(d, YS_ERR_RANGE, "<job>", 0, "yaws_per_item",
+                       "%zu pairs in runs of %u yaws make too many items", pairs,
+                       (unsigned)cut->yaws_per_item);
+  cut->n_items = cut->n_pairs * cut->yaw_runs;
+  return YS_OK;
 }
 
-int ys__job_to_sample(const ys_job *job, const char *coordinator_id, uint32_t pairs_per_item,
+ys__range ys__cut_item(const ys__cut *cut, uint32_t k)
+{
+  ys__range r;
+  if (cut->yaws_per_item == 0) {
+    r.pair_begin = k * cut->pairs_per_item;
+    r.pair_end = r.pair_begin + cut->pairs_per_item > cut->n_pairs
+                     ? cut->n_pairs
+                     : r.pair_begin + cut->pairs_per_item;
+    r.yaw_begin = 0;
+    r.yaw_end = cut->n_yaw;
+    return r;
+  }
+  /* Run-major: the first run of every pair, then the second, ... */
+  const uint32_t run = k / cut->n_pairs;
+  r.pair_begin = k % cut->n_pairs;
+  r.pair_end = r.pair_begin + 1;
+  r.yaw_begin = run * cut->yaws_per_item;
+  r.yaw_end =
+      r.yaw_begin + cut->yaws_per_item > cut->n_yaw ? cut->n_yaw : r.yaw_begin + cut->yaws_per_item;
+  return r;
+}
+
+uint64_t ys__range_points(const ys__cut *cut, const ys__range *r)
+{
+  return (uint64_t)(r->pair_end - r->pair_begin) * (r->yaw_end - r->yaw_begin) * cut->n_gain;
+}
+
+int ys__job_to_sample(const ys_job *job, const char *coordinator_id, const ys__cut *cut,
                       yawsweep_Job *s)
 {
   const ys_turbine *t = &job->turbine;
   memset(s, 0, sizeof(*s));
   if (job->shear.n * job->veer.n > UINT32_MAX / 2 || t->n_nodes > UINT32_MAX ||
-      t->n_polars > UINT32_MAX)
+      t->n_polars > UINT32_MAX || cut == NULL || cut->n_pairs != job->shear.n * job->veer.n)
     return YS_ERR_RANGE;
   ys__strlcpy(s->job_id, job->name, sizeof(s->job_id));
   s->protocol = yawsweep_PROTOCOL_VERSION;
@@ -101,8 +156,9 @@ int ys__job_to_sample(const ys_job *job, const char *coordinator_id, uint32_t pa
   SEQ_REF(s->yaw, job->yaw.v, job->yaw.n);
   SEQ_REF(s->gain, job->gain.v, job->gain.n);
   s->gain_relative = job->gain_relative != 0;
-  s->pairs_per_item = pairs_per_item ? pairs_per_item : 1;
-  s->n_items = ys__job_items(job, s->pairs_per_item);
+  s->pairs_per_item = cut->pairs_per_item;
+  s->n_items = cut->n_items;
+  s->yaws_per_item = cut->yaws_per_item;
   return YS_OK;
 }
 
@@ -139,7 +195,7 @@ static int check_axis(const char *name, const dds_sequence_double *a, ys_diag *d
   return YS_OK;
 }
 
-int ys__job_from_sample(const yawsweep_Job *s, ys_job *job, ys_diag *d)
+int ys__job_from_sample(const yawsweep_Job *s, ys_job *job, ys__cut *cut, ys_diag *d)
 {
   const yawsweep_TurbineSpec *st = &s->turbine;
   int rc;
@@ -257,12 +313,23 @@ int ys__job_from_sample(const yawsweep_Job *s, ys_job *job, ys_diag *d)
     axes[i]->n = src[i]->_length;
   }
   job->gain_relative = s->gain_relative ? 1 : 0;
-  if (ys__job_items(job, s->pairs_per_item) != s->n_items) {
-    rc = ys_diag_set(d, YS_ERR_MISMATCH, "<job>", 0, "n_items",
-                     "%u items announced, the grid makes %u", (unsigned)s->n_items,
-                     (unsigned)ys__job_items(job, s->pairs_per_item));
+  ys__cut k;
+  if (s->yaws_per_item >= s->yaw._length) {
+    rc = ys_diag_set(d, YS_ERR_RANGE, "<job>", 0, "yaws_per_item",
+                     "%u is not below the %u yaws of the grid", (unsigned)s->yaws_per_item,
+                     (unsigned)s->yaw._length);
     goto fail;
   }
+  if ((rc = ys__cut_make(job, s->pairs_per_item, s->yaws_per_item, &k, d)) != YS_OK)
+    goto fail;
+  if (k.n_items != s->n_items) {
+    rc = ys_diag_set(d, YS_ERR_MISMATCH, "<job>", 0, "n_items",
+                     "%u items announced, the grid makes %u", (unsigned)s->n_items,
+                     (unsigned)k.n_items);
+    goto fail;
+  }
+  if (cut != NULL)
+    *cut = k;
   if (ys_job_hash(job) != s->job_hash) {
     rc = ys_diag_set(d, YS_ERR_MISMATCH, "<job>", 0, "job_hash",
                      "the job received hashes to %016llx, the coordinator's to %016llx "
@@ -611,4 +678,29 @@ out:
     ys_diag_set(d, rc, s->job_id, 0, "table", "out of memory");
   ys_job_free(&job);
   return rc;
+}
+
+int ys__cell_sample_ok(const yawsweep_Cell *x, int reference)
+{
+  if (!ys_status_known(x->status) || (x->flags & ~YS_FLAGS_KNOWN))
+    return 0;
+  if (x->status != YS_OK)
+    return x->flags == 0; /* an explicit failure: the values are not used */
+  if (!isfinite(x->omega) || !isfinite(x->power) || !isfinite(x->torque) || !isfinite(x->thrust))
+    return 0;
+  if (reference)
+    return 1;
+  return isfinite(x->power_ratio) && isfinite(x->rotor_speed_ratio) && isfinite(x->torque_ratio) &&
+         isfinite(x->thrust_ratio);
+}
+
+int ys__cell_same_reference(const yawsweep_Cell *a, const yawsweep_Cell *b)
+{
+  if (a->status != b->status || a->flags != b->flags)
+    return 0;
+  if (a->status != YS_OK)
+    return 1; /* a failed reference has no values */
+  const double va[4] = {a->omega, a->power, a->torque, a->thrust};
+  const double vb[4] = {b->omega, b->power, b->torque, b->thrust};
+  return memcmp(va, vb, sizeof(va)) == 0;
 }

@@ -146,24 +146,64 @@ const char *ys__topic_name(ys__topic t);
 
 /* ---- libcore structs <-> IDL samples (convert.c) ---- */
 
-/* Fills a Job sample from a job; sequences point into `job` (no copy) except
- * node_polar and polars, which are allocated: release with
+/* ---- how a job's grid is cut into items (convert.c) ---- */
+
+/* The cut of a job's grid into items, as Job.pairs_per_item, .yaws_per_item
+ * and .n_items carry it. Either every item is a run of pairs_per_item whole
+ * (shear, veer) pairs (the last one may be shorter), or (yaws_per_item > 0)
+ * every item is one pair's run of yaws_per_item yaws: item k is run
+ * k / n_pairs of pair k % n_pairs, so that the first run of every pair is
+ * handed out first (it solves the pair's aligned reference; the later runs
+ * get it with their assignment). */
+typedef struct ys__cut {
+  uint32_t n_pairs;        /* shear x veer */
+  uint32_t n_yaw, n_gain;  /* the job's axes */
+  uint32_t pairs_per_item; /* 1 when yaws_per_item > 0 */
+  uint32_t yaws_per_item;  /* 0: whole pairs; else 1 .. n_yaw - 1 */
+  uint32_t yaw_runs;       /* runs per pair: ceil(n_yaw / yaws_per_item); 1 for whole pairs */
+  uint32_t n_items;
+} ys__cut;
+
+/* One item's range: pairs pair_begin <= p < pair_end, each with yaws
+ * yaw_begin <= iy < yaw_end and every gain. */
+typedef struct ys__range {
+  uint32_t pair_begin, pair_end, yaw_begin, yaw_end;
+} ys__range;
+
+/* Pairs of a split job are at most this many (the journal's record keys
+ * hold the pair index in 28 bits, yaw indices in 17). */
+#define YS__CUT_MAX_SPLIT_PAIRS (1u << 28)
+
+/* The cut of `job` into items of `pairs_per_item` pairs (0 counts as 1), or,
+ * with yaws_per_item > 0, into runs of that many yaws of one pair
+ * (yaws_per_item >= n_yaw means whole pairs). d names the field.
+ * @retval YS_OK
+ * @retval YS_ERR_RANGE a grid too large to cut (more than UINT32_MAX / 2
+ *         pairs or items), yaws_per_item with pairs_per_item > 1, or a split
+ *         job with YS__CUT_MAX_SPLIT_PAIRS pairs or more */
+int ys__cut_make(const ys_job *job, uint32_t pairs_per_item, uint32_t yaws_per_item,
+                 ys__cut *cut /* out */, ys_diag *d /* NULL if not needed */);
+/* Item k's range (k < cut->n_items). */
+ys__range ys__cut_item(const ys__cut *cut, uint32_t k);
+/* Points of a range: pairs x yaws x gains. */
+uint64_t ys__range_points(const ys__cut *cut, const ys__range *r);
+
+/* Fills a Job sample from a job and its cut; sequences point into `job` (no
+ * copy) except node_polar and polars, which are allocated: release with
  * ys__job_sample_release().
  * @retval YS_OK, YS_ERR_NOMEM, YS_ERR_RANGE */
-int ys__job_to_sample(const ys_job *job, const char *coordinator_id, uint32_t pairs_per_item,
+int ys__job_to_sample(const ys_job *job, const char *coordinator_id, const ys__cut *cut,
                       yawsweep_Job *s /* out */);
 void ys__job_sample_release(yawsweep_Job *s);
 
-/* Items of a job cut into runs of `pairs_per_item` (shear, veer) pairs. */
-uint32_t ys__job_items(const ys_job *job, uint32_t pairs_per_item);
-
 /* Rebuilds a job from a received sample (deep copy) and checks it: protocol,
- * turbine, model, axes, item count, and that ys_job_hash of the rebuilt job
- * equals the sample's job_hash (so the worker computes exactly what the
- * coordinator asked for).
+ * turbine, model, axes, the cut (*cut gets it; NULL if not needed) and its
+ * item count, and that ys_job_hash of the rebuilt job equals the sample's
+ * job_hash (so the worker computes exactly what the coordinator asked for).
  * @retval YS_OK, YS_ERR_NOMEM, YS_ERR_RANGE, YS_ERR_NONFINITE, YS_ERR_MISMATCH,
  *         YS_ERR_UNSUPPORTED (d says why) */
-int ys__job_from_sample(const yawsweep_Job *s, ys_job *job /* out */, ys_diag *d);
+int ys__job_from_sample(const yawsweep_Job *s, ys_job *job /* out */, ys__cut *cut /* out */,
+                        ys_diag *d);
 
 /* Table sample from a table (arrays allocated; free with
  * ys__table_sample_free()) and back.
@@ -184,5 +224,12 @@ uint64_t ys__table_content_hash(const ys_table *t);
  * cells). */
 void ys__cell_to_sample(const ys_cell *c, yawsweep_Cell *s);
 void ys__cell_from_sample(const yawsweep_Cell *s, ys_cell *c);
+/* A received cell is usable: a known status and envelope flags, and when
+ * solved finite values (a reference cell has no ratios); a failed cell
+ * carries no flags. */
+int ys__cell_sample_ok(const yawsweep_Cell *x, int reference);
+/* Two reference cells are the same reference: equal status and flags and,
+ * when solved, omega, power, torque and thrust equal bit for bit. */
+int ys__cell_same_reference(const yawsweep_Cell *a, const yawsweep_Cell *b);
 
 #endif

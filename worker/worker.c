@@ -1,7 +1,14 @@
 /* worker.c: `yawsweep worker`: learns jobs (with the full turbine) and its
- * assignments from the bus, computes each assigned (shear, veer) pair with
- * libcore (ys_sweep_pair) on its compute threads, publishes results and a
- * heartbeat, serves every job it sees, and leaves cleanly on SIGTERM.
+ * assignments from the bus, computes each assigned item (whole (shear, veer)
+ * pairs, or a run of one pair's yaws) with libcore (ys_sweep_yaws) on its
+ * compute threads, publishes results and a heartbeat, serves every job it
+ * sees, and leaves cleanly on SIGTERM.
+ *
+ * A yaw run needs its pair's aligned reference: the assignment brings it
+ * when the coordinator has it (an earlier run of the pair was answered);
+ * otherwise the worker solves it and keeps it for its next run of that pair
+ * (per job and pair, for as long as it knows the job), so a reference is
+ * solved at most once per worker and pair, and in practice once per pair.
  *
  * A result stays in the Result writer's transient-local history until its
  * job ends (the Job instance is disposed, or its coordinator is gone), so a
@@ -24,6 +31,7 @@
 #include <unistd.h>
 
 #include "yawsweep/rotor.h"
+#include "yawsweep/sweep.h"
 #include "ys__participant.h"
 #include "ys__worker.h"
 
@@ -42,9 +50,15 @@ typedef struct wjob {
   uint64_t hash;
   ys_job job;
   ys_rotor *rotor;
-  uint32_t ppi, n_items, n_pairs; /* how the coordinator cuts the grid */
-  int refs;                       /* compute threads using it */
-  int gone;                       /* the job instance went away: free when refs reaches 0 */
+  ys__cut cut; /* how the coordinator cuts the grid */
+  /* A job cut into yaw runs: each pair's aligned reference once known (from
+   * an assignment, or solved here for the first run of the pair this worker
+   * got), so that it is solved at most once per worker and pair. Guarded by
+   * the worker's lock. NULL for a job of whole pairs. */
+  uint8_t *ref_known;
+  yawsweep_Cell *ref;
+  int refs; /* compute threads using it */
+  int gone; /* the job instance went away: free when refs reaches 0 */
 } wjob;
 
 typedef struct witem {
@@ -54,7 +68,9 @@ typedef struct witem {
   char job_id[128];
   uint64_t job_hash;
   wjob *job; /* NULL while WI_PENDING_JOB */
-  uint32_t item, pair_begin, pair_end;
+  uint32_t item, pair_begin, pair_end, yaw_begin, yaw_end;
+  int have_ref;      /* a yaw run's assignment brought the pair's reference */
+  yawsweep_Cell ref; /* (guarded by the worker's lock, as seq) */
   uint64_t seq;
   double t_received;
   dds_instance_handle_t result_ih;
@@ -73,6 +89,9 @@ typedef struct worker {
   int quit, stopping;
   unsigned running;
   uint64_t heartbeat, items_done, points_done;
+  /* Aligned references of yaw runs: solved here, given with the assignment,
+   * kept from an earlier run of the same pair. */
+  uint64_t refs_solved, refs_given, refs_kept;
   double compute;
   pthread_t *threads;
   unsigned n_threads;
@@ -95,6 +114,8 @@ static void wjob_free(wjob *j)
     return;
   ys_rotor_destroy(j->rotor);
   ys_job_free(&j->job);
+  free(j->ref_known);
+  free(j->ref);
   free(j);
 }
 
@@ -135,10 +156,11 @@ static void item_unlink_free(worker *w, witem *it)
  * the worker compute outside the grid or allocate without bound. */
 static int assignment_fits(const wjob *j, const witem *it)
 {
-  if (it->item >= j->n_items || it->pair_begin != it->item * j->ppi)
+  if (it->item >= j->cut.n_items)
     return 0;
-  uint32_t end = it->pair_begin + j->ppi > j->n_pairs ? j->n_pairs : it->pair_begin + j->ppi;
-  return it->pair_end == end;
+  const ys__range r = ys__cut_item(&j->cut, it->item);
+  return it->pair_begin == r.pair_begin && it->pair_end == r.pair_end &&
+         it->yaw_begin == r.yaw_begin && it->yaw_end == r.yaw_end;
 }
 
 /* Logs a misfit (at most one line per 10 s, with the count so far) and
@@ -150,9 +172,10 @@ static void assignment_drop(worker *w, witem *it, int linked)
   n++;
   if (ys__now() - t_log > 10.0) {
     ys__log(1, WHO,
-            "ignoring an assignment that does not fit job %s (item %u, pairs %u..%u); "
-            "%lu so far",
-            it->job_id, (unsigned)it->item, (unsigned)it->pair_begin, (unsigned)it->pair_end, n);
+            "ignoring an assignment that does not fit job %s (item %u, pairs %u..%u, yaws "
+            "%u..%u); %lu so far",
+            it->job_id, (unsigned)it->item, (unsigned)it->pair_begin, (unsigned)it->pair_end,
+            (unsigned)it->yaw_begin, (unsigned)it->yaw_end, n);
     t_log = ys__now();
   }
   if (linked)
@@ -198,6 +221,8 @@ static void item_refuse(worker *w, witem *it, int status)
   r.seq = it->seq;
   r.pair_begin = it->pair_begin;
   r.pair_end = it->pair_end;
+  r.yaw_begin = it->yaw_begin;
+  r.yaw_end = it->yaw_end;
   r.status = status;
   dds_instance_handle_t ih = 0;
   dds_return_t ret = dds_register_instance(w->w_result, &ih, &r);
@@ -223,8 +248,11 @@ static int job_refused(const worker *w, const char *id, uint64_t hash)
 static void job_received(worker *w, const yawsweep_Job *s)
 {
   wjob *old = job_find(w, s->job_id);
-  if (old != NULL && old->hash == s->job_hash)
-    return; /* already known */
+  /* Already known, unless a coordinator that took over the job (a restart,
+   * a standby) cut it otherwise: then the new cut replaces the old. */
+  if (old != NULL && old->hash == s->job_hash && old->cut.n_items == s->n_items &&
+      old->cut.pairs_per_item == s->pairs_per_item && old->cut.yaws_per_item == s->yaws_per_item)
+    return;
   wjob *j = calloc(1, sizeof(*j));
   if (j == NULL) {
     ys__err(WHO, "job %s: out of memory", s->job_id);
@@ -233,9 +261,15 @@ static void job_received(worker *w, const yawsweep_Job *s)
   ys_diag d;
   char msg[1400];
   ys_diag_clear(&d);
-  int rc = ys__job_from_sample(s, &j->job, &d);
+  int rc = ys__job_from_sample(s, &j->job, &j->cut, &d);
   if (rc == YS_OK)
     rc = ys_rotor_create(&j->job.turbine, j->job.model.n_radial, j->job.model.n_azimuth, &j->rotor);
+  if (rc == YS_OK && j->cut.yaws_per_item > 0) {
+    j->ref_known = calloc(j->cut.n_pairs, 1);
+    j->ref = calloc(j->cut.n_pairs, sizeof(*j->ref));
+    if (j->ref_known == NULL || j->ref == NULL)
+      rc = ys_diag_set(&d, YS_ERR_NOMEM, "<job>", 0, "", "out of memory for its references");
+  }
   if (rc != YS_OK) {
     ys__err(WHO, "refusing job %s from %s: %s", s->job_id, s->coordinator_id,
             d.msg[0] ? ys_diag_format(&d, msg, sizeof(msg)) : ys_strerror(rc));
@@ -256,12 +290,9 @@ static void job_received(worker *w, const yawsweep_Job *s)
   }
   ys__strlcpy(j->id, s->job_id, sizeof(j->id));
   j->hash = s->job_hash;
-  j->ppi = s->pairs_per_item ? s->pairs_per_item : 1;
-  j->n_items = s->n_items;
-  j->n_pairs = (uint32_t)(j->job.shear.n * j->job.veer.n);
   pthread_mutex_lock(&w->lock);
   if (old != NULL)
-    job_gone(w, old); /* same id, other content: the new one replaces it */
+    job_gone(w, old); /* same id, other content or cut: the new one replaces it */
   j->next = w->jobs;
   w->jobs = j;
   /* Assignments that arrived before their job can run now. */
@@ -281,9 +312,9 @@ static void job_received(worker *w, const yawsweep_Job *s)
   if (woke)
     pthread_cond_broadcast(&w->cond);
   pthread_mutex_unlock(&w->lock);
-  ys__log(1, WHO, "job %s from %s: %zu x %zu x %zu x %zu points, turbine %s", j->id,
+  ys__log(1, WHO, "job %s from %s: %zu x %zu x %zu x %zu points in %u items, turbine %s", j->id,
           s->coordinator_id, j->job.shear.n, j->job.veer.n, j->job.yaw.n, j->job.gain.n,
-          j->job.turbine.name);
+          (unsigned)j->cut.n_items, j->job.turbine.name);
 }
 
 static void take_jobs(worker *w)
@@ -329,10 +360,21 @@ static witem *item_find(worker *w, const char *job_id, uint32_t item)
   return NULL;
 }
 
+/* The reference an assignment brings, when it is a usable one. Lock held. */
+static void take_reference(witem *it, const yawsweep_Assignment *a)
+{
+  if (a->reference._length == 1 && ys__cell_sample_ok(&a->reference._buffer[0], 1)) {
+    it->ref = a->reference._buffer[0];
+    it->have_ref = 1;
+  }
+}
+
 static void assignment_received(worker *w, const yawsweep_Assignment *a)
 {
   witem *it = item_find(w, a->job_id, a->item);
   if (it != NULL) {
+    if (it->state != WI_RUNNING)
+      take_reference(it, a);
     if (it->state == WI_PUBLISHED || it->state == WI_SETTLED) {
       /* Assigned again after we answered: the coordinator did not get (or
        * lost) our answer. Answer again, with the new sequence number: the
@@ -357,6 +399,9 @@ static void assignment_received(worker *w, const yawsweep_Assignment *a)
   it->item = a->item;
   it->pair_begin = a->pair_begin;
   it->pair_end = a->pair_end;
+  it->yaw_begin = a->yaw_begin;
+  it->yaw_end = a->yaw_end;
+  take_reference(it, a);
   it->seq = a->seq;
   it->t_received = ys__now();
   wjob *j = job_find(w, a->job_id);
@@ -463,7 +508,7 @@ static void compute_item(worker *w, witem *it)
 {
   wjob *j = it->job;
   const ys_job *job = &j->job;
-  size_t nv = job->veer.n, ppp = job->yaw.n * job->gain.n;
+  size_t nv = job->veer.n, ppp = (size_t)(it->yaw_end - it->yaw_begin) * job->gain.n;
   uint32_t npairs = it->pair_end - it->pair_begin;
   yawsweep_Cell *cells = calloc((size_t)npairs * ppp, sizeof(*cells));
   yawsweep_Cell *refs = calloc(npairs ? npairs : 1, sizeof(*refs));
@@ -478,14 +523,52 @@ static void compute_item(worker *w, witem *it)
   } else {
     for (uint32_t k = 0; k < npairs; k++) {
       uint32_t p = it->pair_begin + k;
-      ys_cell ref;
+      /* A yaw run takes its pair's reference from the assignment, else from
+       * an earlier run of the pair on this worker, else solves it (and
+       * keeps it for the next run). Whole pairs always solve their own. */
+      const int run = j->ref_known != NULL;
+      ys_cell given, ref;
+      int have = 0, kept = 0;
+      if (run) {
+        pthread_mutex_lock(&w->lock);
+        if (it->have_ref) {
+          ys__cell_from_sample(&it->ref, &given);
+          have = 1;
+        } else if (j->ref_known[p]) {
+          ys__cell_from_sample(&j->ref[p], &given);
+          have = kept = 1;
+        }
+        pthread_mutex_unlock(&w->lock);
+      }
       memset(&ref, 0, sizeof(ref));
-      int rc = ys_sweep_pair(j->rotor, job, p / nv, p % nv, tmp, &ref);
-      if (rc == YS_ERR_NOMEM) {
-        status = rc;
+      int rc = ys_sweep_yaws(j->rotor, job, p / nv, p % nv, it->yaw_begin, it->yaw_end,
+                             have ? &given : NULL, tmp, &ref);
+      if (rc == YS_ERR_INVAL && have) {
+        /* A reference no sweep could have made (a speed that is not
+         * positive): solve the pair's own instead. */
+        have = 0;
+        rc = ys_sweep_yaws(j->rotor, job, p / nv, p % nv, it->yaw_begin, it->yaw_end, NULL, tmp,
+                           &ref);
+      }
+      if (rc == YS_ERR_NOMEM || rc == YS_ERR_INVAL) {
+        status = YS_ERR_NOMEM == rc ? rc : YS_ERR_INVAL;
         break;
       }
       ys__cell_to_sample(&ref, &refs[k]);
+      if (run) {
+        pthread_mutex_lock(&w->lock);
+        if (!have) {
+          w->refs_solved++;
+          if (!j->ref_known[p]) {
+            j->ref[p] = refs[k];
+            j->ref_known[p] = 1;
+          }
+        } else {
+          w->refs_kept += kept;
+          w->refs_given += !kept;
+        }
+        pthread_mutex_unlock(&w->lock);
+      }
       for (size_t q = 0; q < ppp; q++)
         ys__cell_to_sample(&tmp[q], &cells[(size_t)k * ppp + q]);
     }
@@ -505,6 +588,8 @@ static void compute_item(worker *w, witem *it)
   pthread_mutex_unlock(&w->lock);
   r.pair_begin = it->pair_begin;
   r.pair_end = it->pair_end;
+  r.yaw_begin = it->yaw_begin;
+  r.yaw_end = it->yaw_end;
   r.status = status;
   r.compute_seconds = dt;
   if (status == YS_OK) {
@@ -764,8 +849,11 @@ out:
   unsigned unacked = 0;
   for (witem *it = w.items; it != NULL; it = it->next)
     unacked += it->state == WI_PUBLISHED;
-  ys__log(2, WHO, "%s: %" PRIu64 " items computed, %u results never acknowledged", w.id,
-          w.items_done, unacked);
+  ys__log(2, WHO,
+          "%s: %" PRIu64
+          " items computed, %u results never acknowledged; yaw runs' references: %" PRIu64
+          " solved, %" PRIu64 " given with the assignment, %" PRIu64 " kept from an earlier run",
+          w.id, w.items_done, unacked, w.refs_solved, w.refs_given, w.refs_kept);
   for (witem *it = w.items, *next; it != NULL; it = next) {
     next = it->next;
     free(it);

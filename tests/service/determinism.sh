@@ -1,38 +1,88 @@
 # determinism.sh: the table is the same bits made in-process, by one worker
 # and by two workers (standalone coordinator and worker processes), whatever
-# the cut of the grid into items.
-# ctest-timeout: 40
+# the cut of the grid into items: whole pairs, two pairs per item, and each
+# pair cut into runs of its yaws (automatically for two workers, and runs of
+# one yaw and of two). A pair's aligned reference is solved once per pair
+# and worker at most, not once per yaw run: the later runs get it with their
+# assignment (the workers count both).
+# ctest-timeout: 60
 . "$(dirname "$0")/common.sh"
 local_table "$YS_DATA/small.yaml" local.nc
 
-# One worker.
+# One worker: whole pairs (one compute thread: nothing to balance), and
+# forced runs of 2 yaws.
 start w1 "$YS_EXE" worker $DDS --id solo
 W1=$LAST_PID
+"$YS_EXE" status $DDS --workers 1 --wait 20 >status1.log 2>&1 || fail "the worker did not join"
 start c1 "$YS_EXE" coordinator "$YS_DATA/small.yaml" --output one.nc --no-progress $DDS
 wait_exit $LAST_PID 30
 [ "$EXIT_CODE" -eq 0 ] || fail "coordinator (1 worker) exited $EXIT_CODE"
+expect_line c1.log "points in 9 items, table"
+start c1r "$YS_EXE" coordinator "$YS_DATA/small.yaml" --output one-runs.nc --yaws-per-item 2 \
+  --no-progress $DDS
+wait_exit $LAST_PID 30
+[ "$EXIT_CODE" -eq 0 ] || fail "coordinator (1 worker, --yaws-per-item 2) exited $EXIT_CODE"
+expect_line c1r.log "points in 27 items \(each pair in 3 runs of up to 2 yaws\)"
 kill -TERM $W1
 wait_exit $W1 15
 [ "$EXIT_CODE" -eq 0 ] || fail "worker did not exit cleanly on SIGTERM ($EXIT_CODE)"
 
-# Two workers, each computing some of the items.
-start wa "$YS_EXE" worker $DDS --id pair-a --item-delay 0.05
-start wb "$YS_EXE" worker $DDS --id pair-b --item-delay 0.05
+# Two workers, each computing some of the items. -v: the workers say at the
+# end how they came by the yaw runs' references.
+start wa "$YS_EXE" worker $DDS --id pair-a --item-delay 0.05 -v
+WA=$LAST_PID
+start wb "$YS_EXE" worker $DDS --id pair-b --item-delay 0.05 -v
+WB=$LAST_PID
 # Both on the bus before the job starts, so that both get items.
 "$YS_EXE" status $DDS --workers 2 --wait 20 >status.log 2>&1 || fail "the workers did not join"
+# The automatic cut: 9 pairs are fewer than 8 per worker, so each pair is
+# cut in two yaw runs (3 and 2 of its 5 yaws): 18 items.
 start c2 "$YS_EXE" coordinator "$YS_DATA/small.yaml" --output two.nc --no-progress $DDS
 wait_exit $LAST_PID 30
 [ "$EXIT_CODE" -eq 0 ] || fail "coordinator (2 workers) exited $EXIT_CODE"
 grep -Eq "worker pair-a: [1-9][0-9]* items" c2.log || fail "worker pair-a computed nothing"
 grep -Eq "worker pair-b: [1-9][0-9]* items" c2.log || fail "worker pair-b computed nothing"
+expect_line c2.log "points in 18 items \(each pair in 2 runs of up to 3 yaws\)"
 
 # Items of two pairs each (the last one a single pair): same table.
 start c3 "$YS_EXE" coordinator "$YS_DATA/small.yaml" --output cut.nc --pairs-per-item 2 --no-progress $DDS
 wait_exit $LAST_PID 30
 [ "$EXIT_CODE" -eq 0 ] || fail "coordinator (--pairs-per-item 2) exited $EXIT_CODE"
+expect_line c3.log "points in 5 items, table"
+
+# Runs of a single yaw (45 items) and of two (27 items) on two workers.
+start c4 "$YS_EXE" coordinator "$YS_DATA/small.yaml" --output yaw1.nc --yaws-per-item 1 \
+  --no-progress $DDS
+wait_exit $LAST_PID 30
+[ "$EXIT_CODE" -eq 0 ] || fail "coordinator (--yaws-per-item 1) exited $EXIT_CODE"
+expect_line c4.log "points in 45 items \(each pair in 5 runs of up to 1 yaws\)"
+start c5 "$YS_EXE" coordinator "$YS_DATA/small.yaml" --output yaw2.nc --yaws-per-item 2 \
+  --no-progress $DDS
+wait_exit $LAST_PID 30
+[ "$EXIT_CODE" -eq 0 ] || fail "coordinator (--yaws-per-item 2) exited $EXIT_CODE"
+for _l in c2 c4 c5; do
+  grep -q "rejected result" "$_l.log" && fail "$_l: a result was rejected: $(grep "rejected result" "$_l.log")"
+done
+
+kill -TERM $WA $WB
+wait_exit $WA 15
+wait_exit $WB 15
+# The three runs cut into yaw runs had 18 + 45 + 27 = 90 items of 9 pairs:
+# their references were solved at most once per pair and worker (54), the
+# rest came with the assignment (or from the worker's own earlier run).
+SOLVED=$(sed -n 's/.*references: \([0-9]*\) solved.*/\1/p' wa.log wb.log | awk '{s += $1} END {print s + 0}')
+GIVEN=$(sed -n 's/.*solved, \([0-9]*\) given.*/\1/p' wa.log wb.log | awk '{s += $1} END {print s + 0}')
+KEPT=$(sed -n 's/.*given with the assignment, \([0-9]*\) kept.*/\1/p' wa.log wb.log | awk '{s += $1} END {print s + 0}')
+echo "references of 90 yaw runs of 9 pairs in 3 jobs: $SOLVED solved, $GIVEN given with the assignment, $KEPT kept from an earlier run"
+[ $((SOLVED + GIVEN + KEPT)) -eq 90 ] || fail "the workers account for $((SOLVED + GIVEN + KEPT)) yaw runs, not 90"
+[ "$SOLVED" -le 54 ] || fail "$SOLVED references solved for 3 jobs x 9 pairs on 2 workers (at most 54)"
+[ "$GIVEN" -gt 0 ] || fail "no yaw run got its reference with the assignment"
 
 same_table local.nc one.nc
+same_table local.nc one-runs.nc
 same_table local.nc cut.nc
 same_table local.nc two.nc
+same_table local.nc yaw1.nc
+same_table local.nc yaw2.nc
 same_table one.nc two.nc
 echo "ok"

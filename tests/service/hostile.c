@@ -3,13 +3,14 @@
  * each, results and worker statuses that a coordinator must refuse:
  *
  *   results: another job id, a wrong job hash, an item out of range, a wrong
- *   pair range, an unknown worker id, two answers to assignments never made
- *   (a real worker's id with a sequence number it was not given, and its
- *   sequence number on another item), a sequence number from before the
- *   coordinator started, wrong cell and reference counts, NaN and infinity
- *   without a failure status, an unknown cell status, a NaN compute time, a
- *   failure status with values; and two replays of a genuine result
- *   (duplicates);
+ *   pair range, a wrong yaw range, an unknown worker id, two answers to
+ *   assignments never made (a real worker's id with a sequence number it was
+ *   not given, and its sequence number on another item), a sequence number
+ *   from before the coordinator started, wrong cell and reference counts,
+ *   NaN and infinity without a failure status, an unknown cell status, a
+ *   reference one bit off the pair's (sent once the coordinator holds it), a
+ *   NaN compute time, a failure status with values; and two replays of a
+ *   genuine result (duplicates);
  *
  *   statuses: wrong protocol, unprintable id and version, pid -1, unknown
  *   state, capacity 0 and 100000, load above capacity, NaN heartbeat period,
@@ -158,10 +159,46 @@ static int pick_assignment(const void *s, void *arg)
   return strcmp(a->job_id, (const char *)arg) == 0 && strcmp(a->worker_id, GHOST) != 0;
 }
 
+/* A genuine result of one item (of the assignment the forgeries answer). */
+typedef struct pick_item {
+  const char *job_id;
+  uint32_t item;
+} pick_item;
+
 static int pick_result(const void *s, void *arg)
 {
   const yawsweep_Result *r = s;
-  return strcmp(r->job_id, (const char *)arg) == 0 && r->status == 0 && r->cells._length > 0;
+  const pick_item *p = arg;
+  return strcmp(r->job_id, p->job_id) == 0 && r->item == p->item && r->status == 0 &&
+         r->cells._length > 0;
+}
+
+/* Waits until the coordinator disposes the assignment a (it accepted its
+ * result): from then on the table holds the pair's reference. */
+static int wait_disposed(const yawsweep_Assignment *a, double timeout)
+{
+  double t_end = ys__now() + timeout, t_beat = 0;
+  while (ys__now() < t_end) {
+    if (ys__now() - t_beat >= 0.5) {
+      ghost_heartbeat();
+      t_beat = ys__now();
+    }
+    void *buf[16] = {NULL};
+    dds_sample_info_t si[16];
+    int n = dds_take(r_assign, buf, si, 16, 16), found = 0;
+    for (int i = 0; i < n; i++) {
+      const yawsweep_Assignment *x = buf[i];
+      if (si[i].instance_state == DDS_NOT_ALIVE_DISPOSED_INSTANCE_STATE && x->item == a->item &&
+          strcmp(x->job_id, a->job_id) == 0 && strcmp(x->worker_id, a->worker_id) == 0)
+        found = 1;
+    }
+    if (n > 0)
+      dds_return_loan(r_assign, buf, n);
+    if (found)
+      return 1;
+    ys__sleep(0.05);
+  }
+  return 0;
 }
 
 static int pick_refusal(const void *s, void *arg)
@@ -383,16 +420,28 @@ int main(int argc, char **argv)
   if (!wait_sample(r_assign, pick_assignment, (void *)job_id, timeout, &as))
     die("no assignment of the job appeared");
   const yawsweep_Assignment *a = as;
-  if (!wait_sample(r_result, pick_result, (void *)job_id, timeout, &rs))
+  pick_item want = {job_id, a->item};
+  if (!wait_sample(r_result, pick_result, &want, timeout, &rs))
     die("no result of the job appeared");
   const yawsweep_Result *genuine = rs;
   printf("hostile: job %s hash %016llx, %u items; assignment of item %u to %s, seq %llu\n",
          job->job_id, (unsigned long long)job->job_hash, (unsigned)job->n_items, (unsigned)a->item,
          a->worker_id, (unsigned long long)a->seq);
+  /* The cut of the grid, as any worker learns it from the job. */
+  ys_job jb;
+  ys__cut cut;
+  if (ys__job_from_sample(job, &jb, &cut, &d) != YS_OK)
+    die("cannot rebuild the job");
+  ys_job_free(&jb);
+  /* Once that result is accepted, the coordinator holds the pair's
+   * reference: a forgery with another one is refused for it. */
+  if (!wait_disposed(a, timeout))
+    die("the assignment's result was never accepted");
 
-  /* A well-formed answer to that assignment, to be spoilt one way at a time. */
+  /* A well-formed answer to that assignment, to be spoilt one way at a time
+   * (with the genuine reference: every other value is the forger's). */
   uint32_t npairs = a->pair_end - a->pair_begin;
-  uint32_t ppp = (uint32_t)(job->yaw._length * job->gain._length);
+  uint32_t ppp = (a->yaw_end - a->yaw_begin) * (uint32_t)job->gain._length;
   yawsweep_Cell *ref = calloc(npairs + 1, sizeof(*ref));
   yawsweep_Cell *cells = calloc((size_t)npairs * ppp + 1, sizeof(*cells));
   if (ref == NULL || cells == NULL)
@@ -402,8 +451,10 @@ int main(int argc, char **argv)
     x->power_ratio = x->rotor_speed_ratio = x->torque_ratio = x->thrust_ratio = 0.5;
     x->omega = x->power = x->torque = x->thrust = 1.0;
   }
+  if (genuine->reference._length != npairs)
+    die("the genuine result has another number of references");
   for (uint32_t i = 0; i < npairs; i++)
-    ref[i].omega = ref[i].power = ref[i].torque = ref[i].thrust = 2.0;
+    ref[i] = genuine->reference._buffer[i];
   yawsweep_Result base;
   memset(&base, 0, sizeof(base));
   ys__strlcpy(base.job_id, job->job_id, sizeof(base.job_id));
@@ -413,6 +464,8 @@ int main(int argc, char **argv)
   base.seq = a->seq;
   base.pair_begin = a->pair_begin;
   base.pair_end = a->pair_end;
+  base.yaw_begin = a->yaw_begin;
+  base.yaw_end = a->yaw_end;
   base.compute_seconds = 0.01;
   base.reference._buffer = ref;
   base.reference._length = base.reference._maximum = npairs;
@@ -433,6 +486,9 @@ int main(int argc, char **argv)
   r.pair_end += 1;
   put_result(&r, "with a wrong pair range");
   r = base;
+  r.yaw_end += 1;
+  put_result(&r, "with a wrong yaw range");
+  r = base;
   ys__strlcpy(r.worker_id, "impostor/666", sizeof(r.worker_id));
   put_result(&r, "from an unknown worker");
   r = base;
@@ -440,8 +496,11 @@ int main(int argc, char **argv)
   put_result(&r, "for an assignment never made (sequence number)");
   r = base;
   r.item = (a->item + 1) % job->n_items;
-  r.pair_begin = r.item * job->pairs_per_item;
-  r.pair_end = r.pair_begin + npairs; /* the test cuts the grid evenly */
+  const ys__range other = ys__cut_item(&cut, r.item);
+  r.pair_begin = other.pair_begin;
+  r.pair_end = other.pair_end;
+  r.yaw_begin = other.yaw_begin;
+  r.yaw_end = other.yaw_end;
   put_result(&r, "for an assignment never made (another item)");
   r = base;
   r.seq = 5;
@@ -459,9 +518,12 @@ int main(int argc, char **argv)
   cells[2].status = 42;
   put_result(&r, "with an unknown cell status");
   cells[2].status = 0;
+  const double power = ref[0].power;
   ref[0].power = INFINITY;
   put_result(&r, "with an infinite reference");
-  ref[0].power = 2.0;
+  ref[0].power = nextafter(power, INFINITY);
+  put_result(&r, "with another reference (one bit off)");
+  ref[0].power = power;
   r.compute_seconds = NAN;
   put_result(&r, "with a NaN compute time");
   r = base;

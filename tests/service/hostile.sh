@@ -1,12 +1,15 @@
 # hostile.sh: a hostile publisher on the same domain (ys_hostile, hostile.c)
 # sends garbage results (other job, wrong hash, item out of range, wrong pair
-# range, unknown worker, assignments never made, stale sequence number, wrong
-# lengths, NaN, infinity, unknown status codes, replays) and fake worker
+# or yaw range, unknown worker, assignments never made, stale sequence
+# number, wrong lengths, NaN, infinity, unknown status codes, a reference one
+# bit off the pair's, replays) and fake worker
 # statuses (implausible values, an id of a live worker, and a ghost that takes
 # items and never answers), and an assignment outside the grid to a real
 # worker (ignored by it). The table is the same bits as a clean
 # computation, and every rejection is counted: the coordinator's summary and
-# `yawsweep status` show exactly the counts of what was sent.
+# `yawsweep status` show exactly the counts of what was sent. The job is cut
+# into yaw runs (--yaws-per-item 2: 9 pairs x 3 runs = 27 items), so that the
+# yaw range and the pair's reference are checked too.
 # ctest-timeout: 60
 . "$(dirname "$0")/common.sh"
 : "${YS_HOSTILE:?}"
@@ -19,7 +22,7 @@ start w1 "$YS_EXE" worker $DDS --id honest-1 --item-delay 0.3
 start w2 "$YS_EXE" worker $DDS --id honest-2 --item-delay 0.3
 "$YS_EXE" status $DDS --workers 3 --wait 20 >status0.log 2>&1 || fail "the workers (and the ghost) did not join"
 start coord "$YS_EXE" coordinator "$YS_DATA/small.yaml" --output hostile.nc --no-progress \
-  --item-timeout 3 --serve $DDS
+  --item-timeout 3 --yaws-per-item 2 --serve $DDS
 COORD=$LAST_PID
 wait_for_line coord.log "job small done" 40
 wait_exit $HOSTILE 30
@@ -51,6 +54,8 @@ check_status() {
 check_result 1 "job hash differs from the job's"
 check_result 1 "item out of range"
 check_result 1 "pair range does not match the item"
+check_result 1 "yaw range does not match the item"
+check_result 1 "reference differs from the pair's, bit for bit"
 check_result 1 "from an unknown worker"
 check_result 2 "item was not assigned to that worker"
 check_result 1 "answers an assignment older than this coordinator"
@@ -61,8 +66,9 @@ check_result 1 "compute time not finite or negative"
 check_result 1 "reference neither finite nor an explicit failure"
 check_result 1 "a cell has an unknown status code"
 check_result 1 "a cell is neither finite nor an explicit failure"
-expect_line coord.log "; [0-9]+ duplicate, 14 rejected; table"
-expect_line status.log ", 14 rejected, [0-9]+ duplicate"
+expect_line coord.log "points in 27 items \(each pair in 3 runs of up to 2 yaws\)"
+expect_line coord.log "; [0-9]+ duplicate, 16 rejected; table"
+expect_line status.log ", 16 rejected, [0-9]+ duplicate"
 DUP=$(sed -n 's/.*; \([0-9][0-9]*\) duplicate, .*/\1/p' coord.log | tail -n 1)
 [ "${DUP:-0}" -ge 2 ] || fail "the two replays were not both counted as duplicates ($DUP)"
 expect_line coord.log "  1 result for jobs of other coordinators ignored"
@@ -87,7 +93,7 @@ expect_line coord.log "job small: [0-9]+ items? reassigned \([1-9][0-9]* after t
 # The real worker ignored the assignment outside the grid (and lived on).
 VICTIM=$(sed -n 's/^hostile: assignment to \([^ ]*\) for item.*/\1/p' hostile.log)
 case $VICTIM in honest-1) VLOG=w1.log ;; honest-2) VLOG=w2.log ;; *) fail "no bad assignment sent ($VICTIM)" ;; esac
-expect_line "$VLOG" "ignoring an assignment that does not fit job small \(item 12, pairs 0\.\.4000000000\)"
+expect_line "$VLOG" "ignoring an assignment that does not fit job small \(item 30, pairs 0\.\.4000000000, yaws "
 # The escape sequence in a fake id never reached the log.
 if grep -q "$(printf '\033')" coord.log; then fail "an escape sequence reached the log"; fi
 REJ=$(sed -n 's/.*; [0-9]* duplicate, \([0-9]*\) rejected; table.*/\1/p' coord.log)

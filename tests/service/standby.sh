@@ -51,7 +51,7 @@ echo "takeover: active killed after $ACCEPTED accepted items; standby active aft
 local_table "$YS_DATA/small.yaml" small.nc
 start c3 "$YS_EXE" coordinator "$YS_DATA/small.yaml" --output s.nc --no-progress --id third $DDS
 C3=$LAST_PID
-wait_for_line c3.log "points in 9 items" 20
+wait_for_line c3.log "points in [0-9]+ items" 20
 start c4 "$YS_EXE" coordinator "$YS_DATA/small.yaml" --output s.nc --no-progress --id fourth $DDS
 C4=$LAST_PID
 wait_for_line c4.log "standby: the journal s.nc.journal.sqlite" 20
