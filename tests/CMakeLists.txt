@@ -129,6 +129,11 @@ target_compile_definitions(test_table PRIVATE YS_EXAMPLES_DIR="${PROJECT_SOURCE_
 # aligned reference solved per run or given; a table stored in pieces.
 ys_add_cmocka_test(test_sweep SOURCES test_sweep.c TIMEOUT 180)
 
+# The coordinator's progress (coordinator/rate.c, progress.c) on made-up
+# clocks: points/s over a moving window of results, an ETA, a resumed job's
+# rate, the bar line's text.
+ys_add_cmocka_test(test_progress SOURCES test_progress.c LIBS yawsweep::coordinator)
+
 # Lookups for controllers: interpolation, the failed/flagged/outside rule,
 # the table slot under concurrent readers, and the per-(shear, veer)
 # summaries against the model (libcore/src/lut.c, summary.c).

@@ -4,8 +4,11 @@
 # started again on the same job resumes from the journal, hands out only the
 # items that were not journaled, and writes the same table, bit for bit, as a
 # clean computation; then it removes the journal. Prints how many items were
-# recomputed after the kill.
-# ctest-timeout: 60
+# recomputed after the kill. Then the same with the job cut into runs of one
+# yaw, resumed under another cut (runs of two yaws): the journal's yaw-run
+# records still count where they cover a whole item, and the table is the
+# same bits.
+# ctest-timeout: 90
 . "$(dirname "$0")/common.sh"
 local_table "$YS_DATA/many.yaml" local.nc
 
@@ -52,4 +55,36 @@ DONE2=$(sed -n 's/.*  worker r[12]: \([0-9]*\) items.*/\1/p' c2.log | awk '{s +=
 same_table local.nc resume.nc
 [ -e resume.nc.journal.sqlite ] && fail "the journal was not removed after the table was written"
 ls resume.nc.tmp.* 2>/dev/null && fail "a temporary table file was left behind"
+
+# Yaw runs: 20 pairs x 3 runs of one yaw = 60 items of one point each.
+start c3 "$YS_EXE" coordinator "$YS_DATA/many.yaml" --output runs.nc --yaws-per-item 1 \
+  --no-progress -v $DDS
+C3=$LAST_PID
+wait_for_line c3.log "points in 60 items \(each pair in 3 runs of up to 1 yaws\)" 20
+_deadline=$(( $(date +%s) + 30 ))
+# The first run of every pair goes out first (yaw 0 of the 20 pairs), then
+# the second: after 30 accepted, yaws 0 and 1 of at least 10 pairs are in.
+while [ "$(count_lines c3.log 'journaled and accepted')" -lt 30 ]; do
+  [ "$(date +%s)" -lt "$_deadline" ] || fail "the coordinator of yaw runs accepted fewer than 30 items"
+  sleep 0.05
+done
+kill -KILL $C3
+wait $C3 2>/dev/null
+ACCEPTED3=$(count_lines c3.log 'journaled and accepted')
+grep -q "job many done" c3.log && fail "the job of yaw runs finished before the kill"
+# Resumed as runs of two yaws (40 items: yaws 0-1 and 2 of each pair): an
+# item counts as done when the journal covers all its yaws.
+start c4 "$YS_EXE" coordinator "$YS_DATA/many.yaml" --output runs.nc --yaws-per-item 2 \
+  --item-timeout 5 --no-progress $DDS
+wait_exit $LAST_PID 40
+[ "$EXIT_CODE" -eq 0 ] || fail "the coordinator resuming the yaw runs exited $EXIT_CODE"
+RESUMED4=$(sed -n 's/.*resuming from journal runs.nc.journal.sqlite: \([0-9]*\) of 40 items.*/\1/p' c4.log)
+[ -n "$RESUMED4" ] || fail "the coordinator of runs of two yaws did not resume from the journal"
+[ "$RESUMED4" -ge $((ACCEPTED3 - 20)) ] ||
+  fail "only $RESUMED4 items of runs of two yaws were complete in a journal of $ACCEPTED3 runs of one"
+# At most every accepted run of one yaw makes an item of two done.
+[ "$RESUMED4" -le "$ACCEPTED3" ] || fail "$RESUMED4 items resumed from $ACCEPTED3 runs of one yaw"
+grep -q "rejected result.*differs" c4.log && fail "a reference differed: $(grep differs c4.log)"
+echo "yaw runs: coordinator killed after $ACCEPTED3 accepted runs of one yaw; resumed as runs of two: $RESUMED4 of 40 items from the journal"
+same_table local.nc runs.nc
 echo "ok"

@@ -26,6 +26,27 @@ rm kept.nc
 expect_line c2.log "resuming from journal kept.nc.journal.sqlite: 9 of 9 items \(9 pairs\) already done, 0 to compute"
 same_table local.nc kept.nc
 
+# A journal of yaw runs (runs of 2 of the 5 yaws: 27 items) is complete for
+# whole pairs too, and for runs of another length.
+start w2 "$YS_EXE" worker $DDS --id j2
+W2=$LAST_PID
+"$YS_EXE" coordinator "$YS_DATA/small.yaml" --output runs.nc --yaws-per-item 2 --keep-journal \
+  --no-progress $DDS >r1.log 2>&1 || fail "the run of yaw runs failed"
+expect_line r1.log "points in 27 items"
+kill -TERM $W2
+wait_exit $W2 15
+same_table local.nc runs.nc
+rm runs.nc
+"$YS_EXE" coordinator "$YS_DATA/small.yaml" --output runs.nc --keep-journal --no-progress $DDS \
+  >r2.log 2>&1 || fail "whole pairs from a journal of yaw runs failed"
+expect_line r2.log "resuming from journal runs.nc.journal.sqlite: 9 of 9 items \(9 pairs\) already done, 0 to compute"
+same_table local.nc runs.nc
+rm runs.nc
+"$YS_EXE" coordinator "$YS_DATA/small.yaml" --output runs.nc --yaws-per-item 3 --no-progress $DDS \
+  >r3.log 2>&1 || fail "runs of 3 yaws from a journal of runs of 2 failed"
+expect_line r3.log "resuming from journal runs.nc.journal.sqlite: 18 of 18 items \(9 pairs\) already done, 0 to compute"
+same_table local.nc runs.nc
+
 # refused JOB REGEX...: the coordinator on JOB with the kept journal fails,
 # naming the journal, with stderr matching each REGEX, and publishes nothing.
 refused() {
