@@ -174,6 +174,8 @@ static int assign(coord *c, cjob *j, uint32_t k, int32_t slot)
     it->n_att++;
   w->in_flight++;
   j->in_flight++;
+  if (j->n_retry == 0 && j->next_fresh == j->n_items)
+    j->t_drained = it->t_assigned; /* from now on a worker that runs dry idles */
   return YS_OK;
 }
 

@@ -7,6 +7,7 @@
 #include <math.h>
 #include <stdio.h>
 #include <string.h>
+#include <sys/resource.h>
 
 #include "ys__coord.h"
 
@@ -202,6 +203,29 @@ void ys__progress_job_summary(coord *c, const cjob *j)
       contributors == 1 ? "" : "s",
       wall > 0 && contributors ? 100.0 * j->compute / (wall * (double)contributors) : 0.0,
       j->duplicate, ys__progress_sum(j->rej, RR_COUNT), j->output);
+  /* Idle at the tail: once every item was handed out, a worker whose last
+   * result came in waits for the others (worker-seconds, and the share of
+   * the workers' wall time). */
+  double tail = 0;
+  const size_t ji = (size_t)(j - c->jobs);
+  for (size_t i = 0; i < c->n_workers && j->t_drained > 0; i++) {
+    const cworker *w = &c->workers[i];
+    if (w->used && w->items > 0 && w->last_job == ji && w->t_last_result >= j->t_drained &&
+        w->t_last_result <= j->t_done)
+      tail += j->t_done - w->t_last_result;
+  }
+  if (contributors > 1)
+    LOG(c, 1, "  job %s: workers idle at the tail (nothing left to hand out) %.3f worker-s, %.1f%%",
+        j->job.name, tail, wall > 0 ? 100.0 * tail / (wall * (double)contributors) : 0.0);
+  /* What the coordinator itself took of the CPUs (DDS, checks, journal,
+   * table), since it started: on a host it shares with workers, their loss. */
+  struct rusage ru;
+  if (getrusage(RUSAGE_SELF, &ru) == 0) {
+    const double cpu = (double)ru.ru_utime.tv_sec + 1e-6 * (double)ru.ru_utime.tv_usec +
+                       (double)ru.ru_stime.tv_sec + 1e-6 * (double)ru.ru_stime.tv_usec;
+    LOG(c, 1, "  job %s: coordinator CPU %.3f s since it started (%.1f%% of the job's wall time)",
+        j->job.name, cpu, wall > 0 ? 100.0 * cpu / wall : 0.0);
+  }
   if (j->journal_path[0] != '\0')
     LOG(c, 1, "  job %s: %u item%s (%" PRIu64 " points) from the journal, %u computed now",
         j->job.name, (unsigned)j->journaled, j->journaled == 1 ? "" : "s", j->points_journaled,

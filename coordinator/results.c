@@ -186,6 +186,8 @@ static void result_accept(coord *c, cjob *j, const yawsweep_Result *r, cworker *
   w->points += npts;
   w->compute += r->compute_seconds;
   w->suspended = 0;
+  w->t_last_result = ys__now();
+  w->last_job = (size_t)(j - c->jobs);
   LOG(c, 2, "job %s item %u from %s%s: journaled and accepted", j->job.name, (unsigned)r->item,
       w->id, current ? "" : " (an earlier assignment)");
   if (j->items_done == j->n_items)

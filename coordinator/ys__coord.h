@@ -122,6 +122,7 @@ typedef struct cjob {
   int done_elsewhere;  /* finished by another coordinator while this one stood by */
   counter rej[RR_COUNT];
   double t_start, t_done, compute;
+  double t_drained;  /* when the last item to hand out was handed out (0: not yet) */
   int clock_started; /* t_start is the first assignment (until then, the publication) */
   double slowest;    /* s, longest assignment-to-acceptance time seen */
   int state;         /* yawsweep_JOB_* */
@@ -141,6 +142,8 @@ typedef struct cworker {
   uint64_t heartbeat;
   uint64_t items, points, timeouts;
   double compute;
+  double t_last_result; /* when its last result was accepted, */
+  size_t last_job;      /* and for which job (index in coord.jobs) */
 } cworker;
 
 typedef struct coord {

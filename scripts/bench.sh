@@ -1,14 +1,29 @@
 #!/bin/sh
-# The benchmark: one run prints every figure of issue 5 on this machine.
-#   scripts/bench.sh            kernel, fast vs reference path, demo job with 1 and
-#                               2 workers, peak memory, cost at three grid sizes
-#   scripts/bench.sh --million  also a 999,180-point table through `yawsweep run`
+# The benchmark: one run prints every figure of issues 5 and 12 on this machine.
+#   scripts/bench.sh            kernel, fast vs reference path, peak memory, DDS
+#                               Security, then the service figures
+#   scripts/bench.sh --service  the service figures only (4-5 minutes here): 2 workers
+#                               against 1 on the demo jobs and on a 16-item job (the median
+#                               of alternating repeats, with their spread), the share of
+#                               worker wall time outside computation and idle at the tail,
+#                               and the cost per point at 10^4, 10^5 and 10^6 points
+#   scripts/bench.sh --million  also a 999,180-point table with the default model
 # Everything runs on the loopback Cyclone configuration with private domain ids.
 set -eu
 cd "$(dirname "$0")/.."
 root=$(pwd)
 million=0
-[ "${1:-}" = "--million" ] && million=1
+service_only=0
+for a in "$@"; do
+  case $a in
+    --million) million=1 ;;
+    --service) service_only=1 ;;
+    *)
+      echo "usage: scripts/bench.sh [--service] [--million]" >&2
+      exit 2
+      ;;
+  esac
+done
 
 ./scripts/install-deps.sh >/dev/null
 jobs=$(nproc 2>/dev/null || echo 2)
@@ -24,10 +39,6 @@ echo "== machine"
 echo "cpu: $(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2 | sed 's/^ //'), $(nproc) cores," \
   "$(grep -o -w -m1 avx512f /proc/cpuinfo >/dev/null && echo 'AVX-512 present,') code built for x86-64 baseline (SSE2), -O3, no FMA contraction"
 echo
-echo "== in-process (yawsweep bench: model, then table lookups)"
-"$ys" bench
-echo
-
 # summary FILE: points/s and the share of the workers' wall time spent outside
 # computation, from the coordinator's summary line.
 summary() {
@@ -37,14 +48,9 @@ summary() {
   printf '%s points/s, %s%% of worker wall time computing\n' "$pps" "$busy"
 }
 
-echo "== end to end: yawsweep run, built-in demo job (837 points)"
-for n in 1 2; do
-  start=$(date +%s.%N)
-  (cd "$work" && "$ys" run --workers $n --no-progress --output "$work/demo$n.nc" >"$work/run$n.log" 2>&1)
-  end=$(date +%s.%N)
-  printf '%d worker(s): %s; whole command %.2f s\n' $n "$(summary "$work/run$n.log")" \
-    "$(echo "$end - $start" | bc)"
-done
+if [ $service_only -eq 0 ]; then
+echo "== in-process (yawsweep bench: model, then table lookups)"
+"$ys" bench
 echo
 
 echo "== peak memory (demo job, coordinator and one worker as separate processes)"
@@ -57,29 +63,6 @@ wpid=$!
 pkill -TERM -P $wpid 2>/dev/null || true # the worker is /usr/bin/time's child
 wait $wpid 2>/dev/null || true
 echo "coordinator $(tail -n 1 "$work/cmem") KiB, worker $(tail -n 1 "$work/wmem") KiB (max RSS)"
-echo
-
-grid() { # grid NAME N_SHEAR N_VEER: a job over 61 yaws x 30 gains
-  cat >"$work/$1.yaml" <<YAML
-name: $1
-turbine: builtin
-grid:
-  shear: "0:0.3:$(echo "scale=6; 0.3 / ($2 - 1)" | bc)"
-  veer_deg: "0:30:$(echo "scale=6; 30 / ($3 - 1)" | bc)"
-  yaw_deg: "-30:30:1"
-  gain: "0.71:1.3:0.02"
-output:
-  table: $1.nc
-YAML
-}
-
-echo "== 1 against 2 workers on a larger job (4 shear x 4 veer x 61 yaws x 30 gains, 16 items)"
-grid scale4 4 4
-for n in 1 2; do
-  (cd "$work" && "$ys" run "$work/scale4.yaml" --workers $n --no-progress --output "$work/s4_$n.nc" \
-    >"$work/s4_$n.log" 2>&1)
-  printf '%d worker(s): %s\n' $n "$(summary "$work/s4_$n.log")"
-done
 echo
 
 echo "== DDS Security: the same job secured (encrypted payloads) and unsecured, $jobs workers"
@@ -105,17 +88,110 @@ for mode in unsecured encrypted signed unsecured encrypted signed; do
 done
 echo
 
-echo "== cost against grid size (yawsweep run, $jobs workers, 61 yaws x 30 gains)"
-for s in 2 4 8; do
-  grid "scale$s" $s $s
+fi
+
+# ---- the service (issue 12, point 7) ----
+# run_job NAME JOB N [ARGS...]: one `yawsweep run` of JOB on N workers, log in NAME.log.
+run_job() { # (JOB "" is the built-in demo)
+  _name=$1 _job=$2 _n=$3
+  shift 3
+  [ -n "$_job" ] && set -- "$_job" "$@"
+  (cd "$work" && "$ys" run "$@" --workers "$_n" --no-progress --output "$work/$_name.nc" \
+    >"$work/$_name.log" 2>&1)
+}
+
+# fields LOG: points/s, % of worker wall time computing, % idle at the tail, compute
+# seconds, points, items, job seconds, from the coordinator's lines.
+fields() {
+  _l=$(grep -h ' done: ' "$1" | tail -n 1)
+  _pps=$(printf '%s\n' "$_l" | sed -n 's/.* s, \([0-9.]*\) points\/s;.*/\1/p')
+  _busy=$(printf '%s\n' "$_l" | sed -n 's/.*(\([0-9.]*\)% of their wall time).*/\1/p')
+  _comp=$(printf '%s\n' "$_l" | sed -n 's/.*; compute \([0-9.]*\) s on.*/\1/p')
+  _pts=$(printf '%s\n' "$_l" | sed -n 's/.* done: \([0-9]*\) points.*/\1/p')
+  _secs=$(printf '%s\n' "$_l" | sed -n 's/.* in \([0-9.]*\) s, .*/\1/p')
+  _tail=$(sed -n 's/.*idle at the tail .* worker-s, \([0-9.]*\)%.*/\1/p' "$1" | tail -n 1)
+  _items=$(sed -n 's/.* points in \([0-9]*\) items.*/\1/p' "$1" | tail -n 1)
+  _ccpu=$(sed -n "s/.*coordinator CPU .* (\([0-9.]*\)% of the job's wall time).*/\1/p" "$1" | tail -n 1)
+  echo "${_pps:-0} ${_busy:-0} ${_tail:-0} ${_comp:-0} ${_pts:-1} ${_items:-0} ${_secs:-0} ${_ccpu:-0}"
+}
+
+# compare LABEL JOB REPS [ARGS...]: JOB on 1 and on 2 workers, REPS times alternating,
+# one line: the median of each figure over the repeats, with the spread of the ratio.
+compare() {
+  _label=$1 _job=$2 _reps=$3
+  shift 3
+  : >"$work/cmp.txt"
+  _i=0
+  while [ $_i -lt "$_reps" ]; do
+    run_job "c1_$_i" "$_job" 1 "$@"
+    run_job "c2_$_i" "$_job" 2 "$@"
+    echo "$(fields "$work/c1_$_i.log") $(fields "$work/c2_$_i.log")" >>"$work/cmp.txt"
+    _i=$((_i + 1))
+  done
+  awk -v label="$_label" '
+    function med(a, n,   i, j, t) {
+      for (i = 2; i <= n; i++) for (j = i; j > 1 && a[j - 1] > a[j]; j--) { t = a[j]; a[j] = a[j - 1]; a[j - 1] = t }
+      return n % 2 ? a[(n + 1) / 2] : (a[n / 2] + a[n / 2 + 1]) / 2
+    }
+    {
+      n++
+      ratio[n] = $9 / $1; lo = (n == 1 || ratio[n] < lo) ? ratio[n] : lo; hi = (n == 1 || ratio[n] > hi) ? ratio[n] : hi
+      busy1[n] = $2; busy2[n] = $10; tail2[n] = $11; pps1[n] = $1; ccpu2[n] = $16
+      infl[n] = ($12 / $13) / ($4 / $5); items1 = $6; items2 = $14; pts = $5
+    }
+    END {
+      r = med(ratio, n); b1 = med(busy1, n); b2 = med(busy2, n); t2 = med(tail2, n); f = med(infl, n)
+      printf "%s (%d points; %d items on 1 worker, %d on 2): 2 workers %.2fx one (median of %d: %.2f-%.2f; 1 worker %.0f points/s)\n", label, pts, items1, items2, r, n, lo, hi, med(pps1, n)
+      printf "    ~ 2 x %.3f (worker wall time computing: 2 workers %.1f%%, 1 worker %.1f%%; idle at the tail %.1f%%) / %.3f (compute time per point, 2 workers against 1); coordinator CPU %.1f%% of the wall time\n", b2 / b1, b2, b1, t2, f, med(ccpu2, n)
+    }' "$work/cmp.txt"
+}
+
+grid() { # grid NAME SHEAR VEER YAW GAIN MODEL: a job file
+  cat >"$work/$1.yaml" <<YAML
+name: $1
+turbine: builtin
+model: $6
+grid:
+  shear: "$2"
+  veer_deg: "$3"
+  yaw_deg: "$4"
+  gain: "$5"
+YAML
+}
+
+echo "== the service: 2 workers against 1 (yawsweep run; 2 cores shared with the coordinator,"
+echo "   DDS and whatever else runs here, so each figure is the median of alternating repeats)"
+compare "demo job examples/jobs/demo.yaml, default model" "$root/examples/jobs/demo.yaml" 3
+compare "  the same, whole pairs (--yaws-per-item off)" "$root/examples/jobs/demo.yaml" 3 \
+  --yaws-per-item off
+compare "built-in demo job (yawsweep run), default model" "" 3
+compare "  the same, whole pairs (--yaws-per-item off)" "" 3 --yaws-per-item off
+grid item16 "0:0.3:0.1" "0:30:10" "-30:30:6" "0.8:1.2:0.2" "{preset: default}"
+compare "16-item job (4 x 4 pairs x 11 yaws x 3 gains), default model" "$work/item16.yaml" 3
+grid item16p "0:0.3:0.1" "0:30:10" "-30:30:1" "0.71:1.3:0.02" "{preset: paper}"
+compare "16-item job (4 x 4 pairs x 61 yaws x 30 gains), paper model" "$work/item16p.yaml" 3
+echo
+
+echo "== cost per point against the number of points (yawsweep run, 2 workers, paper model:"
+echo "   the default sector BEM costs ~2 ms a point and would take ~17 min at 10^6)"
+: >"$work/lin.txt"
+for size in "6 0:0.3:0.15 0:30:30" "55 0:0.4:0.1 0:30:3" "546 -0.2:0.4:0.03 -10:40:2"; do
+  set -- $size
+  grid "lin$1" "$2" "$3" "-30:30:1" "0.71:1.3:0.02" "{preset: paper}"
   start=$(date +%s.%N)
-  (cd "$work" && "$ys" run "$work/scale$s.yaml" --workers "$jobs" --no-progress >"$work/scale$s.log" 2>&1)
+  run_job "lin$1" "$work/lin$1.yaml" 2
   end=$(date +%s.%N)
-  pts=$((s * s * 61 * 30))
-  t=$(echo "$end - $start" | bc)
-  printf '%7d points: %6.2f s, %6.1f us per point (wall), %s\n' $pts "$t" \
-    "$(echo "$t * 1000000 / $pts" | bc -l)" "$(summary "$work/scale$s.log")"
+  echo "$(fields "$work/lin$1.log") $(echo "$end - $start" | bc)" >>"$work/lin.txt"
 done
+awk '
+  { n++; pts[n] = $5; secs[n] = $7; whole[n] = $9; out[n] = 100 - $2; tail[n] = $3; items[n] = $6 }
+  END {
+    ref = secs[n] / pts[n]
+    for (i = 1; i <= n; i++)
+      printf "%8d points, %4d items: %7.2f s, %6.1f us per point (%.3fx the largest), %.1f%% outside computation (tail %.1f%%); whole command %.2f s (%.1f us per point)\n", pts[i], items[i], secs[i], 1e6 * secs[i] / pts[i], (secs[i] / pts[i]) / ref, out[i], tail[i], whole[i], 1e6 * whole[i] / pts[i]
+  }' "$work/lin.txt"
+echo "(us per point: the job clock, first assignment to the last result, over 2 workers;"
+echo " the whole command adds starting the processes, DDS discovery and writing the table)"
 
 if [ $million -eq 1 ]; then
   echo

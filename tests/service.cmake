@@ -124,3 +124,12 @@ ys_add_cli_fail_test(service_journal_two_jobs "--journal needs exactly one job"
 ys_add_cli_fail_test(service_run_workers_limit
   "--workers 125: the DDS configuration .* lets 121 processes of one host join a domain \\(Discovery/MaxAutoParticipantIndex 120\\).*Use at most 120 workers"
   run ${CMAKE_CURRENT_SOURCE_DIR}/service/data/small.yaml --workers 125)
+# The cut into yaw runs: a bad --yaws-per-item or --expect-workers is named.
+ys_add_cli_fail_test(service_bad_yaws_per_item
+  "--yaws-per-item: '0' is not auto, off or a number of yaws in \\[1, 100000\\]"
+  coordinator --demo --yaws-per-item 0)
+ys_add_cli_fail_test(service_run_bad_yaws_per_item
+  "--yaws-per-item: 'some' is not auto, off or a number of yaws"
+  run --yaws-per-item some)
+ys_add_cli_fail_test(service_bad_expect_workers "--expect-workers: '-2' is not an integer"
+  coordinator --demo --expect-workers -2)
