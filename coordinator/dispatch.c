@@ -93,6 +93,7 @@ void ys__dispatch_check_items(coord *c)
               "reassigning, and no new items for that worker until it answers",
               w->id, (unsigned)k, j->job.name, now - it->t_assigned);
         w->suspended = 1;
+        w->t_suspended = now;
       }
       j->timed_out++;
       ys__dispatch_requeue(c, j, k);
@@ -179,11 +180,33 @@ static int assign(coord *c, cjob *j, uint32_t k, int32_t slot)
   return YS_OK;
 }
 
+/* A suspended worker that holds nothing gets items again one item timeout
+ * after it was suspended: it may have lost an assignment rather than hung
+ * (a restarted coordinator's assignment that reached it before the job's
+ * new cut did), and when every worker is suspended nothing else would ever
+ * compute the items left. */
+static void end_suspensions(coord *c, double now)
+{
+  double limit = 0;
+  for (size_t jj = 0; jj < c->n_jobs; jj++)
+    if (c->jobs[jj].state == yawsweep_JOB_RUNNING && item_timeout(c, &c->jobs[jj]) > limit)
+      limit = item_timeout(c, &c->jobs[jj]);
+  for (size_t i = 0; i < c->n_workers; i++) {
+    cworker *w = &c->workers[i];
+    if (w->used && w->alive && w->suspended && w->in_flight == 0 && now - w->t_suspended > limit) {
+      LOG(c, 1, "worker %s: suspended for %.1f s with nothing in flight; giving it items again",
+          w->id, now - w->t_suspended);
+      w->suspended = 0;
+    }
+  }
+}
+
 void ys__dispatch_schedule(coord *c)
 {
   if (c->n_workers == 0 || c->n_jobs == 0)
     return;
   double now = ys__now();
+  end_suspensions(c, now);
   for (int progress = 1; progress;) {
     progress = 0;
     for (size_t n = 0; n < c->n_workers; n++) {

@@ -136,6 +136,7 @@ typedef struct cworker {
   char host[64];
   int32_t pid;
   int alive, ready, suspended;
+  double t_suspended;   /* when it was suspended (an item of it timed out) */
   double *refuse_until; /* per job: no items of it before this time */
   uint32_t capacity, in_flight;
   double last_seen, lost_at, period;

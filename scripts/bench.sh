@@ -159,8 +159,23 @@ grid:
 YAML
 }
 
+# probe: how much slower one in-process computation gets when a second one runs beside it
+# (no DDS, no coordinator): what this machine, and whoever else uses it now, leaves of 2 cores.
+probe() {
+  _t0=$(date +%s.%N)
+  "$ys" curve --yaw -30:30:1 >/dev/null
+  _t1=$(date +%s.%N)
+  "$ys" curve --yaw -30:30:1 >/dev/null &
+  _p=$!
+  "$ys" curve --yaw -30:30:1 >/dev/null
+  wait $_p
+  _t2=$(date +%s.%N)
+  echo "machine now: two in-process computations at once take $(echo "scale=3; ($_t2 - $_t1) / ($_t1 - $_t0)" | bc)x the time of one (1.000 = two free cores); load average $(cut -d' ' -f1-3 /proc/loadavg)"
+}
+
 echo "== the service: 2 workers against 1 (yawsweep run; 2 cores shared with the coordinator,"
 echo "   DDS and whatever else runs here, so each figure is the median of alternating repeats)"
+probe
 compare "demo job examples/jobs/demo.yaml, default model" "$root/examples/jobs/demo.yaml" 3
 compare "  the same, whole pairs (--yaws-per-item off)" "$root/examples/jobs/demo.yaml" 3 \
   --yaws-per-item off
@@ -170,6 +185,8 @@ grid item16 "0:0.3:0.1" "0:30:10" "-30:30:6" "0.8:1.2:0.2" "{preset: default}"
 compare "16-item job (4 x 4 pairs x 11 yaws x 3 gains), default model" "$work/item16.yaml" 3
 grid item16p "0:0.3:0.1" "0:30:10" "-30:30:1" "0.71:1.3:0.02" "{preset: paper}"
 compare "16-item job (4 x 4 pairs x 61 yaws x 30 gains), paper model" "$work/item16p.yaml" 3
+
+probe
 echo
 
 echo "== cost per point against the number of points (yawsweep run, 2 workers, paper model:"
@@ -192,6 +209,7 @@ awk '
   }' "$work/lin.txt"
 echo "(us per point: the job clock, first assignment to the last result, over 2 workers;"
 echo " the whole command adds starting the processes, DDS discovery and writing the table)"
+probe
 
 if [ $million -eq 1 ]; then
   echo

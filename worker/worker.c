@@ -71,6 +71,16 @@ typedef struct witem {
   uint32_t item, pair_begin, pair_end, yaw_begin, yaw_end;
   int have_ref;      /* a yaw run's assignment brought the pair's reference */
   yawsweep_Cell ref; /* (guarded by the worker's lock, as seq) */
+  /* Assigned again while computing, under another cut of the job (a
+   * coordinator that took the job over cut it otherwise): the range, seq and
+   * reference to compute next. */
+  int rerun;
+  struct {
+    uint32_t pair_begin, pair_end, yaw_begin, yaw_end;
+    uint64_t seq;
+    int have_ref;
+    yawsweep_Cell ref;
+  } again;
   uint64_t seq;
   double t_received;
   dds_instance_handle_t result_ih;
@@ -163,10 +173,26 @@ static int assignment_fits(const wjob *j, const witem *it)
          it->yaw_begin == r.yaw_begin && it->yaw_end == r.yaw_end;
 }
 
+/* Within the job's grid and of a bounded size, whatever the cut: an
+ * assignment a coordinator could have made. One that does not fit the cut
+ * the worker knows may come from a coordinator that took the job over and
+ * cut it otherwise, ahead of its Job sample: it waits for that sample. */
+#define MAX_ITEM_CELLS (4u * 1024 * 1024) /* the coordinator's limit (jobs.c) */
+static int assignment_plausible(const wjob *j, const witem *it)
+{
+  return it->pair_begin < it->pair_end && it->pair_end <= j->cut.n_pairs &&
+         it->yaw_begin < it->yaw_end && it->yaw_end <= j->cut.n_yaw &&
+         (uint64_t)(it->pair_end - it->pair_begin) * (it->yaw_end - it->yaw_begin) *
+                 j->cut.n_gain <=
+             MAX_ITEM_CELLS;
+}
+
 /* Logs a misfit (at most one line per 10 s, with the count so far) and
  * forgets the item; `linked`: it is in w->items. Lock held. */
 static void assignment_drop(worker *w, witem *it, int linked)
 {
+  if (it->result_ih != 0)
+    dds_unregister_instance_ih(w->w_result, it->result_ih);
   static double t_log = -1e9;
   static unsigned long n;
   n++;
@@ -369,9 +395,63 @@ static void take_reference(witem *it, const yawsweep_Assignment *a)
   }
 }
 
+/* Puts an item with the job it fits (queued), or has it wait for the Job
+ * sample whose cut it fits; 0: it fits no cut of the job (drop it). Lock
+ * held. */
+static int item_place(worker *w, witem *it)
+{
+  wjob *j = job_find(w, it->job_id);
+  if (j != NULL && j->hash == it->job_hash) {
+    if (assignment_fits(j, it)) {
+      it->job = j;
+      it->state = WI_QUEUED;
+      return 1;
+    }
+    if (!assignment_plausible(j, it))
+      return 0;
+  }
+  it->job = NULL;
+  it->state = WI_PENDING_JOB; /* the Job sample (with that cut) has not arrived yet */
+  return 1;
+}
+
+static int same_range(const witem *it, const yawsweep_Assignment *a)
+{
+  return it->pair_begin == a->pair_begin && it->pair_end == a->pair_end &&
+         it->yaw_begin == a->yaw_begin && it->yaw_end == a->yaw_end;
+}
+
 static void assignment_received(worker *w, const yawsweep_Assignment *a)
 {
   witem *it = item_find(w, a->job_id, a->item);
+  if (it != NULL && !same_range(it, a)) {
+    /* The same item number under another cut of the job: another piece of
+     * work (the result instance, keyed by job and item, stays). */
+    if (it->state == WI_RUNNING) {
+      it->rerun = 1;
+      it->again.pair_begin = a->pair_begin;
+      it->again.pair_end = a->pair_end;
+      it->again.yaw_begin = a->yaw_begin;
+      it->again.yaw_end = a->yaw_end;
+      it->again.seq = a->seq;
+      it->again.have_ref =
+          a->reference._length == 1 && ys__cell_sample_ok(&a->reference._buffer[0], 1);
+      if (it->again.have_ref)
+        it->again.ref = a->reference._buffer[0];
+      return;
+    }
+    it->pair_begin = a->pair_begin;
+    it->pair_end = a->pair_end;
+    it->yaw_begin = a->yaw_begin;
+    it->yaw_end = a->yaw_end;
+    it->have_ref = 0;
+    it->withdrawn = 0;
+    it->t_received = ys__now();
+    if (!item_place(w, it)) {
+      assignment_drop(w, it, 1);
+      return;
+    }
+  }
   if (it != NULL) {
     if (it->state != WI_RUNNING)
       take_reference(it, a);
@@ -404,16 +484,9 @@ static void assignment_received(worker *w, const yawsweep_Assignment *a)
   take_reference(it, a);
   it->seq = a->seq;
   it->t_received = ys__now();
-  wjob *j = job_find(w, a->job_id);
-  if (j != NULL && j->hash == a->job_hash) {
-    if (!assignment_fits(j, it)) {
-      assignment_drop(w, it, 0);
-      return;
-    }
-    it->job = j;
-    it->state = WI_QUEUED;
-  } else {
-    it->state = WI_PENDING_JOB; /* the Job sample has not arrived yet */
+  if (!item_place(w, it)) {
+    assignment_drop(w, it, 0);
+    return;
   }
   /* FIFO: append. */
   witem **p = &w->items;
@@ -619,7 +692,23 @@ static void compute_item(worker *w, witem *it)
   w->compute += dt;
   w->running--;
   j->refs--;
-  if (j->gone || ret < 0) {
+  if (it->rerun) {
+    /* Assigned again meanwhile under another cut: compute that next. */
+    it->rerun = 0;
+    it->pair_begin = it->again.pair_begin;
+    it->pair_end = it->again.pair_end;
+    it->yaw_begin = it->again.yaw_begin;
+    it->yaw_end = it->again.yaw_end;
+    it->seq = it->again.seq;
+    it->have_ref = it->again.have_ref;
+    it->ref = it->again.ref;
+    it->withdrawn = 0;
+    if (ret >= 0 && ih != 0)
+      it->result_ih = ih;
+    if (!item_place(w, it))
+      assignment_drop(w, it, 1);
+    pthread_cond_broadcast(&w->cond);
+  } else if (j->gone || ret < 0) {
     /* The job is over (or the result never went out). */
     if (ret >= 0 && ih != 0)
       dds_unregister_instance_ih(w->w_result, ih);

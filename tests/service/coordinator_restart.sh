@@ -16,7 +16,8 @@ start w1 "$YS_EXE" worker $DDS --id r1 --item-delay 0.25
 start w2 "$YS_EXE" worker $DDS --id r2 --item-delay 0.25
 "$YS_EXE" status $DDS --workers 2 --wait 20 >status.log 2>&1 || fail "the workers did not join"
 # -v: one line per accepted (and journaled) item.
-start c1 "$YS_EXE" coordinator "$YS_DATA/many.yaml" --output resume.nc --no-progress -v $DDS
+start c1 "$YS_EXE" coordinator "$YS_DATA/many.yaml" --output resume.nc --yaws-per-item off \
+  --no-progress -v $DDS
 C1=$LAST_PID
 _deadline=$(( $(date +%s) + 20 ))
 while [ "$(count_lines c1.log 'journaled and accepted')" -lt 6 ]; do
@@ -34,8 +35,8 @@ grep -q "job many done" c1.log && fail "the job finished before the kill"
 # assignment made in the restart window can be lost between the dead and
 # the new coordinator; the item timeout is the designed recovery, so it is
 # short here rather than the 60 s default.
-start c2 "$YS_EXE" coordinator "$YS_DATA/many.yaml" --output resume.nc --no-progress \
-  --item-timeout 5 $DDS
+start c2 "$YS_EXE" coordinator "$YS_DATA/many.yaml" --output resume.nc --yaws-per-item off \
+  --no-progress --item-timeout 5 $DDS
 wait_exit $LAST_PID 40
 [ "$EXIT_CODE" -eq 0 ] || fail "the restarted coordinator exited $EXIT_CODE"
 cat c2.log

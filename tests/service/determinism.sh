@@ -35,14 +35,14 @@ start wb "$YS_EXE" worker $DDS --id pair-b --item-delay 0.05 -v
 WB=$LAST_PID
 # Both on the bus before the job starts, so that both get items.
 "$YS_EXE" status $DDS --workers 2 --wait 20 >status.log 2>&1 || fail "the workers did not join"
-# The automatic cut: 9 pairs are fewer than 8 per worker, so each pair is
-# cut in two yaw runs (3 and 2 of its 5 yaws): 18 items.
+# The automatic cut: 9 pairs are fewer than 16 per worker, so each pair is
+# cut in three yaw runs (2, 2 and 1 of its 5 yaws): 27 items.
 start c2 "$YS_EXE" coordinator "$YS_DATA/small.yaml" --output two.nc --no-progress $DDS
 wait_exit $LAST_PID 30
 [ "$EXIT_CODE" -eq 0 ] || fail "coordinator (2 workers) exited $EXIT_CODE"
 grep -Eq "worker pair-a: [1-9][0-9]* items" c2.log || fail "worker pair-a computed nothing"
 grep -Eq "worker pair-b: [1-9][0-9]* items" c2.log || fail "worker pair-b computed nothing"
-expect_line c2.log "points in 18 items \(each pair in 2 runs of up to 3 yaws\)"
+expect_line c2.log "points in 27 items \(each pair in 3 runs of up to 2 yaws\)"
 
 # Items of two pairs each (the last one a single pair): same table.
 start c3 "$YS_EXE" coordinator "$YS_DATA/small.yaml" --output cut.nc --pairs-per-item 2 --no-progress $DDS
@@ -67,14 +67,14 @@ done
 kill -TERM $WA $WB
 wait_exit $WA 15
 wait_exit $WB 15
-# The three runs cut into yaw runs had 18 + 45 + 27 = 90 items of 9 pairs:
+# The three runs cut into yaw runs had 27 + 45 + 27 = 99 items of 9 pairs:
 # their references were solved at most once per pair and worker (54), the
 # rest came with the assignment (or from the worker's own earlier run).
 SOLVED=$(sed -n 's/.*references: \([0-9]*\) solved.*/\1/p' wa.log wb.log | awk '{s += $1} END {print s + 0}')
 GIVEN=$(sed -n 's/.*solved, \([0-9]*\) given.*/\1/p' wa.log wb.log | awk '{s += $1} END {print s + 0}')
 KEPT=$(sed -n 's/.*given with the assignment, \([0-9]*\) kept.*/\1/p' wa.log wb.log | awk '{s += $1} END {print s + 0}')
-echo "references of 90 yaw runs of 9 pairs in 3 jobs: $SOLVED solved, $GIVEN given with the assignment, $KEPT kept from an earlier run"
-[ $((SOLVED + GIVEN + KEPT)) -eq 90 ] || fail "the workers account for $((SOLVED + GIVEN + KEPT)) yaw runs, not 90"
+echo "references of 99 yaw runs of 9 pairs in 3 jobs: $SOLVED solved, $GIVEN given with the assignment, $KEPT kept from an earlier run"
+[ $((SOLVED + GIVEN + KEPT)) -eq 99 ] || fail "the workers account for $((SOLVED + GIVEN + KEPT)) yaw runs, not 99"
 [ "$SOLVED" -le 54 ] || fail "$SOLVED references solved for 3 jobs x 9 pairs on 2 workers (at most 54)"
 [ "$GIVEN" -gt 0 ] || fail "no yaw run got its reference with the assignment"
 

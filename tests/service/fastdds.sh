@@ -37,7 +37,9 @@ cmp -s small.dump small.expect || fail "the table Fast DDS received differs from
 start w1 "$YS_EXE" worker $NOTAG --id fd1 --item-delay 0.1
 start w2 "$YS_EXE" worker $NOTAG --id fd2 --item-delay 0.1
 "$YS_EXE" status $NOTAG --workers 2 --wait 20 >status.log 2>&1 || fail "the workers did not join"
-start c "$YS_EXE" coordinator "$YS_DATA/many.yaml" --output many.nc --no-progress $NOTAG
+# Whole pairs (20 items of 3 points), as the checks below count them.
+start c "$YS_EXE" coordinator "$YS_DATA/many.yaml" --output many.nc --yaws-per-item off \
+  --no-progress $NOTAG
 wait_exit $LAST_PID 60
 [ "$EXIT_CODE" -eq 0 ] || fail "the coordinator exited $EXIT_CODE"
 wait_exit $SUB 30

@@ -89,7 +89,8 @@ for l in u1.log o1.log; do
   grep -q "job many from .* points, turbine" "$l" && fail "$l: an unauthorised worker got the job"
 done
 C_ITEMS=$(sed -n 's/.*  worker sec-[12]: \([0-9]*\) items.*/\1/p' c.log | awk '{s += $1} END {print s + 0}')
-[ "$C_ITEMS" -eq 20 ] || fail "the secured workers computed $C_ITEMS of 20 items"
+N_ITEMS=$(sed -n 's/.* points in \([0-9]*\) items.*/\1/p' c.log)
+[ "$C_ITEMS" -eq "$N_ITEMS" ] || fail "the secured workers computed $C_ITEMS of $N_ITEMS items"
 
 # Tables: a secured server and controller; an unsecured controller gets nothing.
 start serve "$YS_EXE" serve many.nc $DDS $SEC
