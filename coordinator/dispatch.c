@@ -166,6 +166,7 @@ static int assign(coord *c, cjob *j, uint32_t k, int32_t slot)
   if (!j->clock_started) {
     j->clock_started = 1;
     j->t_start = it->t_assigned;
+    j->cpu_start = ys__progress_cpu();
     ys__rate_start(&j->rate, it->t_assigned);
     ys__rate_start(&c->rate, it->t_assigned);
   }

@@ -271,6 +271,7 @@ void ys__jobs_finish(coord *c, cjob *j)
   int rc;
 
   j->t_done = ys__now();
+  j->cpu_done = ys__progress_cpu();
   job_stop_bus(c, j);
   ys_diag_clear(&d);
   rc = ys_table_write_netcdf(&j->table, j->output, &d);

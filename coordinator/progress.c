@@ -11,6 +11,15 @@
 
 #include "ys__coord.h"
 
+double ys__progress_cpu(void)
+{
+  struct rusage ru;
+  if (getrusage(RUSAGE_SELF, &ru) != 0)
+    return 0;
+  return (double)ru.ru_utime.tv_sec + 1e-6 * (double)ru.ru_utime.tv_usec +
+         (double)ru.ru_stime.tv_sec + 1e-6 * (double)ru.ru_stime.tv_usec;
+}
+
 #define BAR_DT    0.2  /* s between progress bar redraws */
 #define LOG_BURST 3    /* rejections logged per reason before rate limiting */
 #define LOG_EVERY 10.0 /* s between rate-limited reports of one reason */
@@ -217,15 +226,12 @@ void ys__progress_job_summary(coord *c, const cjob *j)
   if (contributors > 1)
     LOG(c, 1, "  job %s: workers idle at the tail (nothing left to hand out) %.3f worker-s, %.1f%%",
         j->job.name, tail, wall > 0 ? 100.0 * tail / (wall * (double)contributors) : 0.0);
-  /* What the coordinator itself took of the CPUs (DDS, checks, journal,
-   * table), since it started: on a host it shares with workers, their loss. */
-  struct rusage ru;
-  if (getrusage(RUSAGE_SELF, &ru) == 0) {
-    const double cpu = (double)ru.ru_utime.tv_sec + 1e-6 * (double)ru.ru_utime.tv_usec +
-                       (double)ru.ru_stime.tv_sec + 1e-6 * (double)ru.ru_stime.tv_usec;
-    LOG(c, 1, "  job %s: coordinator CPU %.3f s since it started (%.1f%% of the job's wall time)",
-        j->job.name, cpu, wall > 0 ? 100.0 * cpu / wall : 0.0);
-  }
+  /* What the coordinator itself took of the CPUs while the job's clock ran
+   * (DDS, checks, journal, table): on a host it shares with workers, their
+   * loss. */
+  if (j->cpu_done >= j->cpu_start && j->cpu_start > 0)
+    LOG(c, 1, "  job %s: coordinator CPU %.3f s (%.1f%% of the job's wall time)", j->job.name,
+        j->cpu_done - j->cpu_start, wall > 0 ? 100.0 * (j->cpu_done - j->cpu_start) / wall : 0.0);
   if (j->journal_path[0] != '\0')
     LOG(c, 1, "  job %s: %u item%s (%" PRIu64 " points) from the journal, %u computed now",
         j->job.name, (unsigned)j->journaled, j->journaled == 1 ? "" : "s", j->points_journaled,

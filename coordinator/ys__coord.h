@@ -122,10 +122,11 @@ typedef struct cjob {
   int done_elsewhere;  /* finished by another coordinator while this one stood by */
   counter rej[RR_COUNT];
   double t_start, t_done, compute;
-  double t_drained;  /* when the last item to hand out was handed out (0: not yet) */
-  int clock_started; /* t_start is the first assignment (until then, the publication) */
-  double slowest;    /* s, longest assignment-to-acceptance time seen */
-  int state;         /* yawsweep_JOB_* */
+  double t_drained;           /* when the last item to hand out was handed out (0: not yet) */
+  double cpu_start, cpu_done; /* this process's CPU seconds at t_start and t_done */
+  int clock_started;          /* t_start is the first assignment (until then, the publication) */
+  double slowest;             /* s, longest assignment-to-acceptance time seen */
+  int state;                  /* yawsweep_JOB_* */
   dds_instance_handle_t job_ih;
   double t_progress;
 } cjob;
@@ -281,6 +282,8 @@ void ys__progress_line(char *buf, size_t n, uint64_t done, uint64_t total, doubl
 void ys__progress_bar_clear(coord *c);
 /* The summary of a finished job, and the per-reason rejection counts. */
 void ys__progress_job_summary(coord *c, const cjob *j);
+/* CPU seconds this process has used (user + system). */
+double ys__progress_cpu(void);
 void ys__progress_log_status_rejections(coord *c);
 
 #endif

@@ -192,24 +192,30 @@ echo
 echo "== cost per point against the number of points (yawsweep run, 2 workers, paper model:"
 echo "   the default sector BEM costs ~2 ms a point and would take ~17 min at 10^6)"
 : >"$work/lin.txt"
-for size in "6 0:0.3:0.15 0:30:30" "55 0:0.4:0.1 0:30:3" "546 -0.2:0.4:0.03 -10:40:2"; do
+# The same (shear, veer) rectangle, sampled more densely, and 61 yaws x 30 gains per pair at
+# every size: the points cost the same on average, so what changes is the service's share.
+for size in "6 -0.2:0.4:0.3 -10:40:50" "55 -0.2:0.4:0.15 -10:40:5" "546 -0.2:0.4:0.03 -10:40:2"; do
   set -- $size
   grid "lin$1" "$2" "$3" "-30:30:1" "0.71:1.3:0.02" "{preset: paper}"
+  probe
   start=$(date +%s.%N)
   run_job "lin$1" "$work/lin$1.yaml" 2
   end=$(date +%s.%N)
   echo "$(fields "$work/lin$1.log") $(echo "$end - $start" | bc)" >>"$work/lin.txt"
 done
-awk '
-  { n++; pts[n] = $5; secs[n] = $7; whole[n] = $9; out[n] = 100 - $2; tail[n] = $3; items[n] = $6 }
-  END {
-    ref = secs[n] / pts[n]
-    for (i = 1; i <= n; i++)
-      printf "%8d points, %4d items: %7.2f s, %6.1f us per point (%.3fx the largest), %.1f%% outside computation (tail %.1f%%); whole command %.2f s (%.1f us per point)\n", pts[i], items[i], secs[i], 1e6 * secs[i] / pts[i], (secs[i] / pts[i]) / ref, out[i], tail[i], whole[i], 1e6 * whole[i] / pts[i]
-  }' "$work/lin.txt"
-echo "(us per point: the job clock, first assignment to the last result, over 2 workers;"
-echo " the whole command adds starting the processes, DDS discovery and writing the table)"
 probe
+awk '
+  { n++; pts[n] = $5; secs[n] = $7; whole[n] = $9; out[n] = 100 - $2; tail[n] = $3; items[n] = $6; comp[n] = $4 }
+  END {
+    ref = secs[n] / pts[n]; cref = comp[n] / pts[n]
+    for (i = 1; i <= n; i++) {
+      printf "%8d points, %4d items: %7.2f s, %6.1f us per point (%.3fx the largest); compute %6.1f us per point (%.3fx);\n", pts[i], items[i], secs[i], 1e6 * secs[i] / pts[i], (secs[i] / pts[i]) / ref, 1e6 * comp[i] / pts[i], (comp[i] / pts[i]) / cref
+      printf "                        %.1f%% of worker wall time outside computation (tail %.1f%%); whole command %.2f s (%.1f us per point)\n", out[i], tail[i], whole[i], 1e6 * whole[i] / pts[i]
+    }
+  }' "$work/lin.txt"
+echo "(us per point: the job clock, first assignment to the last result, over 2 workers; compute:"
+echo " the workers' summed compute time per point, which the machine's load moves (the probes);"
+echo " the whole command adds starting the processes, DDS discovery and writing the table)"
 
 if [ $million -eq 1 ]; then
   echo
