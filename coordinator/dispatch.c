@@ -1,4 +1,6 @@
-/* dispatch.c: handing items to workers, with flow control. A worker
+/* dispatch.c: handing items to workers, with flow control. An item is a
+ * run of whole pairs, or a run of one pair's yaws (with the pair's aligned
+ * reference when the coordinator has it, ys__bus.h's ys__cut). A worker
  * advertises its capacity (compute threads); it gets at most capacity +
  * prefetch items in flight, so that it always has the next item at hand
  * while computing one, and no worker idles while items remain; jobs and
@@ -91,6 +93,7 @@ void ys__dispatch_check_items(coord *c)
               "reassigning, and no new items for that worker until it answers",
               w->id, (unsigned)k, j->job.name, now - it->t_assigned);
         w->suspended = 1;
+        w->t_suspended = now;
       }
       j->timed_out++;
       ys__dispatch_requeue(c, j, k);
@@ -129,8 +132,19 @@ static int assign(coord *c, cjob *j, uint32_t k, int32_t slot)
   a.job_hash = j->hash;
   ys__strlcpy(a.coordinator_id, c->id, sizeof(a.coordinator_id));
   a.seq = ++c->seq;
-  a.pair_begin = k * j->ppi;
-  a.pair_end = a.pair_begin + j->ppi > j->n_pairs ? j->n_pairs : a.pair_begin + j->ppi;
+  const ys__range r = ys__cut_item(&j->cut, k);
+  a.pair_begin = r.pair_begin;
+  a.pair_end = r.pair_end;
+  a.yaw_begin = r.yaw_begin;
+  a.yaw_end = r.yaw_end;
+  /* A yaw run gets its pair's reference when an earlier run of the pair
+   * brought it (or the journal held it): the worker does not solve it again. */
+  yawsweep_Cell ref;
+  if (j->cut.yaws_per_item > 0 && ys__results_table_ref(j, r.pair_begin, &ref)) {
+    a.reference._buffer = &ref;
+    a.reference._length = a.reference._maximum = 1;
+    a.reference._release = false;
+  }
 
   dds_instance_handle_t ih = 0;
   dds_return_t ret = dds_register_instance(c->w_assign, &ih, &a);
@@ -152,6 +166,9 @@ static int assign(coord *c, cjob *j, uint32_t k, int32_t slot)
   if (!j->clock_started) {
     j->clock_started = 1;
     j->t_start = it->t_assigned;
+    j->cpu_start = ys__progress_cpu();
+    ys__rate_start(&j->rate, it->t_assigned);
+    ys__rate_start(&c->rate, it->t_assigned);
   }
   it->att[it->n_att % N_ATTEMPTS].worker = slot;
   it->att[it->n_att % N_ATTEMPTS].seq = a.seq;
@@ -159,7 +176,30 @@ static int assign(coord *c, cjob *j, uint32_t k, int32_t slot)
     it->n_att++;
   w->in_flight++;
   j->in_flight++;
+  if (j->n_retry == 0 && j->next_fresh == j->n_items)
+    j->t_drained = it->t_assigned; /* from now on a worker that runs dry idles */
   return YS_OK;
+}
+
+/* A suspended worker that holds nothing gets items again one item timeout
+ * after it was suspended: it may have lost an assignment rather than hung
+ * (a restarted coordinator's assignment that reached it before the job's
+ * new cut did), and when every worker is suspended nothing else would ever
+ * compute the items left. */
+static void end_suspensions(coord *c, double now)
+{
+  double limit = 0;
+  for (size_t jj = 0; jj < c->n_jobs; jj++)
+    if (c->jobs[jj].state == yawsweep_JOB_RUNNING && item_timeout(c, &c->jobs[jj]) > limit)
+      limit = item_timeout(c, &c->jobs[jj]);
+  for (size_t i = 0; i < c->n_workers; i++) {
+    cworker *w = &c->workers[i];
+    if (w->used && w->alive && w->suspended && w->in_flight == 0 && now - w->t_suspended > limit) {
+      LOG(c, 1, "worker %s: suspended for %.1f s with nothing in flight; giving it items again",
+          w->id, now - w->t_suspended);
+      w->suspended = 0;
+    }
+  }
 }
 
 void ys__dispatch_schedule(coord *c)
@@ -167,6 +207,7 @@ void ys__dispatch_schedule(coord *c)
   if (c->n_workers == 0 || c->n_jobs == 0)
     return;
   double now = ys__now();
+  end_suspensions(c, now);
   for (int progress = 1; progress;) {
     progress = 0;
     for (size_t n = 0; n < c->n_workers; n++) {

@@ -44,6 +44,7 @@ add_library(yawsweep_core_objects OBJECT
   src/table_netcdf.c
   src/table_csv.c
   src/sweep.c
+  src/case_ref.c
   src/lut.c
   src/summary.c
   src/util.c
