@@ -38,7 +38,7 @@ domain=$((150 + $$ % 80))
 
 echo "== machine"
 echo "cpu: $(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2 | sed 's/^ //'), $(nproc) cores," \
-  "$(grep -o -w -m1 avx512f /proc/cpuinfo >/dev/null && echo 'AVX-512 present,') code built for x86-64 baseline (SSE2), -O3, no FMA contraction"
+  "$(grep -o -w -m1 avx512f /proc/cpuinfo >/dev/null && echo 'AVX-512 present,') kernel $("$ys" --version | sed -n 's/^kernel \([a-z0-9]*\).*/\1/p') of the runtime dispatch (generic SSE2, AVX2, AVX-512; no FMA contraction on any)"
 echo
 # summary FILE: points/s and the share of the workers' wall time spent outside
 # computation, from the coordinator's summary line.
@@ -199,18 +199,32 @@ for size in "6 -0.2:0.4:0.3 -10:40:50" "55 -0.2:0.4:0.15 -10:40:5" "546 -0.2:0.4
   set -- $size
   grid "lin$1" "$2" "$3" "-30:30:1" "0.71:1.3:0.02" "{preset: paper}"
   probe
-  start=$(date +%s.%N)
-  run_job "lin$1" "$work/lin$1.yaml" 2
-  end=$(date +%s.%N)
-  echo "$(fields "$work/lin$1.log") $(echo "$end - $start" | bc)" >>"$work/lin.txt"
+  for rep in 1 2 3; do
+    start=$(date +%s.%N)
+    run_job "lin$1_$rep" "$work/lin$1.yaml" 2
+    end=$(date +%s.%N)
+    echo "$(fields "$work/lin$1_$rep.log") $(echo "$end - $start" | bc)" >>"$work/lin.txt"
+  done
 done
 probe
+# Per size, the repeat whose job clock is the median of the three.
 awk '
-  { n++; pts[n] = $5; secs[n] = $7; whole[n] = $9; out[n] = 100 - $2; tail[n] = $3; items[n] = $6; comp[n] = $4 }
+  {
+    k = $5; if (!(k in m)) { order[++n] = k }
+    i = ++m[k]; line[k, i] = $0; secs[k, i] = $7
+  }
   END {
-    ref = secs[n] / pts[n]; cref = comp[n] / pts[n]
+    for (s = 1; s <= n; s++) {
+      k = order[s]; c = m[k]
+      for (i = 1; i <= c; i++) idx[i] = i
+      for (i = 2; i <= c; i++) for (j = i; j > 1 && secs[k, idx[j - 1]] > secs[k, idx[j]]; j--) { t = idx[j]; idx[j] = idx[j - 1]; idx[j - 1] = t }
+      split(line[k, idx[int((c + 1) / 2)]], f, " ")
+      pts[s] = f[5]; sec[s] = f[7]; whole[s] = f[9]; out[s] = 100 - f[2]; tail[s] = f[3]; items[s] = f[6]; comp[s] = f[4]
+      lo[s] = secs[k, idx[1]]; hi[s] = secs[k, idx[c]]; reps[s] = c
+    }
+    ref = sec[n] / pts[n]; cref = comp[n] / pts[n]
     for (i = 1; i <= n; i++) {
-      printf "%8d points, %4d items: %7.2f s, %6.1f us per point (%.3fx the largest); compute %6.1f us per point (%.3fx);\n", pts[i], items[i], secs[i], 1e6 * secs[i] / pts[i], (secs[i] / pts[i]) / ref, 1e6 * comp[i] / pts[i], (comp[i] / pts[i]) / cref
+      printf "%8d points, %4d items: %7.2f s (median of %d: %.2f-%.2f), %6.1f us per point (%.3fx the largest); compute %6.1f us per point (%.3fx);\n", pts[i], items[i], sec[i], reps[i], lo[i], hi[i], 1e6 * sec[i] / pts[i], (sec[i] / pts[i]) / ref, 1e6 * comp[i] / pts[i], (comp[i] / pts[i]) / cref
       printf "                        %.1f%% of worker wall time outside computation (tail %.1f%%); whole command %.2f s (%.1f us per point)\n", out[i], tail[i], whole[i], 1e6 * whole[i] / pts[i]
     }
   }' "$work/lin.txt"
