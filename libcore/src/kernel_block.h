@@ -1,7 +1,7 @@
 /* kernel_block.h: the block functions of the kernels for one block width,
- * included by kernel_impl.h once per width KW (16, then 8), so that a ring
- * of any size runs in full blocks with little padding (24 azimuths: one of
- * 16 and one of 8). KB(name) is name_KW_SUFFIX. */
+ * included by kernel_impl.h once per width KW (16, 8 and 24), so that a ring
+ * of any size runs in full blocks with little padding (24 azimuths: one
+ * block of 24). KB(name) is name_KW_SUFFIX. */
 #define KB3(a, b, c) a##_##b##_##c
 #define KB2(a, b, c) KB3(a, b, c)
 #define KB(name)     KB2(name, KW, YS__KSUFFIX)
