@@ -140,7 +140,8 @@ static int assign(coord *c, cjob *j, uint32_t k, int32_t slot)
   /* A yaw run gets its pair's reference when an earlier run of the pair
    * brought it (or the journal held it): the worker does not solve it again. */
   yawsweep_Cell ref;
-  if (j->cut.yaws_per_item > 0 && ys__results_table_ref(j, r.pair_begin, &ref)) {
+  const int ref_sent = j->cut.yaws_per_item > 0 && ys__results_table_ref(j, r.pair_begin, &ref);
+  if (ref_sent) {
     a.reference._buffer = &ref;
     a.reference._length = a.reference._maximum = 1;
     a.reference._release = false;
@@ -172,6 +173,7 @@ static int assign(coord *c, cjob *j, uint32_t k, int32_t slot)
   }
   it->att[it->n_att % N_ATTEMPTS].worker = slot;
   it->att[it->n_att % N_ATTEMPTS].seq = a.seq;
+  it->att[it->n_att % N_ATTEMPTS].ref_sent = (uint8_t)ref_sent;
   if (it->n_att < UINT8_MAX)
     it->n_att++;
   w->in_flight++;

@@ -31,6 +31,7 @@ const char *const ys__rr_text[RR_COUNT] = {
     "compute time not finite or negative",
     "reference neither finite nor an explicit failure",
     "reference differs from the pair's, bit for bit",
+    "computed with a reference the assignment did not carry",
     "a cell has an unknown status code",
     "a cell is neither finite nor an explicit failure",
 };
@@ -96,10 +97,12 @@ static verdict result_check(coord *c, cjob *j, const yawsweep_Result *r, cworker
     return reject(reason, RR_WORKER);
   const citem *it = &j->items[r->item];
   int32_t slot = (int32_t)(w - c->workers);
-  int assigned = 0;
+  int assigned = 0, ref_sent = 0;
   for (int a = 0; a < N_ATTEMPTS && a < it->n_att; a++)
-    if (it->att[a].worker == slot && it->att[a].seq == r->seq)
+    if (it->att[a].worker == slot && it->att[a].seq == r->seq) {
       assigned = 1;
+      ref_sent = it->att[a].ref_sent;
+    }
   if (!assigned)
     return reject(reason, RR_NOT_ASSIGNED);
   *wout = w;
@@ -112,6 +115,12 @@ static verdict result_check(coord *c, cjob *j, const yawsweep_Result *r, cworker
     return reject(reason, RR_STATUS);
   if (r->reference._length != npairs)
     return reject(reason, RR_REF_LEN);
+  /* A worker computes with a reference given to it only when this
+   * coordinator sent one with that very assignment: anything else came from
+   * a forged assignment, and the table does not yet hold the pair's
+   * reference to compare it with. */
+  if (r->reference_given && !ref_sent)
+    return reject(reason, RR_REF_NOT_SENT);
   if (r->cells._length != ys__range_points(&j->cut, &range))
     return reject(reason, RR_CELL_LEN);
   if (!isfinite(r->compute_seconds) || r->compute_seconds < 0)

@@ -40,6 +40,7 @@ enum {
   RR_TIME,
   RR_REF_VALUE,
   RR_REF_DIFFERS,
+  RR_REF_NOT_SENT,
   RR_CELL_STATUS,
   RR_CELL_VALUE,
   RR_COUNT
@@ -82,6 +83,7 @@ typedef struct citem {
   struct {
     int32_t worker;
     uint64_t seq;
+    uint8_t ref_sent; /* the assignment carried the pair's reference */
   } att[N_ATTEMPTS];
 } citem;
 

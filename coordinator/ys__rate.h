@@ -4,8 +4,9 @@
  * result with the points that result computed; points taken from a journal
  * never enter, so a resumed job's rate is that of the points computed now.
  *
- * The window is the last YS__RATE_WINDOW seconds, but always reaches back
- * over at least YS__RATE_MIN_EVENTS events: when items take longer than the
+ * The window is the last YS__RATE_WINDOW seconds (or the last
+ * YS__RATE_EVENTS results, when more than 400 a second come), but always
+ * reaches back over at least YS__RATE_MIN_EVENTS events: when items take longer than the
  * window, the rate is measured over the last few results instead of falling
  * to zero between them (the old bar showed "0.0 points/s ETA --:--" at 66 %
  * of a job whose items took more than its 10 s window). */
@@ -15,7 +16,7 @@
 #include <stddef.h>
 #include <stdint.h>
 
-#define YS__RATE_EVENTS     256  /* events kept */
+#define YS__RATE_EVENTS     4096 /* events kept */
 #define YS__RATE_WINDOW     10.0 /* s */
 #define YS__RATE_MIN_EVENTS 4    /* events the window always spans */
 

@@ -453,8 +453,12 @@ static void assignment_received(worker *w, const yawsweep_Assignment *a)
     }
   }
   if (it != NULL) {
-    if (it->state != WI_RUNNING)
+    if (it->state != WI_RUNNING) {
+      /* Only the latest assignment's reference counts: one that came with
+       * an earlier assignment of the item is forgotten. */
+      it->have_ref = 0;
       take_reference(it, a);
+    }
     if (it->state == WI_PUBLISHED || it->state == WI_SETTLED) {
       /* Assigned again after we answered: the coordinator did not get (or
        * lost) our answer. Answer again, with the new sequence number: the
@@ -587,6 +591,7 @@ static void compute_item(worker *w, witem *it)
   yawsweep_Cell *refs = calloc(npairs ? npairs : 1, sizeof(*refs));
   ys_cell *tmp = calloc(ppp, sizeof(*tmp));
   int32_t status = YS_OK;
+  int given_used = 0; /* a yaw run computed with its assignment's reference */
 
   if (w->o->item_delay > 0)
     ys__sleep(w->o->item_delay);
@@ -639,6 +644,7 @@ static void compute_item(worker *w, witem *it)
         } else {
           w->refs_kept += kept;
           w->refs_given += !kept;
+          given_used |= !kept;
         }
         pthread_mutex_unlock(&w->lock);
       }
@@ -665,6 +671,7 @@ static void compute_item(worker *w, witem *it)
   r.yaw_end = it->yaw_end;
   r.status = status;
   r.compute_seconds = dt;
+  r.reference_given = given_used != 0;
   if (status == YS_OK) {
     r.reference._buffer = refs;
     r.reference._length = r.reference._maximum = npairs;

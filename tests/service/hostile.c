@@ -8,9 +8,10 @@
  *   not given, and its sequence number on another item), a sequence number
  *   from before the coordinator started, wrong cell and reference counts,
  *   NaN and infinity without a failure status, an unknown cell status, a
- *   reference one bit off the pair's (sent once the coordinator holds it), a
- *   NaN compute time, a failure status with values; and two replays of a
- *   genuine result (duplicates);
+ *   reference one bit off the pair's (sent once the coordinator holds it), an
+ *   answer computed with a reference its assignment did not carry, a NaN
+ *   compute time, a failure status with values; and two replays of a genuine
+ *   result (duplicates);
  *
  *   statuses: wrong protocol, unprintable id and version, pid -1, unknown
  *   state, capacity 0 and 100000, load above capacity, NaN heartbeat period,
@@ -38,6 +39,10 @@
  * TableChunk must be refused by DDS Security
  * (DDS_RETCODE_NOT_ALLOWED_BY_SECURITY); exit 0 when all four were, 1 when any was allowed (it then
  * publishes a forged job ID and a forged table ID, so that the test sees the harm).
+ *
+ * With --forge-references (forged_reference.sh) it republishes, for --timeout
+ * seconds, every assignment of the job that carries no reference with a
+ * made-up one; exit 0 once it forged any.
  *
  * With --blind (security.sh, unsecured) it cannot learn anything from a
  * secured bus, so it sends what it can guess for job ID for --timeout
@@ -299,6 +304,45 @@ static int blind_main(const char *job_id, double timeout)
   return 0;
 }
 
+/* --forge-references: for --timeout seconds, every assignment of the job
+ * that carries no reference (a pair's first yaw run, or a whole pair) is
+ * published again, same key and sequence number, with a made-up reference,
+ * as a forger posing as the coordinator would; the workers then compute
+ * with it. Prints how many it forged. */
+static int forge_refs_main(const char *job_id, double timeout)
+{
+  yawsweep_Cell fake;
+  memset(&fake, 0, sizeof(fake));
+  fake.power_ratio = fake.rotor_speed_ratio = fake.torque_ratio = fake.thrust_ratio = 1.0;
+  fake.omega = 1.0;
+  fake.power = fake.torque = 1.0e6;
+  fake.thrust = 3.0e5;
+  unsigned forged = 0;
+  const double t_end = ys__now() + timeout;
+  while (ys__now() < t_end) {
+    void *buf[64] = {NULL};
+    dds_sample_info_t si[64];
+    const int n = dds_take(r_assign, buf, si, 64, 64);
+    for (int i = 0; i < n; i++) {
+      const yawsweep_Assignment *a = buf[i];
+      if (!si[i].valid_data || si[i].instance_state != DDS_ALIVE_INSTANCE_STATE ||
+          strcmp(a->job_id, job_id) != 0 || a->reference._length != 0)
+        continue;
+      yawsweep_Assignment f = *a;
+      f.reference._buffer = &fake;
+      f.reference._length = f.reference._maximum = 1;
+      f.reference._release = false;
+      if (dds_write(w_assign, &f) >= 0)
+        forged++;
+    }
+    if (n > 0)
+      dds_return_loan(r_assign, buf, n);
+    ys__sleep(0.01);
+  }
+  printf("hostile: forged the reference of %u assignments\n", forged);
+  return forged > 0 ? 0 : 1;
+}
+
 /* --refuse: a job the worker cannot take, then an assignment of it. */
 static int refuse_main(const char *job_id, const char *worker_id, double timeout)
 {
@@ -346,16 +390,19 @@ int main(int argc, char **argv)
   ys__dds_opts_init(&o);
   const char *job_id = NULL, *refuse_worker = NULL;
   double timeout = 20;
-  int forge = 0, blind = 0;
+  int forge = 0, blind = 0, forge_refs = 0;
   o.role = "worker";
   for (int i = 1; i < argc; i++) {
     if (strcmp(argv[i], "--forge") == 0)
       forge = 1;
     else if (strcmp(argv[i], "--blind") == 0)
       blind = 1;
+    else if (strcmp(argv[i], "--forge-references") == 0)
+      forge_refs = 1;
   }
   for (int i = 1; i + 1 < argc; i += 2) {
-    if (strcmp(argv[i], "--forge") == 0 || strcmp(argv[i], "--blind") == 0) {
+    if (strcmp(argv[i], "--forge") == 0 || strcmp(argv[i], "--blind") == 0 ||
+        strcmp(argv[i], "--forge-references") == 0) {
       i--;
       continue;
     }
@@ -413,6 +460,8 @@ int main(int argc, char **argv)
 
   if (refuse_worker != NULL)
     return refuse_main(job_id, refuse_worker, timeout);
+  if (forge_refs)
+    return forge_refs_main(job_id, timeout);
 
   /* The ghost is on the bus before the coordinator hands anything out. */
   ghost_heartbeat();
@@ -514,6 +563,14 @@ int main(int argc, char **argv)
   r = base;
   r.reference._length = 0;
   put_result(&r, "without its reference");
+  /* The first assignments of a job carry no reference (the coordinator
+   * holds none yet): an answer computed "with the reference the assignment
+   * carried" followed a forged assignment. */
+  if (a->reference._length != 0)
+    die("the first assignment seen carried a reference: pick another");
+  r = base;
+  r.reference_given = true;
+  put_result(&r, "computed with a reference its assignment did not carry");
   cells[1].power_ratio = NAN;
   r = base;
   put_result(&r, "with a NaN cell and status 0");

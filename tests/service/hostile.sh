@@ -2,7 +2,8 @@
 # sends garbage results (other job, wrong hash, item out of range, wrong pair
 # or yaw range, unknown worker, assignments never made, stale sequence
 # number, wrong lengths, NaN, infinity, unknown status codes, a reference one
-# bit off the pair's, replays) and fake worker
+# bit off the pair's, an answer computed with a reference its assignment did
+# not carry, replays) and fake worker
 # statuses (implausible values, an id of a live worker, and a ghost that takes
 # items and never answers), and an assignment outside the grid to a real
 # worker (ignored by it). The table is the same bits as a clean
@@ -56,6 +57,7 @@ check_result 1 "item out of range"
 check_result 1 "pair range does not match the item"
 check_result 1 "yaw range does not match the item"
 check_result 1 "reference differs from the pair's, bit for bit"
+check_result 1 "computed with a reference the assignment did not carry"
 check_result 1 "from an unknown worker"
 check_result 2 "item was not assigned to that worker"
 check_result 1 "answers an assignment older than this coordinator"
@@ -67,8 +69,8 @@ check_result 1 "reference neither finite nor an explicit failure"
 check_result 1 "a cell has an unknown status code"
 check_result 1 "a cell is neither finite nor an explicit failure"
 expect_line coord.log "points in 27 items \(each pair in 3 runs of up to 2 yaws\)"
-expect_line coord.log "; [0-9]+ duplicate, 16 rejected; table"
-expect_line status.log ", 16 rejected, [0-9]+ duplicate"
+expect_line coord.log "; [0-9]+ duplicate, 17 rejected; table"
+expect_line status.log ", 17 rejected, [0-9]+ duplicate"
 DUP=$(sed -n 's/.*; \([0-9][0-9]*\) duplicate, .*/\1/p' coord.log | tail -n 1)
 [ "${DUP:-0}" -ge 2 ] || fail "the two replays were not both counted as duplicates ($DUP)"
 expect_line coord.log "  1 result for jobs of other coordinators ignored"
