@@ -357,6 +357,12 @@ static int failed_rc(int32_t status)
 
 /* ---- multilinear ----------------------------------------------------------- */
 
+#if defined(__GNUC__)
+#define YS_PREFETCH(p) __builtin_prefetch(p)
+#else
+#define YS_PREFETCH(p) ((void)(p))
+#endif
+
 static int eval_linear(const ys_lut *l, const size_t *i, const double *t, ys_lut_result *out)
 {
   size_t off[4][2];
@@ -369,6 +375,15 @@ static int eval_linear(const ys_lut *l, const size_t *i, const double *t, ys_lut
     off[a][1] = off[a][0] + l->stride[a];
     wt[a][1] = t[a];
   }
+  /* Every corner's cache line requested before the first is used: in a
+   * large table each is a miss, and they overlap instead of queueing. */
+  for (int b0 = 0; b0 < m[0]; b0++)
+    for (int b1 = 0; b1 < m[1]; b1++)
+      for (int b2 = 0; b2 < m[2]; b2++) {
+        const lut_cell *c = &l->cells[off[0][b0] + off[1][b1] + off[2][b2] + off[3][0]];
+        YS_PREFETCH(c);
+        YS_PREFETCH(c + m[3] - 1);
+      }
   double v0 = 0.0, v1 = 0.0, v2 = 0.0, v3 = 0.0;
   uint32_t flags = 0;
   int32_t bad = 0;
