@@ -111,10 +111,10 @@ int ys_table_set_yaws(ys_table *t, size_t is, size_t iv, size_t yaw_begin, size_
     return YS_ERR_RANGE;
   const size_t i0 = ys_table_index(t, is, iv, yaw_begin, 0);
   const size_t n = (yaw_end - yaw_begin) * t->n_gain;
-  memmove(&t->cells[i0], cells, n * sizeof(ys_cell));
+  memmove(&t->cells[i0], cells, n * sizeof(ys_cell)); /* cells may be the table's own */
   memset(&t->filled[i0], 1, n);
-  /* The same stores as ys_table_set_pair(), so that a pair stored in
-   * pieces is the table a pair stored whole is. */
+  /* ys_table_set_pair() is the whole run: a pair stored in pieces is the
+   * table a pair stored whole is. */
   const size_t r = is * t->n_veer + iv;
   t->ref_omega[r] = ref->omega;
   t->ref_power[r] = ref->power;

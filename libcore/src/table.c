@@ -7,6 +7,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "yawsweep/sweep.h"
 #include "yawsweep/table.h"
 #include "ys__table.h"
 
@@ -111,21 +112,8 @@ int ys_table_init(ys_table *t, const ys_job *job)
 
 int ys_table_set_pair(ys_table *t, size_t is, size_t iv, const ys_cell *cells, const ys_cell *ref)
 {
-  if (t == NULL || cells == NULL || ref == NULL)
-    return YS_ERR_INVAL;
-  if (is >= t->n_shear || iv >= t->n_veer)
-    return YS_ERR_RANGE;
-  const size_t i0 = ys_table_index(t, is, iv, 0, 0), n = t->n_yaw * t->n_gain;
-  memmove(&t->cells[i0], cells, n * sizeof(ys_cell)); /* cells may be the table's own */
-  memset(&t->filled[i0], 1, n);
-  const size_t r = is * t->n_veer + iv;
-  t->ref_omega[r] = ref->omega;
-  t->ref_power[r] = ref->power;
-  t->ref_torque[r] = ref->torque;
-  t->ref_thrust[r] = ref->thrust;
-  t->ref_status[r] = ref->status;
-  t->ref_flags[r] = ref->flags;
-  return YS_OK;
+  /* The whole run of the pair's yaws (cells may be the table's own). */
+  return t == NULL ? YS_ERR_INVAL : ys_table_set_yaws(t, is, iv, 0, t->n_yaw, cells, ref);
 }
 
 size_t ys_table_filled_count(const ys_table *t)
