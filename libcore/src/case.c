@@ -10,6 +10,7 @@
 
 #include "ys__case.h"
 #include "ys__kmath.h"
+#include "ys__rotor.h"
 
 static int set_yaw(ys_case *c, double yaw)
 {
@@ -18,8 +19,8 @@ static int set_yaw(ys_case *c, double yaw)
   c->field_valid = 0;
   ys__grid_forget(c);
   int rc = c->m.induction == YS_INDUCTION_SECTOR
-               ? ys_rotor_field_sector(c->rt, &c->p, yaw, c->field, &c->skew)
-               : ys_rotor_field(c->rt, &c->p, yaw, c->field);
+               ? ys__rotor_field_sector_at(c->rt, c->prof_s, c->prof_da, yaw, c->field, &c->skew)
+               : ys__rotor_field_at(c->rt, c->prof_s, c->prof_da, yaw, c->field);
   if (rc != YS_OK)
     return rc;
   c->field_yaw = yaw;
@@ -214,10 +215,13 @@ int ys__case_new(const ys_rotor *rotor, double k0, const ys_model *m, const ys_p
   c->radius = ys_rotor_tip_radius(rotor);
   c->bem_tsr = NAN;
   const size_t nr = ys_rotor_n_radial(rotor);
+  const size_t ne = nr * ys_rotor_n_azimuth(rotor);
   c->field = malloc(ys_rotor_field_len(rotor) * sizeof(double));
+  c->prof_s = malloc(ne * sizeof(double));
+  c->prof_da = malloc(ne * sizeof(double));
   c->a = calloc(nr, sizeof(double));
   c->ap = calloc(nr, sizeof(double));
-  if (!c->field || !c->a || !c->ap) {
+  if (!c->field || !c->prof_s || !c->prof_da || !c->a || !c->ap) {
     rc = YS_ERR_NOMEM;
     goto fail;
   }
@@ -225,6 +229,7 @@ int ys__case_new(const ys_rotor *rotor, double k0, const ys_model *m, const ys_p
     goto fail;
   if ((rc = ys_profile_copy(&c->p, p)) != YS_OK)
     goto fail;
+  ys__rotor_samples(rotor, &c->p, c->prof_s, c->prof_da);
   if (m->induction == YS_INDUCTION_CONSTANT)
     for (size_t j = 0; j < nr; j++)
       c->a[j] = m->induction_a;
@@ -287,6 +292,8 @@ void ys_case_destroy(ys_case *c)
   ys_profile_free(&c->p);
   ys_sector_work_destroy(c->sec);
   free(c->field);
+  free(c->prof_s);
+  free(c->prof_da);
   free(c->a);
   free(c->ap);
   free(c);

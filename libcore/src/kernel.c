@@ -127,6 +127,31 @@ static void lerp_at(const double *al, const double *v, size_t n, double x, doubl
 #define KP_MAX_BINS (1 << 20)
 #define KP_SAME     1e-12
 
+static int kp_by_bin(ys__kpolar *p)
+{
+  const size_t nb = (size_t)p->n_bins + 1;
+  p->split = malloc(nb * sizeof(double));
+  p->coef = malloc(8 * nb * sizeof(double));
+  if (p->split == NULL || p->coef == NULL)
+    return YS_ERR_NOMEM;
+  const int64_t last = p->n - 2;
+  for (size_t b = 0; b < nb; b++) {
+    const int64_t s0 = p->start[b];
+    /* the row is s0 below alpha[s0 + 1], s0 + 1 from there, never past the
+     * last segment */
+    p->split[b] = s0 + 1 <= last ? p->alpha[s0 + 1] : INFINITY;
+    for (int h = 0; h < 2; h++) {
+      const int64_t seg = s0 + h <= last ? s0 + h : last;
+      double *c = p->coef + 8 * b + 4 * (size_t)h;
+      c[0] = p->cl0[seg];
+      c[1] = p->cl1[seg];
+      c[2] = p->cd0[seg];
+      c[3] = p->cd1[seg];
+    }
+  }
+  return YS_OK;
+}
+
 static int kp_bins(ys__kpolar *p)
 {
   const double span = p->a1 - p->a0;
@@ -153,7 +178,7 @@ static int kp_bins(ys__kpolar *p)
     }
     p->scan = most;
     if (most <= YS__KP_SCAN)
-      return YS_OK;
+      return kp_by_bin(p);
     if (nb >= KP_MAX_BINS)
       return YS_ERR_RANGE;
   }
@@ -250,6 +275,8 @@ void ys__kpolar_free(ys__kpolar *p)
   free(p->cd0);
   free(p->cd1);
   free(p->start);
+  free(p->split);
+  free(p->coef);
   memset(p, 0, sizeof(*p));
 }
 

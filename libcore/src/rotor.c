@@ -303,30 +303,63 @@ size_t ys_rotor_field_len(const ys_rotor *rt)
   return 2 * rt->n_radial * rt->n_azimuth;
 }
 
-int ys_rotor_field(const ys_rotor *rt, const ys_profile *p, double yaw, double *field)
+void ys__rotor_samples(const ys_rotor *rt, const ys_profile *p, double *s, double *dalpha)
 {
   const size_t nr = rt->n_radial, nt = rt->n_azimuth;
-  double *ax = field, *tg = field + nr * nt;
-  for (size_t j = 0; j < nr; j++) {
-    const double r = rt->st[j].r;
+  for (size_t j = 0; j < nr; j++)
     for (size_t k = 0; k < nt; k++) {
-      const double z = rt->z_hub + r * rt->cos_th[k];
-      double s, dalpha;
-      ys_profile_eval(p, rt->z_hub, rt->r_tip, z, &s, &dalpha);
-      /* Local misalignment gamma_z = alpha(z) - beta = gamma + (alpha(z) -
-       * alpha(z_h)); wind vector of Kragh & Hansen (2014) / the paper's
-       * Eq. for v_wind, without tilt. */
-      const double gz = yaw + dalpha;
-      double s1, c1, s2, c2;
-      km_sincos(gz * rt->sin_th[k], &s1, &c1);
-      km_sincos(gz * rt->cos_th[k], &s2, &c2);
-      const double vax = s * c1 * c2;
-      const double vtg = s * c1 * s2;
-      if (!isfinite(vax) || !isfinite(vtg))
-        return YS_ERR_NONFINITE;
-      ax[j * nt + k] = vax;
-      tg[j * nt + k] = vtg;
+      const double z = rt->z_hub + rt->st[j].r * rt->cos_th[k];
+      ys_profile_eval(p, rt->z_hub, rt->r_tip, z, &s[j * nt + k], &dalpha[j * nt + k]);
     }
+}
+
+/* The paper's field of ring j from its profile samples s, dalpha (nt). */
+static int field_ring(const ys_rotor *rt, size_t j, const double *s, const double *dalpha,
+                      double yaw, double *field)
+{
+  const size_t nr = rt->n_radial, nt = rt->n_azimuth;
+  double *ax = field + j * nt, *tg = field + nr * nt + j * nt;
+  for (size_t k = 0; k < nt; k++) {
+    /* Local misalignment gamma_z = alpha(z) - beta = gamma + (alpha(z) -
+     * alpha(z_h)); wind vector of Kragh & Hansen (2014) / the paper's
+     * Eq. for v_wind, without tilt. */
+    const double gz = yaw + dalpha[k];
+    double s1, c1, s2, c2;
+    km_sincos(gz * rt->sin_th[k], &s1, &c1);
+    km_sincos(gz * rt->cos_th[k], &s2, &c2);
+    const double vax = s[k] * c1 * c2;
+    const double vtg = s[k] * c1 * s2;
+    if (!isfinite(vax) || !isfinite(vtg))
+      return YS_ERR_NONFINITE;
+    ax[k] = vax;
+    tg[k] = vtg;
+  }
+  return YS_OK;
+}
+
+int ys__rotor_field_at(const ys_rotor *rt, const double *s, const double *dalpha, double yaw,
+                       double *field)
+{
+  const size_t nt = rt->n_azimuth;
+  for (size_t j = 0; j < rt->n_radial; j++) {
+    const int rc = field_ring(rt, j, s + j * nt, dalpha + j * nt, yaw, field);
+    if (rc != YS_OK)
+      return rc;
+  }
+  return YS_OK;
+}
+
+int ys_rotor_field(const ys_rotor *rt, const ys_profile *p, double yaw, double *field)
+{
+  const size_t nt = rt->n_azimuth;
+  double s[YS_MAX_N_AZIMUTH], dalpha[YS_MAX_N_AZIMUTH];
+  for (size_t j = 0; j < rt->n_radial; j++) {
+    for (size_t k = 0; k < nt; k++)
+      ys_profile_eval(p, rt->z_hub, rt->r_tip, rt->z_hub + rt->st[j].r * rt->cos_th[k], &s[k],
+                      &dalpha[k]);
+    const int rc = field_ring(rt, j, s, dalpha, yaw, field);
+    if (rc != YS_OK)
+      return rc;
   }
   return YS_OK;
 }

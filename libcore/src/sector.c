@@ -87,42 +87,79 @@ size_t ys_sector_work_bracketed(const ys_sector_work *w, size_t *solved)
   return w->n_bracketed;
 }
 
+/* The sector BEM's field of ring j from its profile samples u, dalpha
+ * (nt); adds the ring's sums of the axial and cross-flow speeds. */
+static int field_ring(const ys_rotor *rt, size_t j, const double *u, const double *dalpha,
+                      double yaw, double *field, double *row_x, double *row_y)
+{
+  const size_t nr = rt->n_radial, nt = rt->n_azimuth;
+  double *vx = field + j * nt, *vy = field + nr * nt + j * nt;
+  double sx = 0.0, sy = 0.0;
+  for (size_t k = 0; k < nt; k++) {
+    /* gamma_z = gamma + alpha(z) - alpha(z_h). The wind resolved normal to
+     * the rotor and along the blade's motion; the radial component, which
+     * the momentum balance of an annulus does not see, is dropped. */
+    const double gz = yaw + dalpha[k];
+    double sg, cg;
+    km_sincos(gz, &sg, &cg);
+    const double cx = u[k] * cg, cy = u[k] * sg;
+    if (!isfinite(cx) || !isfinite(cy))
+      return YS_ERR_NONFINITE;
+    vx[k] = cx;
+    vy[k] = cy * rt->cos_th[k];
+    sx += cx;
+    sy += cy;
+  }
+  *row_x = sx;
+  *row_y = sy;
+  return YS_OK;
+}
+
+/* The wake skew angle chi_0 of the rotor: the angle between the rotor axis
+ * and the disk-averaged wind (area weights r dr), signed like gamma
+ * (positive when the cross-flow runs toward theta = +90 deg). */
+static double skew_of(double sum_x, double sum_y)
+{
+  return km_atan2(sum_y, sum_x);
+}
+
+int ys__rotor_field_sector_at(const ys_rotor *rt, const double *u, const double *dalpha, double yaw,
+                              double *field, double *skew)
+{
+  const size_t nt = rt->n_azimuth;
+  double sum_x = 0.0, sum_y = 0.0;
+  for (size_t j = 0; j < rt->n_radial; j++) {
+    double row_x, row_y;
+    const int rc = field_ring(rt, j, u + j * nt, dalpha + j * nt, yaw, field, &row_x, &row_y);
+    if (rc != YS_OK)
+      return rc;
+    sum_x += rt->st[j].r * rt->st[j].dr * row_x;
+    sum_y += rt->st[j].r * rt->st[j].dr * row_y;
+  }
+  if (skew)
+    *skew = skew_of(sum_x, sum_y);
+  return YS_OK;
+}
+
 int ys_rotor_field_sector(const ys_rotor *rt, const ys_profile *p, double yaw, double *field,
                           double *skew)
 {
-  const size_t nr = rt->n_radial, nt = rt->n_azimuth;
-  double *vx = field, *vy = field + nr * nt;
+  const size_t nt = rt->n_azimuth;
+  double u[YS_MAX_N_AZIMUTH], dalpha[YS_MAX_N_AZIMUTH];
   double sum_x = 0.0, sum_y = 0.0;
-  for (size_t j = 0; j < nr; j++) {
+  for (size_t j = 0; j < rt->n_radial; j++) {
     const ys__station *s = &rt->st[j];
-    double row_x = 0.0, row_y = 0.0;
-    for (size_t k = 0; k < nt; k++) {
-      const double z = rt->z_hub + s->r * rt->cos_th[k];
-      double u, dalpha;
-      ys_profile_eval(p, rt->z_hub, rt->r_tip, z, &u, &dalpha);
-      /* gamma_z = gamma + alpha(z) - alpha(z_h). The wind resolved normal to
-       * the rotor and along the blade's motion; the radial component, which
-       * the momentum balance of an annulus does not see, is dropped. */
-      const double gz = yaw + dalpha;
-      double sg, cg;
-      km_sincos(gz, &sg, &cg);
-      const double cx = u * cg, sy = u * sg;
-      if (!isfinite(cx) || !isfinite(sy))
-        return YS_ERR_NONFINITE;
-      vx[j * nt + k] = cx;
-      vy[j * nt + k] = sy * rt->cos_th[k];
-      row_x += cx;
-      row_y += sy;
-    }
-    /* Area weights r dr for the disk average. */
+    for (size_t k = 0; k < nt; k++)
+      ys_profile_eval(p, rt->z_hub, rt->r_tip, rt->z_hub + s->r * rt->cos_th[k], &u[k], &dalpha[k]);
+    double row_x, row_y;
+    const int rc = field_ring(rt, j, u, dalpha, yaw, field, &row_x, &row_y);
+    if (rc != YS_OK)
+      return rc;
     sum_x += s->r * s->dr * row_x;
     sum_y += s->r * s->dr * row_y;
   }
-  /* The wake skew angle chi_0 of the rotor: the angle between the rotor axis
-   * and the disk-averaged wind, signed like gamma (positive when the
-   * cross-flow runs toward theta = +90 deg). */
   if (skew)
-    *skew = km_atan2(sum_y, sum_x);
+    *skew = skew_of(sum_x, sum_y);
   return YS_OK;
 }
 

@@ -36,7 +36,8 @@ struct ys_case {
   ys_model m;
   ys_profile p;
   double k0, pitch, radius;
-  double *field; /* inflow of the yaw in field_yaw (paper or sector layout) */
+  double *prof_s, *prof_da; /* the profile at every element (ys__rotor_samples) */
+  double *field;            /* inflow of the yaw in field_yaw (paper or sector layout) */
   double field_yaw;
   int field_valid;
   double skew;         /* sector BEM: wake skew angle chi_0 of the field, rad */

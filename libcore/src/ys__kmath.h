@@ -81,6 +81,28 @@ static const double KM_EXPM1[12] = {
 #define KM_H11(c, z, i) ((c)[i] + (z)*KM_H10(c, z, (i) + 1))
 #define KM_H12(c, z, i) ((c)[i] + (z)*KM_H11(c, z, (i) + 1))
 
+/* exp's polynomial c[0] + r (c[1] + r T(r)), T of the 10 coefficients
+ * c[2..11] by Estrin's scheme: a dependency chain of 6 multiply-adds instead
+ * of Horner's 11; the two outer steps keep Horner's rounding where it
+ * matters most. */
+static inline double km_exp_poly(const double *c, double r)
+{
+  const double r2 = r * r, r4 = r2 * r2, r8 = r4 * r4;
+  const double p23 = c[2] + r * c[3], p45 = c[4] + r * c[5], p67 = c[6] + r * c[7];
+  const double p89 = c[8] + r * c[9], pab = c[10] + r * c[11];
+  const double p25 = p23 + r2 * p45, p69 = p67 + r2 * p89;
+  const double t = (p25 + r4 * p69) + r8 * pab;
+  return c[0] + r * (c[1] + r * t);
+}
+
+/* Estrin's scheme for 6 coefficients. */
+static inline double km_estrin6(const double *c, double z)
+{
+  const double z2 = z * z, z4 = z2 * z2;
+  const double p01 = c[0] + z * c[1], p23 = c[2] + z * c[3], p45 = c[4] + z * c[5];
+  return (p01 + z2 * p23) + z4 * p45;
+}
+
 /* atan2(y, x) in [-pi, pi]; atan2(0, 0) = 0. The ratio of the smaller to
  * the larger magnitude is reduced to |t| <= tan(pi/8) with one division
  * (t or (t - 1)/(t + 1)), then atan(t) = t + t z P(z). */
@@ -93,7 +115,16 @@ static inline double km_atan2(double y, double x)
   const double n2 = hi ? num - den : num, d2 = hi ? num + den : den;
   const double t = n2 / (d2 > 0.0 ? d2 : 1.0); /* 0 / 1 when x = y = 0 */
   const double z = t * t;
-  double r = t + t * z * KM_H11(KM_ATAN, z, 0);
+  /* P(z) by Estrin's scheme (pairs, then pairs of pairs): a dependency
+   * chain of 5 multiply-adds instead of Horner's 10 */
+  const double z2 = z * z, z4 = z2 * z2, z8 = z4 * z4;
+  const double p01 = KM_ATAN[0] + z * KM_ATAN[1], p23 = KM_ATAN[2] + z * KM_ATAN[3];
+  const double p45 = KM_ATAN[4] + z * KM_ATAN[5], p67 = KM_ATAN[6] + z * KM_ATAN[7];
+  const double p89 = KM_ATAN[8] + z * KM_ATAN[9];
+  const double p03 = p01 + z2 * p23, p47 = p45 + z2 * p67;
+  const double p8a = p89 + z2 * KM_ATAN[10];
+  const double p07 = p03 + z4 * p47;
+  double r = t + t * z * (p07 + z8 * p8a);
   r = hi ? (KM_PI_4 + r) + KM_PI_4_LO : r;
   r = swap ? (KM_PI_2 - r) + KM_PI_2_LO : r;
   r = x < 0.0 ? (KM_PI - r) + KM_PI_LO : r;
@@ -130,8 +161,8 @@ static inline void km_sincos(double x, double *s, double *c)
   const uint64_t q = km_bits(t) & 3;
   const double r = ((x - fn * KM_PIO2_1) - fn * KM_PIO2_2) - fn * KM_PIO2_3;
   const double z = r * r;
-  const double sr = r + r * z * KM_H6(KM_SIN, z, 0);
-  const double cr = (1.0 - 0.5 * z) + z * z * KM_H6(KM_COS, z, 0);
+  const double sr = r + r * z * km_estrin6(KM_SIN, z);
+  const double cr = (1.0 - 0.5 * z) + z * z * km_estrin6(KM_COS, z);
   const double s1 = (q & 1) ? cr : sr, c1 = (q & 1) ? sr : cr;
   *s = (q & 2) ? -s1 : s1;
   *c = ((q + 1) & 2) ? -c1 : c1;
@@ -145,7 +176,7 @@ static inline double km_exp_neg(double x)
   const double t = xc * KM_LOG2E + KM_SHIFT;
   const double fk = t - KM_SHIFT;
   const double r = (xc - fk * KM_LN2_HI) - fk * KM_LN2_LO;
-  const double p = KM_H12(KM_EXP, r, 0);
+  const double p = km_exp_poly(KM_EXP, r);
   const double scale = km_from_bits((km_bits(t) + 1023) << 52);
   return x < -708.0 ? 0.0 : p * scale;
 }
@@ -158,7 +189,7 @@ static inline double km_exp(double x)
   const double t = xc * KM_LOG2E + KM_SHIFT;
   const double fk = t - KM_SHIFT;
   const double r = (xc - fk * KM_LN2_HI) - fk * KM_LN2_LO;
-  const double p = KM_H12(KM_EXP, r, 0);
+  const double p = km_exp_poly(KM_EXP, r);
   const double scale = km_from_bits((km_bits(t) + 1023) << 52);
   return x < -708.0 ? 0.0 : p * scale;
 }

@@ -46,18 +46,12 @@ YS__INLINE void ys__kp_eval(const ys__kpolar *p, double aoa, double *cl, double 
   ys__kidx b = (ys__kidx)((x - p->a0) * p->inv_h);
   b = b > p->n_bins ? p->n_bins : b;
   /* restrict: the tables are read only, so a gather from them never
-   * depends on a lane's store (the vectoriser must know). */
-  const double *restrict al = p->alpha;
-  const int64_t *restrict start = p->start;
-  const ys__kidx s0 = (ys__kidx)start[b];
-  /* At most one row starts inside a bin: the row is s0 or the next, never
-   * past the last segment n - 2 (s0 + 1 is a row). */
-  const ys__kidx last = p->n - 2;
-  ys__kidx seg = s0 + (al[s0 + 1] <= x);
-  seg = seg < last ? seg : last;
-  const double *restrict c0 = p->cl0, *restrict c1 = p->cl1;
-  const double *restrict d0 = p->cd0, *restrict d1 = p->cd1;
-  const double c_l = c0[seg] + x * c1[seg], c_d = d0[seg] + x * d1[seg];
+   * depends on a lane's store (the vectoriser must know). The bin's split
+   * angle picks the row (at most one row starts inside a bin), then its
+   * four coefficients sit in one cache line. */
+  const double *restrict split = p->split, *restrict coef = p->coef;
+  const ys__kidx ci = 8 * b + 4 * (ys__kidx)(split[b] <= x);
+  const double c_l = coef[ci] + x * coef[ci + 1], c_d = coef[ci + 2] + x * coef[ci + 3];
   /* 0, or NaN for a NaN (or infinite) angle: arithmetic, not a select,
    * so that no lane's lookup becomes conditional. */
   const double poison = aoa - aoa;

@@ -64,6 +64,19 @@ void ys__station_kernel(const ys__station *s, double pitch, ys__kstation *out);
  *         solves by bracketing) */
 const ys__ktable *ys__rotor_tables_get(const ys_rotor *rt, double pitch, const ys__kcfg *cfg);
 
+/* The inflow profile at every element (index j * n_azimuth + k): speed
+ * ratio u(z)/u(z_h) in s and veer alpha(z) - alpha(z_h) in dalpha, each
+ * n_radial * n_azimuth. They do not depend on the yaw, so a case samples
+ * its profile once and builds every yaw's field from them. */
+void ys__rotor_samples(const ys_rotor *rt, const ys_profile *p, double *s, double *dalpha);
+/* ys_rotor_field() and ys_rotor_field_sector() from samples of
+ * ys__rotor_samples(): the same values.
+ * @retval YS_OK, YS_ERR_NONFINITE */
+int ys__rotor_field_at(const ys_rotor *rt, const double *s, const double *dalpha, double yaw,
+                       double *field);
+int ys__rotor_field_sector_at(const ys_rotor *rt, const double *s, const double *dalpha, double yaw,
+                              double *field, double *skew);
+
 /* C_L, C_D of station s at angle of attack aoa (rad, any value: wrapped to
  * [-pi, pi) first). */
 void ys__station_coeffs(const ys_rotor *rotor, const ys__station *s, double aoa, double *cl,
