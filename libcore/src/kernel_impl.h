@@ -9,6 +9,58 @@
 
 #include "ys__kresid.h"
 
+#if defined(__AVX512F__) || defined(__AVX2__)
+#include <immintrin.h>
+#endif
+
+/* The four coefficients of the rows ci[0 .. n - 1] (n a multiple of 8),
+ * transposed into r0 .. r3: data movement only, the same values on every
+ * path. With AVX-512, eight 32-byte loads and a transpose in registers
+ * instead of four gathers. */
+static inline void ys__krows(const double *restrict coef, const ys__kidx *ci, int n,
+                             double *restrict r0, double *restrict r1, double *restrict r2,
+                             double *restrict r3)
+{
+#if defined(__AVX512F__)
+  const __m512i lo = _mm512_set_epi64(13, 12, 5, 4, 9, 8, 1, 0);
+  const __m512i hi = _mm512_set_epi64(15, 14, 7, 6, 11, 10, 3, 2);
+  for (int g = 0; g < n; g += 8) {
+    const __m512d a0 = _mm512_insertf64x4(_mm512_castpd256_pd512(_mm256_loadu_pd(coef + ci[g])),
+                                          _mm256_loadu_pd(coef + ci[g + 4]), 1);
+    const __m512d a1 = _mm512_insertf64x4(_mm512_castpd256_pd512(_mm256_loadu_pd(coef + ci[g + 1])),
+                                          _mm256_loadu_pd(coef + ci[g + 5]), 1);
+    const __m512d a2 = _mm512_insertf64x4(_mm512_castpd256_pd512(_mm256_loadu_pd(coef + ci[g + 2])),
+                                          _mm256_loadu_pd(coef + ci[g + 6]), 1);
+    const __m512d a3 = _mm512_insertf64x4(_mm512_castpd256_pd512(_mm256_loadu_pd(coef + ci[g + 3])),
+                                          _mm256_loadu_pd(coef + ci[g + 7]), 1);
+    const __m512d t0 = _mm512_unpacklo_pd(a0, a1), t1 = _mm512_unpackhi_pd(a0, a1);
+    const __m512d t2 = _mm512_unpacklo_pd(a2, a3), t3 = _mm512_unpackhi_pd(a2, a3);
+    _mm512_storeu_pd(r0 + g, _mm512_permutex2var_pd(t0, lo, t2));
+    _mm512_storeu_pd(r1 + g, _mm512_permutex2var_pd(t1, lo, t3));
+    _mm512_storeu_pd(r2 + g, _mm512_permutex2var_pd(t0, hi, t2));
+    _mm512_storeu_pd(r3 + g, _mm512_permutex2var_pd(t1, hi, t3));
+  }
+#elif defined(__AVX2__)
+  for (int g = 0; g < n; g += 4) {
+    const __m256d a0 = _mm256_loadu_pd(coef + ci[g]), a1 = _mm256_loadu_pd(coef + ci[g + 1]);
+    const __m256d a2 = _mm256_loadu_pd(coef + ci[g + 2]), a3 = _mm256_loadu_pd(coef + ci[g + 3]);
+    const __m256d t0 = _mm256_unpacklo_pd(a0, a1), t1 = _mm256_unpackhi_pd(a0, a1);
+    const __m256d t2 = _mm256_unpacklo_pd(a2, a3), t3 = _mm256_unpackhi_pd(a2, a3);
+    _mm256_storeu_pd(r0 + g, _mm256_permute2f128_pd(t0, t2, 0x20));
+    _mm256_storeu_pd(r1 + g, _mm256_permute2f128_pd(t1, t3, 0x20));
+    _mm256_storeu_pd(r2 + g, _mm256_permute2f128_pd(t0, t2, 0x31));
+    _mm256_storeu_pd(r3 + g, _mm256_permute2f128_pd(t1, t3, 0x31));
+  }
+#else
+  for (int l = 0; l < n; l++) {
+    r0[l] = coef[ci[l]];
+    r1[l] = coef[ci[l] + 1];
+    r2[l] = coef[ci[l] + 2];
+    r3[l] = coef[ci[l] + 3];
+  }
+#endif
+}
+
 #define YS__KCAT2(a, b)    a##_##b
 #define YS__KCAT(a, b)     YS__KCAT2(a, b)
 #define KFN(name)          YS__KCAT(name, YS__KSUFFIX)
