@@ -24,16 +24,10 @@ YS__INLINE int64_t KB(step)(const ys__kstation *st, int drag, int tang, int tip,
                             double tol, int secant_only, KB(kblock) * b)
 {
   int64_t any = 0;
-  double sphi[KW], cphi[KW], xa[KW], r0[KW], r1[KW], r2[KW], r3[KW];
-  ys__kidx ci[KW];
-  _Pragma("GCC unroll 1") for (int l = 0; l < KW; l++) ci[l] =
-      ys__kresid_row(st, b->phi[l], &sphi[l], &cphi[l], &xa[l]);
-  ys__krows(st->pol->coef, ci, KW, r0, r1, r2, r3);
   _Pragma("GCC unroll 1") for (int l = 0; l < KW; l++)
   {
     double c1, c2, a, ap;
-    ys__kresid_rest(st, drag, tang, tip, hub, b->phi[l], sphi[l], cphi[l], xa[l], r0[l], r1[l],
-                    r2[l], r3[l], &c1, &c2, &a, &ap);
+    ys__kresid(st, drag, tang, tip, hub, b->phi[l], &c1, &c2, &a, &ap);
     const double phi = b->phi[l];
     const double res = c1 - b->rho[l] * c2;
     const double dphi = phi - b->prev[l], dres = res - b->rprev[l];
@@ -226,19 +220,12 @@ static void KB(loads)(const ys__kloads *p, const ys__kstation *st_in, size_t k0,
     ap[l] = p->ap[e];
     sn[l] = p->sin_th[e];
   }
-  double uax[KW], ut[KW], w[KW], aoa[KW], xa[KW], r0[KW], r1[KW], r2[KW], r3[KW];
-  ys__kidx ci[KW];
   _Pragma("GCC unroll 1") for (int l = 0; l < KW; l++)
   {
     const double app = ys__kpitt_peters(a[l], p->skew, p->r_over_R, sn[l]);
     a[l] = p->pitt_peters ? app : a[l];
-    uax[l] = vx[l] * (1.0 - a[l]);
-    ut[l] = vy[l] * (1.0 + ap[l]);
-    ci[l] = ys__kloads_row(st, uax[l], ut[l], &w[l], &aoa[l], &xa[l]);
+    ys__kloads_el(st, vx[l] * (1.0 - a[l]), vy[l] * (1.0 + ap[l]), &t[l], &x[l]);
   }
-  ys__krows(st->pol->coef, ci, KW, r0, r1, r2, r3);
-  _Pragma("GCC unroll 1") for (int l = 0; l < KW; l++)
-      ys__kloads_rest(uax[l], ut[l], w[l], aoa[l], xa[l], r0[l], r1[l], r2[l], r3[l], &t[l], &x[l]);
   for (size_t l = 0; l < nl; l++) {
     p->a[k0 + l] = a[l];
     p->t[k0 + l] = t[l];
@@ -280,16 +267,10 @@ static void KB(parts)(const ys__kparts *p, const ys__kstation *st_in, int hub, s
   double phi[KW], c1[KW], c2[KW];
   _Pragma("GCC unroll 1") for (int l = 0; l < KW; l++) phi[l] =
       p->phi[k0 + ((size_t)l < nl ? (size_t)l : nl - 1)];
-  double sphi[KW], cphi[KW], xa[KW], r0[KW], r1[KW], r2[KW], r3[KW];
-  ys__kidx ci[KW];
-  _Pragma("GCC unroll 1") for (int l = 0; l < KW; l++) ci[l] =
-      ys__kresid_row(st, phi[l], &sphi[l], &cphi[l], &xa[l]);
-  ys__krows(st->pol->coef, ci, KW, r0, r1, r2, r3);
   _Pragma("GCC unroll 1") for (int l = 0; l < KW; l++)
   {
     double a, ap;
-    ys__kresid_rest(st, drag, tang, tip, hub, phi[l], sphi[l], cphi[l], xa[l], r0[l], r1[l], r2[l],
-                    r3[l], &c1[l], &c2[l], &a, &ap);
+    ys__kresid(st, drag, tang, tip, hub, phi[l], &c1[l], &c2[l], &a, &ap);
   }
   for (size_t l = 0; l < nl; l++) {
     p->c1[k0 + l] = c1[l];

@@ -32,9 +32,6 @@ typedef int32_t ys__kidx;
 /* Buhl's (2005) high-induction branch above this loading (a = 0.4). */
 #define YS__BUHL_K (2.0 / 3.0)
 
-/* C_L, C_D at aoa (rad, any value: wrapped to [-pi, pi), then held at the
- * table's ends). Angles within one period of that range (the kernels' are) wrap exactly
- * as aoa -+ 2 pi. A NaN angle gives NaN coefficients and reads row 0. */
 /* The polar lookup in two halves, so that a kernel can fetch the rows of a
  * whole block between them (ys__krows): ys__kp_index gives the angle the
  * row is evaluated at (wrapped and held to the table) and the index of its
@@ -107,49 +104,13 @@ YS__INLINE int ys__khub_on(const ys__kstation *st, int hub_loss)
  * a' = k' / (1 - k'), hub_on from ys__khub_on(). Written with five
  * divisions (the costliest vector operation): 1/(sin phi cos phi),
  * sigma'/(4F), the induction's, 1/((1 - a)(1 - k')) and Prandtl's. */
-YS__INLINE void ys__kresid_with(const ys__kstation *st, int drag, int tangential, int tip_loss,
-                                int hub_on, double phi, double sphi, double cphi, double cl,
-                                double cd, double *c1_out, double *c2_out, double *a_out,
-                                double *ap_out);
-
-/* ys__kresid in two halves around the polar's rows, for the kernels that
- * fetch the rows of a block at once (ys__krows): the first gives sin and
- * cos of phi and the row; the second, with the row's coefficients, the
- * rest. */
-YS__INLINE ys__kidx ys__kresid_row(const ys__kstation *st, double phi, double *sphi, double *cphi,
-                                   double *x)
-{
-  km_sincos(phi, sphi, cphi);
-  return ys__kp_index(st->pol, phi - st->psi, x);
-}
-
-YS__INLINE void ys__kresid_rest(const ys__kstation *st, int drag, int tangential, int tip_loss,
-                                int hub_on, double phi, double sphi, double cphi, double x,
-                                double l0, double l1, double d0, double d1, double *c1_out,
-                                double *c2_out, double *a_out, double *ap_out)
-{
-  double cl, cd;
-  ys__kp_finish(phi - st->psi, x, l0, l1, d0, d1, &cl, &cd);
-  ys__kresid_with(st, drag, tangential, tip_loss, hub_on, phi, sphi, cphi, cl, cd, c1_out, c2_out,
-                  a_out, ap_out);
-}
-
 YS__INLINE void ys__kresid(const ys__kstation *st, int drag, int tangential, int tip_loss,
                            int hub_on, double phi, double *c1_out, double *c2_out, double *a_out,
                            double *ap_out)
 {
-  double sphi, cphi, x;
-  const ys__kidx ci = ys__kresid_row(st, phi, &sphi, &cphi, &x);
-  const double *restrict coef = st->pol->coef;
-  ys__kresid_rest(st, drag, tangential, tip_loss, hub_on, phi, sphi, cphi, x, coef[ci],
-                  coef[ci + 1], coef[ci + 2], coef[ci + 3], c1_out, c2_out, a_out, ap_out);
-}
-
-YS__INLINE void ys__kresid_with(const ys__kstation *st, int drag, int tangential, int tip_loss,
-                                int hub_on, double phi, double sphi, double cphi, double cl,
-                                double cd, double *c1_out, double *c2_out, double *a_out,
-                                double *ap_out)
-{
+  double sphi, cphi, cl, cd;
+  km_sincos(phi, &sphi, &cphi);
+  ys__kp_eval(st->pol, phi - st->psi, &cl, &cd);
   const double cn = drag ? cl * cphi + cd * sphi : cl * cphi;
   const double ct = drag ? cl * sphi - cd * cphi : cl * sphi;
   const double sc = sphi * cphi;
@@ -220,14 +181,10 @@ YS__INLINE double ys__kpitt_peters(double a, double skew, double r_over_R, doubl
   return a * (1.0 + YS__PITT_PETERS_FACTOR * r_over_R * th * sin_th);
 }
 
-/* The element's loads per unit of the station's load constant: with
- * U_ax, U_t the axial and tangential relative velocities, W^2 = U_ax^2 +
- * U_t^2 and phi = atan2(U_ax, U_t),
- *   t = W (C_L U_ax - C_D U_t)  (torque / r),   x = W (C_L U_t + C_D U_ax)
- * (W^2 [C_L sin phi - C_D cos phi] and W^2 [C_L cos phi + C_D sin phi]). */
-/* ys__kloads_el in two halves around the polar's row (ys__krows): W, the
- * angle of attack, the angle the row is read at and the row; then the
- * loads from the row's coefficients. */
+/* The element's loads in two halves around the polar's row, so that a
+ * kernel can fetch the rows of a block at once (ys__krows): W, the angle of
+ * attack, the angle the row is read at and the row; then the loads from the
+ * row's coefficients. */
 YS__INLINE ys__kidx ys__kloads_row(const ys__kstation *st, double uax, double ut, double *w,
                                    double *aoa, double *xa)
 {
@@ -245,6 +202,11 @@ YS__INLINE void ys__kloads_rest(double uax, double ut, double w, double aoa, dou
   *x = w * (cl * ut + cd * uax);
 }
 
+/* The element's loads per unit of the station's load constant: with
+ * U_ax, U_t the axial and tangential relative velocities, W^2 = U_ax^2 +
+ * U_t^2 and phi = atan2(U_ax, U_t),
+ *   t = W (C_L U_ax - C_D U_t)  (torque / r),   x = W (C_L U_t + C_D U_ax)
+ * (W^2 [C_L sin phi - C_D cos phi] and W^2 [C_L cos phi + C_D sin phi]). */
 YS__INLINE void ys__kloads_el(const ys__kstation *st, double uax, double ut, double *t, double *x)
 {
   double w, aoa, xa;
