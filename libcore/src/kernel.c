@@ -177,8 +177,13 @@ static int kp_bins(ys__kpolar *p)
         most = inside;
     }
     p->scan = most;
-    if (most <= YS__KP_SCAN)
-      return kp_by_bin(p);
+    if (most <= YS__KP_SCAN) {
+      /* the lookup reads split and coef only */
+      const int rc = kp_by_bin(p);
+      free(p->start);
+      p->start = NULL;
+      return rc;
+    }
     if (nb >= KP_MAX_BINS)
       return YS_ERR_RANGE;
   }
