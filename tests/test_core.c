@@ -891,6 +891,62 @@ static void check_kernel_roots(which_turbine wt)
   fixture_fini(&f);
 }
 
+/* The root tables build their nodes of reversed in-plane flow in chunks on
+ * first use: whatever the order in which a job's elements reach them,
+ * every node is the same bits. One rotor builds each station's table in one
+ * go, another chunk by chunk from the top, a single node of each in
+ * pseudo-random position; nodes compare bitwise (NaN where a node has no
+ * unique root); before any use the reversed-flow nodes are unbuilt. */
+static void check_ktable_order(which_turbine wt)
+{
+  fixture fa, fb;
+  fixture_init_model(&fa, wt, 0, 0, M_DEFAULT);
+  fixture_init_model(&fb, wt, 0, 0, M_DEFAULT);
+  const ys__kcfg cfg = {.drag = 1, .tangential = 1, .tip_loss = 1, .hub_loss = 1};
+  const double pitch = ys_rotor_pitch(fa.rotor);
+  const ys__ktable *ta = ys__rotor_tables_get(fa.rotor, pitch, &cfg);
+  const ys__ktable *tb = ys__rotor_tables_get(fb.rotor, pitch, &cfg);
+  assert_non_null(ta);
+  assert_non_null(tb);
+  size_t n_ok = 0, n_nodes = 0;
+  unsigned seed = 977u;
+  for (size_t j = 0; j < ys_rotor_n_radial(fa.rotor); j++) {
+    const int64_t top = 2 * (int64_t)ta[j].n;
+    /* before any use, reversed flow's nodes are not built: they read NaN */
+    assert_true(isnan(tb[j].phi[3 * top / 4]) && tb[j].ok[3 * top / 4] == 0);
+    assert_int_equal(ys__ktable_ensure(&ta[j], 0, top), YS_OK);
+    for (int64_t c = top / YS__KCHUNK; c >= 0; c--) {
+      seed = seed * 1103515245u + 12345u;
+      const int64_t m = c * YS__KCHUNK + (int64_t)(seed >> 16) % YS__KCHUNK;
+      assert_int_equal(ys__ktable_ensure(&tb[j], m, m), YS_OK);
+    }
+    for (int64_t m = 0; m <= top; m++) {
+      n_nodes++;
+      n_ok += ta[j].ok[m];
+      assert_int_equal(ta[j].ok[m], tb[j].ok[m]);
+      assert_memory_equal(&ta[j].phi[m], &tb[j].phi[m], sizeof(double));
+      assert_memory_equal(&ta[j].dphi[m], &tb[j].dphi[m], sizeof(double));
+    }
+  }
+  print_message("%zu of %zu table nodes with a root, the same bits in either order\n", n_ok,
+                n_nodes);
+  assert_true(n_ok > n_nodes / 2);
+  fixture_fini(&fa);
+  fixture_fini(&fb);
+}
+
+static void ktable_order_builtin(void **s)
+{
+  (void)s;
+  check_ktable_order(T_BUILTIN);
+}
+
+static void ktable_order_nrel(void **s)
+{
+  (void)s;
+  check_ktable_order(T_NREL);
+}
+
 static void kernel_roots_builtin(void **s)
 {
   (void)s;
@@ -1487,6 +1543,8 @@ static const struct CMUnitTest tests[] = {
     cmocka_unit_test(blade_short_of_tip),
     cmocka_unit_test(station_polar_matches_table),
     cmocka_unit_test(kmath_accuracy),
+    cmocka_unit_test(ktable_order_builtin),
+    cmocka_unit_test(ktable_order_nrel),
     cmocka_unit_test(kernel_roots_builtin),
     cmocka_unit_test(kernel_roots_nrel),
     cmocka_unit_test(kernels_bit_identical_builtin),

@@ -2,6 +2,7 @@
  * polars and the sector BEM's solution tables. */
 #include <math.h>
 #include <pthread.h>
+#include <stdatomic.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -300,19 +301,27 @@ static void parts(const ys__kstation *st, const ys__kcfg *cfg, double phi, doubl
              c2, &a, &ap);
 }
 
-/* The nodes of one region of the table: phi in (lo, hi), where R(phi; rho)
- * = c2 (g - rho) with g = c1/c2 and c2 of sign `c2_sign` throughout. A node
- * gets a guess (the scan grid's linear inverse) when g is increasing and
- * finite on the whole grid of the region, c2 keeps its sign, and rho lies
- * between g's ends: then R has exactly one sign change on the grid. For the
- * momentum region (c2 > 0) the grid may go on past the pole of a' (c2
- * crosses 0 near pi/2), where R > 0: only the prefix where c2 > 0 holds the
- * root, and rho must stay below g on the rest of that prefix and above
- * c1/c2 past it. */
-static void region_guesses(const ys__kstation *st, const ys__kcfg *cfg, double lo, double hi,
-                           int momentum, const double *vx, const double *vy, int32_t m0, int32_t m1,
-                           double *gp, double *c1, double *c2, double *g, double *guess, double *gd)
+/* One region of a table, phi in (lo, hi), where R(phi; rho) = c2 (g - rho)
+ * with g = c1/c2 and c2 of sign +1 (momentum) or -1 (reversed flow)
+ * throughout, scanned once on a grid: a node gets a guess (the scan grid's
+ * inverse) when g is increasing and finite on the whole grid of the region,
+ * c2 keeps its sign, and rho lies between g's ends: then R has exactly one
+ * sign change on the grid. For the momentum region (c2 > 0) the grid may go
+ * on past the pole of a' (c2 crosses 0 near pi/2), where R > 0: only the
+ * prefix where c2 > 0 holds the root, and rho must stay below g on the rest
+ * of that prefix and above c1/c2 past it. */
+typedef struct kt_region {
+  int bad;        /* no node of the region gets a guess */
+  int32_t i_mono; /* g increases on [0, i_mono) */
+  double g_first, rho_max, rho_post;
+  double gp[KT_SCAN + 1], g[KT_SCAN + 1];
+} kt_region;
+
+static void kt_scan(const ys__kstation *st, const ys__kcfg *cfg, double lo, double hi, int momentum,
+                    kt_region *rg)
 {
+  double c1[KT_SCAN + 1], c2[KT_SCAN + 1];
+  double *gp = rg->gp, *g = rg->g;
   for (int32_t i = 0; i <= KT_SCAN; i++)
     gp[i] = lo + (hi - lo) * (double)i / KT_SCAN;
   const ys__kparts pa = {.st = st, .cfg = cfg, .n = KT_SCAN + 1, .phi = gp, .c1 = c1, .c2 = c2};
@@ -336,52 +345,182 @@ static void region_guesses(const ys__kstation *st, const ys__kcfg *cfg, double l
     else if (!(c1[i] > 0.0))
       bad = 1;
   }
-  if (bad)
+  rg->bad = bad;
+  rg->i_mono = i_mono;
+  rg->g_first = g[0];
+  rg->rho_max = fmin(g[i_mono - 1], g_after);
+  rg->rho_post = rho_post;
+}
+
+/* The guess of the node with V_x/V_y = rho and its slope d phi/d rho, or
+ * NaN where the region holds no unique root for it. */
+static void kt_guess(const kt_region *rg, double rho, double *guess, double *gd)
+{
+  *guess = *gd = NAN;
+  if (rg->bad || !(rho > rg->g_first && rho < rg->rho_max && rho > rg->rho_post))
     return;
-  const double g_first = g[0], g_last = g[i_mono - 1];
-  const double rho_max = fmin(g_last, g_after);
-  int32_t cell = 0;
-  for (int32_t m = m0; m < m1; m++) {
-    const double rho = vx[m] / vy[m];
-    if (!(rho > g_first && rho < rho_max && rho > rho_post))
-      continue;
-    while (cell + 1 < i_mono && g[cell + 1] <= rho)
-      cell++;
-    if (cell + 1 >= i_mono)
-      continue;
-    const double g0 = g[cell], g1 = g[cell + 1];
-    const double h = gp[cell + 1] - gp[cell];
-    double t = (rho - g0) / (g1 - g0), slope = (g1 - g0) / h;
-    /* The cell's cubic Hermite with slopes from central differences of g on
-     * the grid, inverted by Newton from the linear inverse: a guess good to
-     * about h^4 where g is smooth (the kernel then needs two iterations).
-     * Kept only when it stays in the cell and increasing. */
-    if (cell >= 1 && cell + 2 < i_mono) {
-      const double m0s = 0.5 * (g1 - g[cell - 1]), m1s = 0.5 * (g[cell + 2] - g0); /* times h */
-      double tc = t, dc = 0.0;
-      for (int it = 0; it < 8; it++) {
-        const double om = 1.0 - tc;
-        const double val = (1.0 + 2.0 * tc) * om * om * g0 + tc * om * om * m0s +
-                           tc * tc * (3.0 - 2.0 * tc) * g1 + tc * tc * (tc - 1.0) * m1s;
-        dc = 6.0 * tc * om * (g1 - g0) + om * (1.0 - 3.0 * tc) * m0s + tc * (3.0 * tc - 2.0) * m1s;
-        if (!(dc > 0.0))
-          break;
-        const double dt = (val - rho) / dc;
-        tc -= dt;
-        if (fabs(dt) < 1e-13)
-          break;
+  const double *gp = rg->gp, *g = rg->g;
+  const int32_t i_mono = rg->i_mono;
+  /* the last cell of the increasing part that starts at or below rho */
+  int32_t lo = 0, hi = i_mono - 1;
+  while (lo < hi) {
+    const int32_t mid = lo + (hi - lo + 1) / 2;
+    if (g[mid] <= rho)
+      lo = mid;
+    else
+      hi = mid - 1;
+  }
+  const int32_t cell = lo;
+  if (cell + 1 >= i_mono)
+    return;
+  const double g0 = g[cell], g1 = g[cell + 1];
+  const double h = gp[cell + 1] - gp[cell];
+  double t = (rho - g0) / (g1 - g0), slope = (g1 - g0) / h;
+  /* The cell's cubic Hermite with slopes from central differences of g on
+   * the grid, inverted by Newton from the linear inverse: a guess good to
+   * about h^4 where g is smooth (the kernel then needs two iterations).
+   * Kept only when it stays in the cell and increasing. */
+  if (cell >= 1 && cell + 2 < i_mono) {
+    const double m0s = 0.5 * (g1 - g[cell - 1]), m1s = 0.5 * (g[cell + 2] - g0); /* times h */
+    double tc = t, dc = 0.0;
+    for (int it = 0; it < 8; it++) {
+      const double om = 1.0 - tc;
+      const double val = (1.0 + 2.0 * tc) * om * om * g0 + tc * om * om * m0s +
+                         tc * tc * (3.0 - 2.0 * tc) * g1 + tc * tc * (tc - 1.0) * m1s;
+      dc = 6.0 * tc * om * (g1 - g0) + om * (1.0 - 3.0 * tc) * m0s + tc * (3.0 * tc - 2.0) * m1s;
+      if (!(dc > 0.0))
+        break;
+      const double dt = (val - rho) / dc;
+      tc -= dt;
+      if (fabs(dt) < 1e-13)
+        break;
+    }
+    if (tc > 0.0 && tc < 1.0 && dc > 0.0) {
+      t = tc;
+      slope = dc / h;
+    }
+  }
+  double gu = gp[cell] + t * h;
+  if (!(gu > gp[cell] && gu < gp[cell + 1]))
+    gu = 0.5 * (gp[cell] + gp[cell + 1]);
+  *guess = gu;
+  *gd = 1.0 / slope;
+}
+
+/* A chunk's nodes with the two neighbours on each side that their slopes
+ * read. */
+#define KT_SPAN (YS__KCHUNK + 4)
+
+struct ys__ktable_lazy {
+  ys__kstation st;
+  ys__kcfg cfg;
+  kt_region reg[2]; /* momentum, reversed flow */
+  pthread_mutex_t lock;
+  int32_t n_chunks;
+  _Atomic uint8_t *built; /* n_chunks */
+  /* one chunk's work, under the lock */
+  double vx[KT_SPAN], vy[KT_SPAN], guess[KT_SPAN], gd[KT_SPAN], phi[KT_SPAN], a[KT_SPAN],
+      ap[KT_SPAN];
+  int32_t todo[KT_SPAN], iters[KT_SPAN];
+  uint8_t ok[KT_SPAN];
+  ys__kring_state state[KT_SPAN];
+};
+
+/* The nodes of chunk c: each node's root by the kernel itself from its
+ * guess, to the last bits (those it leaves are NaN: no guess), then its
+ * slope d phi/du times du: fourth-order differences where the four
+ * neighbours have roots and agree with the second-order ones (no polar
+ * kink nearby); else (1 + rho^2) / g'(phi) with g' from central differences
+ * of g. Every value depends on the node and its neighbours only. */
+static void kt_build_chunk(const ys__ktable *t, ys__ktable_lazy *z, int32_t c)
+{
+  const int32_t n = t->n, n2 = 2 * n;
+  const int32_t c0 = c * YS__KCHUNK, c1 = c0 + YS__KCHUNK - 1 < n2 ? c0 + YS__KCHUNK - 1 : n2;
+  const int32_t a = c0 - 2 > 0 ? c0 - 2 : 0, b = c1 + 2 < n2 ? c1 + 2 : n2;
+  const size_t nb = (size_t)(b - a + 1);
+  for (int32_t m = a; m <= b; m++) {
+    const size_t i = (size_t)(m - a);
+    /* Node velocities: only V_x/V_y matters; the scale keeps V_y far above
+     * the kernels' 1 mm/s floor even at the node next to u = pi/2. */
+    km_sincos((double)m / t->inv_du, &z->vx[i], &z->vy[i]);
+    z->vx[i] *= KT_SPEED;
+    z->vy[i] *= KT_SPEED;
+    z->guess[i] = z->gd[i] = NAN;
+    /* the momentum region for u in (0, pi/2), the reversed-flow region for
+     * u in (pi/2, pi) */
+    const kt_region *rg = m >= 1 && m < n ? &z->reg[0] : (m > n && m < n2 ? &z->reg[1] : NULL);
+    if (rg)
+      kt_guess(rg, z->vx[i] / z->vy[i], &z->guess[i], &z->gd[i]);
+  }
+  const ys__kring ring = {.st = &z->st,
+                          .tab = NULL,
+                          .guess = z->guess,
+                          .guess_drho = z->gd,
+                          .cfg = &z->cfg,
+                          .tol = 1e-13,
+                          .secant_only = 1,
+                          .nt = nb,
+                          .vx = z->vx,
+                          .vy = z->vy,
+                          .phi = z->phi,
+                          .a = z->a,
+                          .ap = z->ap,
+                          .todo = z->todo,
+                          .iters = z->iters,
+                          .state = z->state};
+  ys__kernel()->ring_solve(&ring);
+  for (size_t i = 0; i < nb; i++)
+    z->ok[i] = isfinite(z->guess[i]) && !z->todo[i] && isfinite(z->phi[i]);
+  for (int32_t m = c0; m <= c1; m++) {
+    const size_t i = (size_t)(m - a);
+    int ok = z->ok[i];
+    double d = NAN;
+    if (ok && m >= 1 && m < n2) {
+      const double *ph = z->phi;
+      if (m >= 2 && m <= n2 - 2 && z->ok[i - 1] && z->ok[i - 2] && z->ok[i + 1] && z->ok[i + 2]) {
+        const double d2 = 0.5 * (ph[i + 1] - ph[i - 1]);
+        const double d4 = (8.0 * (ph[i + 1] - ph[i - 1]) - (ph[i + 2] - ph[i - 2])) / 12.0;
+        if (fabs(d4 - d2) <= 1e-4 * fabs(d4))
+          d = d4;
       }
-      if (tc > 0.0 && tc < 1.0 && dc > 0.0) {
-        t = tc;
-        slope = dc / h;
+      if (isnan(d)) {
+        const double rho = z->vx[i] / z->vy[i], hh = 1e-6;
+        double a1, b1, a2, b2;
+        parts(&z->st, &z->cfg, ph[i] + hh, &a1, &b1);
+        parts(&z->st, &z->cfg, ph[i] - hh, &a2, &b2);
+        const double dg = (a1 / b1 - a2 / b2) / (2.0 * hh);
+        if (!(dg > 0.0) || !isfinite(dg))
+          ok = 0;
+        else
+          d = (1.0 + rho * rho) / dg / t->inv_du;
       }
     }
-    double gu = gp[cell] + t * h;
-    if (!(gu > gp[cell] && gu < gp[cell + 1]))
-      gu = 0.5 * (gp[cell] + gp[cell + 1]);
-    guess[m] = gu;
-    gd[m] = 1.0 / slope;
+    /* The kernels read a node without a unique root as NaN. */
+    t->ok[m] = (uint8_t)ok;
+    t->phi[m] = ok ? z->phi[i] : NAN;
+    t->dphi[m] = ok ? d : NAN;
   }
+}
+
+int ys__ktable_ensure(const ys__ktable *t, int64_t m_lo, int64_t m_hi)
+{
+  ys__ktable_lazy *z = t->lazy;
+  if (z == NULL)
+    return YS_OK;
+  const int64_t top = 2 * (int64_t)t->n;
+  m_lo = m_lo < 0 ? 0 : m_lo;
+  m_hi = m_hi > top ? top : m_hi;
+  for (int64_t c = m_lo / YS__KCHUNK; c <= m_hi / YS__KCHUNK && m_lo <= m_hi; c++) {
+    if (atomic_load_explicit(&z->built[c], memory_order_acquire))
+      continue;
+    pthread_mutex_lock(&z->lock);
+    if (!atomic_load_explicit(&z->built[c], memory_order_relaxed)) {
+      kt_build_chunk(t, z, (int32_t)c);
+      atomic_store_explicit(&z->built[c], 1, memory_order_release);
+    }
+    pthread_mutex_unlock(&z->lock);
+  }
+  return YS_OK;
 }
 
 int ys__ktable_build(ys__ktable *t, const ys__kstation *st, const ys__kcfg *cfg)
@@ -394,107 +533,42 @@ int ys__ktable_build(ys__ktable *t, const ys__kstation *st, const ys__kcfg *cfg)
   t->phi = malloc(nn * sizeof(double));
   t->dphi = malloc(nn * sizeof(double));
   t->ok = calloc(nn, 1);
-  double *gp = malloc((KT_SCAN + 1) * sizeof(double)), *c1 = malloc((KT_SCAN + 1) * sizeof(double)),
-         *c2 = malloc((KT_SCAN + 1) * sizeof(double)), *g = malloc((KT_SCAN + 1) * sizeof(double));
-  double *vx = malloc(nn * sizeof(double)), *vy = malloc(nn * sizeof(double));
-  double *guess = malloc(nn * sizeof(double)), *gd = malloc(nn * sizeof(double));
-  double *a = malloc(nn * sizeof(double)), *ap = malloc(nn * sizeof(double));
-  int32_t *todo = malloc(nn * sizeof(int32_t)), *iters = malloc(nn * sizeof(int32_t));
-  ys__kring_state *state = malloc(nn * sizeof(*state));
-  int rc = YS_OK;
-  if (!t->phi || !t->dphi || !t->ok || !gp || !c1 || !c2 || !g || !vx || !vy || !guess || !gd ||
-      !a || !ap || !todo || !iters || !state) {
-    rc = YS_ERR_NOMEM;
-    goto out;
-  }
-  /* Node velocities: only V_x/V_y matters; the scale keeps V_y far above
-   * the kernels' 1 mm/s floor even at the node next to u = pi/2. */
-  for (int32_t m = 0; m <= n2; m++) {
-    km_sincos((double)m / t->inv_du, &vx[m], &vy[m]);
-    vx[m] *= KT_SPEED;
-    vy[m] *= KT_SPEED;
-    guess[m] = NAN;
-    gd[m] = NAN;
-  }
-  /* The momentum region for u in (0, pi/2), the reversed-flow region for
-   * u in (pi/2, pi). */
-  region_guesses(st, cfg, KT_EPS, 0.5 * KM_PI, 1, vx, vy, 1, n, gp, c1, c2, g, guess, gd);
-  region_guesses(st, cfg, 0.5 * KM_PI + KT_EPS, KM_PI - KT_EPS, 0, vx, vy, n + 1, n2, gp, c1, c2, g,
-                 guess, gd);
-  /* Every node's root by the kernel itself from those guesses, to the last
-   * bits; those it leaves, by Illinois in the guess's grid cell (rare). */
-  const ys__kring ring = {.st = st,
-                          .tab = NULL,
-                          .guess = guess,
-                          .guess_drho = gd,
-                          .cfg = cfg,
-                          .tol = 1e-13,
-                          .secant_only = 1,
-                          .nt = nn,
-                          .vx = vx,
-                          .vy = vy,
-                          .phi = t->phi,
-                          .a = a,
-                          .ap = ap,
-                          .todo = todo,
-                          .iters = iters,
-                          .state = state};
-  ys__kernel()->ring_solve(&ring);
-  for (int32_t m = 0; m <= n2; m++)
-    t->ok[m] = isfinite(guess[m]) && !todo[m] && isfinite(t->phi[m]);
-  /* The slopes d phi/du times du: fourth-order differences of the nodes
-   * where four neighbours exist and agree with the second-order ones (no
-   * polar kink nearby); else (1 + rho^2) / g'(phi) with g' from central
-   * differences of g. */
-  for (int32_t m = 1; m < n2; m++) {
-    if (!t->ok[m])
-      continue;
-    if (m >= 2 && m <= n2 - 2 && t->ok[m - 1] && t->ok[m - 2] && t->ok[m + 1] && t->ok[m + 2]) {
-      const double d2 = 0.5 * (t->phi[m + 1] - t->phi[m - 1]);
-      const double d4 =
-          (8.0 * (t->phi[m + 1] - t->phi[m - 1]) - (t->phi[m + 2] - t->phi[m - 2])) / 12.0;
-      if (fabs(d4 - d2) <= 1e-4 * fabs(d4)) {
-        t->dphi[m] = d4;
-        continue;
-      }
-    }
-    const double rho = vx[m] / vy[m], phi = t->phi[m], hh = 1e-6;
-    double a1, b1, a2, b2;
-    parts(st, cfg, phi + hh, &a1, &b1);
-    parts(st, cfg, phi - hh, &a2, &b2);
-    const double dg = (a1 / b1 - a2 / b2) / (2.0 * hh);
-    if (!(dg > 0.0) || !isfinite(dg))
-      t->ok[m] = 0;
-    else
-      t->dphi[m] = (1.0 + rho * rho) / dg / t->inv_du;
-  }
-  /* The kernels read a node without a unique root as NaN. */
-  for (int32_t m = 0; m <= n2; m++)
-    if (!t->ok[m])
-      t->phi[m] = t->dphi[m] = NAN;
-out:
-  free(gp);
-  free(c1);
-  free(c2);
-  free(g);
-  free(vx);
-  free(vy);
-  free(guess);
-  free(gd);
-  free(a);
-  free(ap);
-  free(todo);
-  free(iters);
-  free(state);
-  if (rc != YS_OK)
+  ys__ktable_lazy *z = calloc(1, sizeof(*z));
+  const int32_t n_chunks = (int32_t)((nn + YS__KCHUNK - 1) / YS__KCHUNK);
+  _Atomic uint8_t *built = z ? calloc((size_t)n_chunks, sizeof(*built)) : NULL;
+  if (!t->phi || !t->dphi || !t->ok || !z || !built || pthread_mutex_init(&z->lock, NULL) != 0) {
+    free(built);
+    free(z);
     ys__ktable_free(t);
-  return rc;
+    return YS_ERR_NOMEM;
+  }
+  for (size_t m = 0; m < nn; m++)
+    t->phi[m] = t->dphi[m] = NAN;
+  for (int32_t c = 0; c < n_chunks; c++)
+    atomic_init(&built[c], 0);
+  z->st = *st;
+  z->cfg = *cfg;
+  z->n_chunks = n_chunks;
+  z->built = built;
+  kt_scan(st, cfg, KT_EPS, 0.5 * KM_PI, 1, &z->reg[0]);
+  kt_scan(st, cfg, 0.5 * KM_PI + KT_EPS, KM_PI - KT_EPS, 0, &z->reg[1]);
+  t->lazy = z;
+  /* The momentum region's nodes now (every running rotor reads them), with
+   * the two past u = pi/2 that its last intervals read; those of reversed
+   * in-plane flow (the innermost stations in yaw) when an element needs
+   * them. */
+  return ys__ktable_ensure(t, 0, (int64_t)n + 2);
 }
 
 void ys__ktable_free(ys__ktable *t)
 {
   if (t == NULL)
     return;
+  if (t->lazy) {
+    pthread_mutex_destroy(&t->lazy->lock);
+    free((void *)t->lazy->built);
+    free(t->lazy);
+  }
   free(t->phi);
   free(t->dphi);
   free(t->ok);

@@ -131,6 +131,26 @@ static void KFN(ring_solve)(const ys__kring *r)
             hub = ys__khub_on(r->st, r->cfg->hub_loss);
   const ys__ktable tab0 = r->tab ? *r->tab : (ys__ktable){0}, *tb = &tab0;
   size_t n_queue = 0;
+  /* A table builds its nodes for reversed in-plane flow (u > pi/2) on first
+   * use: the elements with V_y <= 0 name the ones they read (interval m
+   * reads nodes m and m + 1), as phase one computes them. The others read
+   * the momentum region's nodes, built with the table. */
+  if (r->tab && !r->guess && r->tab->lazy) {
+    const double inv_du = tb->inv_du;
+    const ys__kidx m_top = 2 * (ys__kidx)tb->n - 1;
+    int64_t lo = INT64_MAX, hi = -1;
+    for (size_t k = 0; k < r->nt; k++) {
+      const double x = r->vx[k], y = r->vy[k];
+      if (!(y <= 0.0 && y > -1e300 && x > 0.0 && x < 1e300))
+        continue;
+      ys__kidx m = (ys__kidx)(km_atan2(x, y) * inv_du);
+      m = m < m_top ? m : m_top;
+      lo = (int64_t)m < lo ? (int64_t)m : lo;
+      hi = (int64_t)m > hi ? (int64_t)m : hi;
+    }
+    if (hi >= 0)
+      ys__ktable_ensure(r->tab, lo - 1, hi + 2);
+  }
   K_BLOCKS(r->nt, KBN(phase1, 24)(r, st, tb, drag, tang, tip, hub, k0, nl, &n_queue),
            KBN(phase1, 16)(r, st, tb, drag, tang, tip, hub, k0, nl, &n_queue),
            KBN(phase1, 8)(r, st, tb, drag, tang, tip, hub, k0, nl, &n_queue));

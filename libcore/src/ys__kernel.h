@@ -56,13 +56,25 @@ typedef struct ys__kcfg {
  * Hermite interpolation. A node without a unique root in its region
  * (non-monotone residual family, no sign change) is NaN, and elements near
  * it are solved by bracketing instead. */
+typedef struct ys__ktable_lazy ys__ktable_lazy;
 typedef struct ys__ktable {
   int32_t n;     /* intervals */
   double inv_du; /* n / (pi/2) */
-  double *phi;   /* n + 1 */
-  double *dphi;  /* n + 1: the slope d phi / du times (pi/2) / n */
-  uint8_t *ok;   /* n + 1; phi and dphi are NaN where ok is 0 */
+  double *phi;   /* 2n + 1 */
+  double *dphi;  /* 2n + 1: the slope d phi / du times (pi/2) / n */
+  uint8_t *ok;   /* 2n + 1; phi and dphi are NaN where ok is 0 */
+  /* The nodes are solved in chunks of YS__KCHUNK: those of the momentum
+   * region with the table, those of reversed flow on first use
+   * (ys__ktable_ensure, which ring_solve calls); a node's values do not
+   * depend on when, by which thread or in which order its chunk was built. */
+  ys__ktable_lazy *lazy;
 } ys__ktable;
+#define YS__KCHUNK 64
+
+/* Makes nodes m_lo .. m_hi (clamped to the table) readable: builds the
+ * chunks that hold them, once, thread-safe (the build allocates nothing).
+ * @retval YS_OK */
+int ys__ktable_ensure(const ys__ktable *t, int64_t m_lo, int64_t m_hi);
 
 /* An element solve carried over to the second phase of ring_solve. */
 typedef struct ys__kring_state {
