@@ -15,7 +15,11 @@
  * test_core.kmath_accuracy): atan2 within 3 ulp, sin and cos within 2 ulp on
  * [-2 pi, 2 pi], exp within 2 ulp, log within 2, pow (for wind-profile
  * ratios and exponents) within 3, expm1 within 5. The coefficients come
- * from scripts/gen-kmath.py. */
+ * from scripts/gen-kmath.py. The polynomials of atan, sin, cos and exp are
+ * evaluated by Estrin's scheme (pairs of terms, then pairs of pairs) rather
+ * than Horner's rule: the same operations on every path, with dependency
+ * chains of 4-6 multiply-adds instead of 6-11, which is what bounds the
+ * kernels (their lanes wait on latency, not on arithmetic). */
 #ifndef YS__KMATH_H
 #define YS__KMATH_H
 
