@@ -104,6 +104,9 @@ static double bench_kernel_sector(const ys_turbine *t, ys_rotor *r, const ys_mod
   return (t1 - t0) / ((double)reps * n_el) * 1e9;
 }
 
+/* Runs of the fast path's work item whose median the benchmark gives. */
+#define BENCH_REPS 5
+
 /* One work item: one (shear, veer) pair, n_yaw x n_gain points. With
  * `alone`, every point is solved on its own as the paper did: a new case
  * (inflow field, aligned reference solve) per point, nothing reused. */
@@ -611,10 +614,27 @@ int ys_cli_bench(int argc, char **argv)
       const char *was = ys_kernel_name();
       if (paths[k].alone)
         ys_kernel_use("generic");
-      ok = pv[k] && bench_item(&tm, rm, m, paths[k].method, paths[k].alone, ny, n_gain, &us[k],
-                               &ev[k], pv[k]) == YS_OK;
+      /* The fast path's item takes a fraction of a second: the median of
+       * BENCH_REPS runs of it, with their spread, so that one slow moment
+       * of a shared machine does not make the figure. */
+      const int reps = k == 0 ? BENCH_REPS : 1;
+      double ur[BENCH_REPS];
+      for (int q = 0; q < reps && ok; q++) {
+        ok = pv[k] && bench_item(&tm, rm, m, paths[k].method, paths[k].alone, ny, n_gain, &ur[q],
+                                 &ev[k], pv[k]) == YS_OK;
+        for (int a = q; a > 0 && ur[a - 1] > ur[a]; a--) {
+          const double tmp = ur[a];
+          ur[a] = ur[a - 1];
+          ur[a - 1] = tmp;
+        }
+      }
+      us[k] = ur[reps / 2];
       ys_kernel_use(was);
-      if (ok)
+      if (ok && reps > 1)
+        printf("  torque-balanced point, %-70s %8.1f us (%6.2f torque evaluations) [median of %d "
+               "runs of the item: %.1f-%.1f]\n",
+               paths[k].name, us[k], ev[k], reps, ur[0], ur[reps - 1]);
+      else if (ok)
         printf("  torque-balanced point, %-70s %8.1f us (%6.2f torque evaluations)%s\n",
                paths[k].name, us[k], ev[k], ny < n_yaw ? " [7 yaws]" : "");
     }
