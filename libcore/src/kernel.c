@@ -553,11 +553,9 @@ int ys__ktable_build(ys__ktable *t, const ys__kstation *st, const ys__kcfg *cfg)
   kt_scan(st, cfg, KT_EPS, 0.5 * KM_PI, 1, &z->reg[0]);
   kt_scan(st, cfg, 0.5 * KM_PI + KT_EPS, KM_PI - KT_EPS, 0, &z->reg[1]);
   t->lazy = z;
-  /* The momentum region's nodes now (every running rotor reads them), with
-   * the two past u = pi/2 that its last intervals read; those of reversed
-   * in-plane flow (the innermost stations in yaw) when an element needs
-   * them. */
-  return ys__ktable_ensure(t, 0, (int64_t)n + 2);
+  /* The nodes at u = pi/4 now: elements with a non-finite or non-positive
+   * V_x read them (without using them). The rest when elements need them. */
+  return ys__ktable_ensure(t, (int64_t)n / 2 - 1, (int64_t)n / 2 + 2);
 }
 
 void ys__ktable_free(ys__ktable *t)

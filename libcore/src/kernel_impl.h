@@ -117,6 +117,68 @@ static inline void ys__krows(const double *restrict coef, const ys__kidx *ci, in
     }                                                                                              \
   } while (0)
 
+/* Whether V_y/V_x of an element with V_x > 0 lies in the bounds' range. */
+#define K_INSIDE(b, x, y)                                                                          \
+  (((y) * (b)->lo_x >= (b)->lo_y * (x)) & ((y) * (b)->hi_x <= (b)->hi_y * (x)))
+
+/* The table nodes the ring's elements will read, built before phase one
+ * reads them. An element with V_x > 0 (finite) reads intervals m and m + 1
+ * of u = atan2(V_x, V_y), which decreases with c = V_y/V_x: the elements of
+ * least and greatest c give the ends (a margin of two nodes each side
+ * covers rounding); the others read the node at u = pi/4, which the table
+ * builds first. With the ring's bounds, nothing is done while every
+ * element's c lies in the range already built; otherwise the range grows
+ * to take them in (one contiguous range, so the gap is built too). */
+static void KFN(ring_ensure)(const ys__kring *r, const ys__ktable *tb)
+{
+  ys__kbounds *bd = r->bounds;
+  const int known = bd != NULL && bd->tab == r->tab;
+  int64_t in = known;
+  if (known) {
+    _Pragma("GCC unroll 1") for (size_t k = 0; k < r->nt; k++)
+    {
+      const double x = r->vx[k], y = r->vy[k];
+      const double ay = y < 0.0 ? -y : y;
+      const int64_t fin = (x > 0.0) & (x < 1e300) & (ay < 1e300);
+      in &= (int64_t)(fin == 0) | (int64_t)K_INSIDE(bd, x, y);
+    }
+    if (in)
+      return;
+  }
+  /* the elements of least and greatest c, with the bounds' ends */
+  double lx = known ? bd->lo_x : NAN, ly = known ? bd->lo_y : NAN;
+  double hx = known ? bd->hi_x : NAN, hy = known ? bd->hi_y : NAN;
+  for (size_t k = 0; k < r->nt; k++) {
+    const double x = r->vx[k], y = r->vy[k];
+    if (!(x > 0.0 && x < 1e300 && y < 1e300 && y > -1e300))
+      continue;
+    if (!(lx == lx) || y * lx < ly * x) {
+      lx = x;
+      ly = y;
+    }
+    if (!(hx == hx) || y * hx > hy * x) {
+      hx = x;
+      hy = y;
+    }
+  }
+  if (!(lx == lx))
+    return; /* no element in the table's range */
+  const double inv_du = tb->inv_du;
+  const ys__kidx m_top = 2 * (ys__kidx)tb->n - 1;
+  ys__kidx m_hi = (ys__kidx)(km_atan2(lx, ly) * inv_du),
+           m_lo = (ys__kidx)(km_atan2(hx, hy) * inv_du);
+  m_hi = m_hi < m_top ? m_hi : m_top;
+  m_lo = m_lo < m_top ? m_lo : m_top;
+  ys__ktable_ensure(r->tab, (int64_t)m_lo - 2, (int64_t)m_hi + 3);
+  if (bd) {
+    bd->tab = r->tab;
+    bd->lo_x = lx;
+    bd->lo_y = ly;
+    bd->hi_x = hx;
+    bd->hi_y = hy;
+  }
+}
+
 /* The root of every element of a ring: in the momentum region (0, pi/2)
  * where V_y > 0, in the reversed-flow region (pi/2, pi) where V_y < 0 (Ning's
  * first bracket there). Phase one takes every element through one
@@ -131,26 +193,8 @@ static void KFN(ring_solve)(const ys__kring *r)
             hub = ys__khub_on(r->st, r->cfg->hub_loss);
   const ys__ktable tab0 = r->tab ? *r->tab : (ys__ktable){0}, *tb = &tab0;
   size_t n_queue = 0;
-  /* A table builds its nodes for reversed in-plane flow (u > pi/2) on first
-   * use: the elements with V_y <= 0 name the ones they read (interval m
-   * reads nodes m and m + 1), as phase one computes them. The others read
-   * the momentum region's nodes, built with the table. */
-  if (r->tab && !r->guess && r->tab->lazy) {
-    const double inv_du = tb->inv_du;
-    const ys__kidx m_top = 2 * (ys__kidx)tb->n - 1;
-    int64_t lo = INT64_MAX, hi = -1;
-    for (size_t k = 0; k < r->nt; k++) {
-      const double x = r->vx[k], y = r->vy[k];
-      if (!(y <= 0.0 && y > -1e300 && x > 0.0 && x < 1e300))
-        continue;
-      ys__kidx m = (ys__kidx)(km_atan2(x, y) * inv_du);
-      m = m < m_top ? m : m_top;
-      lo = (int64_t)m < lo ? (int64_t)m : lo;
-      hi = (int64_t)m > hi ? (int64_t)m : hi;
-    }
-    if (hi >= 0)
-      ys__ktable_ensure(r->tab, lo - 1, hi + 2);
-  }
+  if (r->tab && !r->guess && r->tab->lazy)
+    KFN(ring_ensure)(r, tb);
   K_BLOCKS(r->nt, KBN(phase1, 24)(r, st, tb, drag, tang, tip, hub, k0, nl, &n_queue),
            KBN(phase1, 16)(r, st, tb, drag, tang, tip, hub, k0, nl, &n_queue),
            KBN(phase1, 8)(r, st, tb, drag, tang, tip, hub, k0, nl, &n_queue));

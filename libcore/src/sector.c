@@ -21,6 +21,7 @@ struct ys_sector_work {
   double *vx, *vy, *t, *x;
   int32_t *todo, *iters;
   ys__kring_state *state;
+  ys__kbounds *bounds; /* n_radial: what each ring's root table has built for it */
 };
 
 int ys_sector_work_create(const ys_rotor *rt, ys_sector_work **out)
@@ -41,8 +42,9 @@ int ys_sector_work_create(const ys_rotor *rt, ys_sector_work **out)
   w->todo = malloc(nt * sizeof(int32_t));
   w->iters = malloc(nt * sizeof(int32_t));
   w->state = malloc(nt * sizeof(*w->state));
+  w->bounds = calloc(rt->n_radial, sizeof(*w->bounds));
   if (!w->a || !w->ap || !w->phi || !w->vx || !w->vy || !w->t || !w->x || !w->todo || !w->iters ||
-      !w->state || ys__bem_scratch_init(&w->bem) != YS_OK) {
+      !w->state || !w->bounds || ys__bem_scratch_init(&w->bem) != YS_OK) {
     ys_sector_work_destroy(w);
     return YS_ERR_NOMEM;
   }
@@ -65,6 +67,7 @@ void ys_sector_work_destroy(ys_sector_work *w)
   free(w->todo);
   free(w->iters);
   free(w->state);
+  free(w->bounds);
   free(w);
 }
 
@@ -204,6 +207,7 @@ int ys_rotor_loads_sector(const ys_rotor *rt, const double *field, double skew, 
     if (tabs) {
       const ys__kring ring = {.st = &ks,
                               .tab = &tabs[j],
+                              .bounds = &w->bounds[j],
                               .cfg = &kcfg,
                               .tol = YS__KTOL,
                               .state = w->state,

@@ -63,10 +63,10 @@ typedef struct ys__ktable {
   double *phi;   /* 2n + 1 */
   double *dphi;  /* 2n + 1: the slope d phi / du times (pi/2) / n */
   uint8_t *ok;   /* 2n + 1; phi and dphi are NaN where ok is 0 */
-  /* The nodes are solved in chunks of YS__KCHUNK: those of the momentum
-   * region with the table, those of reversed flow on first use
-   * (ys__ktable_ensure, which ring_solve calls); a node's values do not
-   * depend on when, by which thread or in which order its chunk was built. */
+  /* The nodes are solved in chunks of YS__KCHUNK on first use
+   * (ys__ktable_ensure, which ring_solve calls for the nodes its elements
+   * read); a node's values do not depend on when, by which thread or in
+   * which order its chunk was built. */
   ys__ktable_lazy *lazy;
 } ys__ktable;
 #define YS__KCHUNK 64
@@ -75,6 +75,16 @@ typedef struct ys__ktable {
  * chunks that hold them, once, thread-safe (the build allocates nothing).
  * @retval YS_OK */
 int ys__ktable_ensure(const ys__ktable *t, int64_t m_lo, int64_t m_hi);
+
+/* What a ring's table has built for it: the nodes read by every element
+ * whose cotangent c = V_y/V_x lies in [lo_y/lo_x, hi_y/hi_x] (lo and hi are
+ * the velocities of elements that set the ends). A case keeps one per ring,
+ * so that ring_solve checks its elements against it with a few multiplies
+ * and builds nothing most of the time. */
+typedef struct ys__kbounds {
+  const ys__ktable *tab; /* the table it refers to; NULL: nothing known */
+  double lo_x, lo_y, hi_x, hi_y;
+} ys__kbounds;
 
 /* An element solve carried over to the second phase of ring_solve. */
 typedef struct ys__kring_state {
@@ -89,6 +99,7 @@ typedef struct ys__kring_state {
 typedef struct ys__kring {
   const ys__kstation *st;
   const ys__ktable *tab;    /* guesses from the table, unless guess is set */
+  ys__kbounds *bounds;      /* NULL, or what the table has built for this ring */
   const double *guess;      /* nt or NULL: the guessed roots */
   const double *guess_drho; /* nt: d phi / d (V_x/V_y) at the guesses */
   const ys__kcfg *cfg;
