@@ -594,14 +594,15 @@ int ys_cli_bench(int argc, char **argv)
       continue;
     }
     printf("%s model:\n", im == 0 ? "default" : "paper's");
-    /* A new rotor builds its momentum root tables on its first sector-BEM
-     * evaluation, once (a worker: once per job, for all its items): timed
-     * apart, so that the figures below are what each item costs. */
+    /* A new rotor builds the nodes of its momentum root tables that its
+     * elements read, on first use (a worker: once per job, for all its
+     * items): the first points are timed apart, so that the figures below
+     * are what each item costs. */
     double pw[4], usw, evw;
     const double tw0 = now();
     if (bench_item(&tm, rm, m, YS_SOLVER_FAST, 0, 2, 2, &usw, &evw, pw) == YS_OK)
-      printf("  first 4 points on a new rotor (its momentum root tables built, once per rotor: "
-             "per worker and job) %8.1f ms\n",
+      printf("  first 4 points on a new rotor (the root-table nodes they read built, on first "
+             "use: per worker and job)  %8.1f ms\n",
              (now() - tw0) * 1e3);
     double *pv[NPATH] = {0}, us[NPATH], ev[NPATH];
     int ok = 1;
