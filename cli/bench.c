@@ -623,13 +623,15 @@ int ys_cli_bench(int argc, char **argv)
       for (int q = 0; q < reps && ok; q++) {
         ok = pv[k] && bench_item(&tm, rm, m, paths[k].method, paths[k].alone, ny, n_gain, &ur[q],
                                  &ev[k], pv[k]) == YS_OK;
+        if (!ok)
+          break;
         for (int a = q; a > 0 && ur[a - 1] > ur[a]; a--) {
           const double tmp = ur[a];
           ur[a] = ur[a - 1];
           ur[a - 1] = tmp;
         }
       }
-      us[k] = ur[reps / 2];
+      us[k] = ok ? ur[reps / 2] : NAN;
       ys_kernel_use(was);
       if (ok && reps > 1)
         printf("  torque-balanced point, %-70s %8.1f us (%6.2f torque evaluations) [median of %d "

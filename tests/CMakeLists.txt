@@ -103,7 +103,7 @@ function(ys_add_cli_fail_test name regex)
 endfunction()
 
 # The model: identities, paper results, convergence, BEM C_p, torque balance.
-ys_add_cmocka_test(test_core SOURCES test_core.c TIMEOUT 300)
+ys_add_cmocka_test(test_core SOURCES test_core.c LIBS Threads::Threads TIMEOUT 300)
 
 # Inflow profiles: power law, Ekman layer, measured CSV (libcore/src/inflow.c,
 # ekman.c, profile_csv.c).

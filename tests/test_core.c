@@ -4,6 +4,7 @@
  * built-in turbine and on the NREL 5 MW read from ../shared/reference. */
 #include <float.h>
 #include <math.h>
+#include <pthread.h>
 #include <stdlib.h>
 
 #include "ys_test.h"
@@ -891,48 +892,147 @@ static void check_kernel_roots(which_turbine wt)
   fixture_fini(&f);
 }
 
-/* The root tables build their nodes of reversed in-plane flow in chunks on
- * first use: whatever the order in which a job's elements reach them,
- * every node is the same bits. One rotor builds each station's table in one
- * go, another chunk by chunk from the top, a single node of each in
- * pseudo-random position; nodes compare bitwise (NaN where a node has no
- * unique root); before any use the reversed-flow nodes are unbuilt. */
+/* Threads that ensure pseudo-random node ranges of the same fresh tables
+ * at once. */
+typedef struct kt_thread {
+  const ys__ktable *tabs;
+  size_t n_tabs;
+  unsigned seed;
+} kt_thread;
+
+static void *kt_thread_main(void *arg)
+{
+  kt_thread *t = arg;
+  for (int rep = 0; rep < 400; rep++)
+    for (size_t j = 0; j < t->n_tabs; j++) {
+      const int64_t top = 2 * (int64_t)t->tabs[j].n;
+      t->seed = t->seed * 1103515245u + 12345u;
+      const int64_t m = (int64_t)(t->seed >> 8) % (top + 1);
+      ys__ktable_ensure(&t->tabs[j], m - 40, m + 40);
+    }
+  for (size_t j = 0; j < t->n_tabs; j++)
+    ys__ktable_ensure(&t->tabs[j], 0, 2 * (int64_t)t->tabs[j].n);
+  return NULL;
+}
+
+/* The root tables solve their nodes in chunks on first use: whatever the
+ * order in which a job's elements, or several threads, reach them, every
+ * node is the same bits (a chunk's nodes are lanes of the kernel, which
+ * never mix: kernels_bit_identical_* pads blocks of every width). One rotor
+ * builds each station's table front to back, another chunk by chunk from
+ * the top at a pseudo-random node of each, a third from four threads at
+ * once in pseudo-random overlapping ranges; nodes compare bitwise (NaN where
+ * a node has no unique root), and before any use a node away from u = pi/4
+ * is unbuilt. Then the kernel with a ring's bounds kept across calls (as a
+ * case keeps them) against the kernel without, on a fourth rotor: rings of
+ * random inflow whose range drifts from call to call give the same roots,
+ * inductions and iteration counts, so the bounds never skip a chunk that an
+ * element reads. */
 static void check_ktable_order(which_turbine wt)
 {
-  fixture fa, fb;
+  fixture fa, fb, fc, fd;
   fixture_init_model(&fa, wt, 0, 0, M_DEFAULT);
   fixture_init_model(&fb, wt, 0, 0, M_DEFAULT);
+  fixture_init_model(&fc, wt, 0, 0, M_DEFAULT);
+  fixture_init_model(&fd, wt, 0, 0, M_DEFAULT);
   const ys__kcfg cfg = {.drag = 1, .tangential = 1, .tip_loss = 1, .hub_loss = 1};
   const double pitch = ys_rotor_pitch(fa.rotor);
   const ys__ktable *ta = ys__rotor_tables_get(fa.rotor, pitch, &cfg);
   const ys__ktable *tb = ys__rotor_tables_get(fb.rotor, pitch, &cfg);
+  const ys__ktable *tc = ys__rotor_tables_get(fc.rotor, pitch, &cfg);
   assert_non_null(ta);
   assert_non_null(tb);
+  assert_non_null(tc);
+  const size_t nr = ys_rotor_n_radial(fa.rotor);
+  kt_thread th[4];
+  pthread_t tid[4];
+  for (int i = 0; i < 4; i++) {
+    th[i] = (kt_thread){.tabs = tc, .n_tabs = nr, .seed = 101u + 7919u * (unsigned)i};
+    assert_int_equal(pthread_create(&tid[i], NULL, kt_thread_main, &th[i]), 0);
+  }
   size_t n_ok = 0, n_nodes = 0;
   unsigned seed = 977u;
-  for (size_t j = 0; j < ys_rotor_n_radial(fa.rotor); j++) {
+  for (size_t j = 0; j < nr; j++) {
     const int64_t top = 2 * (int64_t)ta[j].n;
-    /* before any use, reversed flow's nodes are not built: they read NaN */
     assert_true(isnan(tb[j].phi[3 * top / 4]) && tb[j].ok[3 * top / 4] == 0);
+    assert_true(isnan(tb[j].phi[top / 8]) && tb[j].ok[top / 8] == 0);
     assert_int_equal(ys__ktable_ensure(&ta[j], 0, top), YS_OK);
     for (int64_t c = top / YS__KCHUNK; c >= 0; c--) {
       seed = seed * 1103515245u + 12345u;
       const int64_t m = c * YS__KCHUNK + (int64_t)(seed >> 16) % YS__KCHUNK;
       assert_int_equal(ys__ktable_ensure(&tb[j], m, m), YS_OK);
     }
-    for (int64_t m = 0; m <= top; m++) {
+  }
+  for (int i = 0; i < 4; i++)
+    assert_int_equal(pthread_join(tid[i], NULL), 0);
+  for (size_t j = 0; j < nr; j++)
+    for (int64_t m = 0; m <= 2 * (int64_t)ta[j].n; m++) {
       n_nodes++;
       n_ok += ta[j].ok[m];
-      assert_int_equal(ta[j].ok[m], tb[j].ok[m]);
-      assert_memory_equal(&ta[j].phi[m], &tb[j].phi[m], sizeof(double));
-      assert_memory_equal(&ta[j].dphi[m], &tb[j].dphi[m], sizeof(double));
+      for (int v = 0; v < 2; v++) {
+        const ys__ktable *o = v ? &tc[j] : &tb[j];
+        assert_int_equal(ta[j].ok[m], o->ok[m]);
+        assert_memory_equal(&ta[j].phi[m], &o->phi[m], sizeof(double));
+        assert_memory_equal(&ta[j].dphi[m], &o->dphi[m], sizeof(double));
+      }
     }
-  }
-  print_message("%zu of %zu table nodes with a root, the same bits in either order\n", n_ok,
+  print_message("%zu of %zu table nodes with a root, the same bits in every order\n", n_ok,
                 n_nodes);
   assert_true(n_ok > n_nodes / 2);
+
+  /* bounds kept across calls against none, on the tables of rotor d */
+  const ys__ktable *td = ys__rotor_tables_get(fd.rotor, pitch, &cfg);
+  assert_non_null(td);
+  enum { NT = 24, CALLS = 60 };
+  size_t compared = 0;
+  for (size_t j = 0; j < nr; j += 5) {
+    ys__kstation ks;
+    ys__station_kernel(&fd.rotor->st[j], pitch, &ks);
+    ys__kbounds bd = {0};
+    for (int call = 0; call < CALLS; call++) {
+      /* tip-speed ratios drifting from 40 down to 0.5 at the station, with a
+       * spread over the ring, some reversed */
+      const double tsr = 40.0 * pow(0.93, call) * fd.rotor->st[j].r_over_R;
+      double vx[NT], vy[NT], phi[2][NT], a[2][NT], ap[2][NT];
+      int32_t todo[2][NT], it[2][NT];
+      ys__kring_state st[NT];
+      for (int k = 0; k < NT; k++) {
+        seed = seed * 1103515245u + 12345u;
+        const double r1 = (double)(seed >> 8) / (double)(1u << 24);
+        vx[k] = 8.0 * (0.8 + 0.2 * r1);
+        vy[k] = 8.0 * tsr - 4.0 * sin(2.0 * M_PI * k / NT);
+      }
+      /* with the bounds first: a chunk they skipped would still be unbuilt */
+      for (int v = 1; v >= 0; v--) {
+        const ys__kring ring = {.st = &ks,
+                                .tab = &td[j],
+                                .bounds = v ? &bd : NULL,
+                                .cfg = &cfg,
+                                .tol = YS__KTOL,
+                                .nt = NT,
+                                .vx = vx,
+                                .vy = vy,
+                                .phi = phi[v],
+                                .a = a[v],
+                                .ap = ap[v],
+                                .todo = todo[v],
+                                .iters = it[v],
+                                .state = st};
+        ys__kernel()->ring_solve(&ring);
+      }
+      assert_memory_equal(phi[0], phi[1], sizeof(phi[0]));
+      assert_memory_equal(a[0], a[1], sizeof(a[0]));
+      assert_memory_equal(ap[0], ap[1], sizeof(ap[0]));
+      assert_memory_equal(todo[0], todo[1], sizeof(todo[0]));
+      assert_memory_equal(it[0], it[1], sizeof(it[0]));
+      compared += NT;
+    }
+  }
+  print_message("%zu element solves with kept bounds equal those without\n", compared);
   fixture_fini(&fa);
   fixture_fini(&fb);
+  fixture_fini(&fc);
+  fixture_fini(&fd);
 }
 
 static void ktable_order_builtin(void **s)

@@ -132,7 +132,8 @@ static int kp_by_bin(ys__kpolar *p)
 {
   const size_t nb = (size_t)p->n_bins + 1;
   p->split = malloc(nb * sizeof(double));
-  p->coef = malloc(8 * nb * sizeof(double));
+  /* 64 bytes a bin: one cache line each */
+  p->coef = aligned_alloc(64, 8 * nb * sizeof(double));
   if (p->split == NULL || p->coef == NULL)
     return YS_ERR_NOMEM;
   const int64_t last = p->n - 2;
@@ -546,6 +547,8 @@ int ys__ktable_build(ys__ktable *t, const ys__kstation *st, const ys__kcfg *cfg)
     t->phi[m] = t->dphi[m] = NAN;
   for (int32_t c = 0; c < n_chunks; c++)
     atomic_init(&built[c], 0);
+  static _Atomic uint64_t next_id = 1;
+  t->id = atomic_fetch_add_explicit(&next_id, 1, memory_order_relaxed);
   z->st = *st;
   z->cfg = *cfg;
   z->n_chunks = n_chunks;

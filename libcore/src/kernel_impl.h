@@ -117,40 +117,65 @@ static inline void ys__krows(const double *restrict coef, const ys__kidx *ci, in
     }                                                                                              \
   } while (0)
 
-/* Whether V_y/V_x of an element with V_x > 0 lies in the bounds' range. */
+/* Velocities whose products with each other neither overflow nor
+ * underflow (magnitudes in [1e-100, 1e100], or V_y = 0), so that the
+ * comparisons of V_y/V_x below by cross-multiplication are exact in sign. */
+#define K_MODERATE(x, y)                                                                           \
+  (((x) >= 1e-100) & ((x) <= 1e100) &                                                              \
+   ((((y) >= 1e-100) & ((y) <= 1e100)) | (((y) <= -1e-100) & ((y) >= -1e100)) | ((y) == 0.0)))
+/* Whether V_y/V_x of an element lies in the bounds' range. */
 #define K_INSIDE(b, x, y)                                                                          \
   (((y) * (b)->lo_x >= (b)->lo_y * (x)) & ((y) * (b)->hi_x <= (b)->hi_y * (x)))
 
+/* Interval m of u = atan2(x, y) as phase one computes it. */
+static inline int64_t KFN(interval)(const ys__ktable *tb, double x, double y)
+{
+  const ys__kidx m_top = 2 * (ys__kidx)tb->n - 1;
+  const ys__kidx m = (ys__kidx)(km_atan2(x, y) * tb->inv_du);
+  return (int64_t)(m < m_top ? m : m_top);
+}
+
 /* The table nodes the ring's elements will read, built before phase one
  * reads them. An element with V_x > 0 (finite) reads intervals m and m + 1
- * of u = atan2(V_x, V_y), which decreases with c = V_y/V_x: the elements of
- * least and greatest c give the ends (a margin of two nodes each side
- * covers rounding); the others read the node at u = pi/4, which the table
- * builds first. With the ring's bounds, nothing is done while every
- * element's c lies in the range already built; otherwise the range grows
- * to take them in (one contiguous range, so the gap is built too). */
+ * of u = atan2(V_x, V_y), which decreases with c = V_y/V_x; the others read
+ * the node at u = pi/4, which the table builds first. With the ring's
+ * bounds (those of this table), nothing is done while every element's c
+ * lies, by exact comparisons, in the range already built; otherwise every
+ * element's interval is computed as phase one will, and the nodes from the
+ * least to the greatest (with the old range's, so that the range stays one
+ * piece; a margin of two nodes each side) are built. */
 static void KFN(ring_ensure)(const ys__kring *r, const ys__ktable *tb)
 {
   ys__kbounds *bd = r->bounds;
-  const int known = bd != NULL && bd->tab == r->tab;
-  int64_t in = known;
+  const int known = bd != NULL && bd->tab_id == tb->id;
   if (known) {
+    int64_t in = 1;
     _Pragma("GCC unroll 1") for (size_t k = 0; k < r->nt; k++)
     {
       const double x = r->vx[k], y = r->vy[k];
       const double ay = y < 0.0 ? -y : y;
       const int64_t fin = (x > 0.0) & (x < 1e300) & (ay < 1e300);
-      in &= (int64_t)(fin == 0) | (int64_t)K_INSIDE(bd, x, y);
+      in &= (int64_t)(fin == 0) | ((int64_t)K_MODERATE(x, y) & (int64_t)K_INSIDE(bd, x, y));
     }
     if (in)
       return;
   }
-  /* the elements of least and greatest c, with the bounds' ends */
+  int64_t m_lo = INT64_MAX, m_hi = -1;
+  if (known) {
+    m_lo = KFN(interval)(tb, bd->hi_x, bd->hi_y);
+    m_hi = KFN(interval)(tb, bd->lo_x, bd->lo_y);
+  }
+  /* the moderate elements of least and greatest c, with the bounds' ends */
   double lx = known ? bd->lo_x : NAN, ly = known ? bd->lo_y : NAN;
   double hx = known ? bd->hi_x : NAN, hy = known ? bd->hi_y : NAN;
   for (size_t k = 0; k < r->nt; k++) {
     const double x = r->vx[k], y = r->vy[k];
     if (!(x > 0.0 && x < 1e300 && y < 1e300 && y > -1e300))
+      continue;
+    const int64_t m = KFN(interval)(tb, x, y);
+    m_lo = m < m_lo ? m : m_lo;
+    m_hi = m > m_hi ? m : m_hi;
+    if (!K_MODERATE(x, y))
       continue;
     if (!(lx == lx) || y * lx < ly * x) {
       lx = x;
@@ -161,17 +186,12 @@ static void KFN(ring_ensure)(const ys__kring *r, const ys__ktable *tb)
       hy = y;
     }
   }
-  if (!(lx == lx))
+  if (m_hi < 0)
     return; /* no element in the table's range */
-  const double inv_du = tb->inv_du;
-  const ys__kidx m_top = 2 * (ys__kidx)tb->n - 1;
-  ys__kidx m_hi = (ys__kidx)(km_atan2(lx, ly) * inv_du),
-           m_lo = (ys__kidx)(km_atan2(hx, hy) * inv_du);
-  m_hi = m_hi < m_top ? m_hi : m_top;
-  m_lo = m_lo < m_top ? m_lo : m_top;
-  ys__ktable_ensure(r->tab, (int64_t)m_lo - 2, (int64_t)m_hi + 3);
-  if (bd) {
-    bd->tab = r->tab;
+  ys__ktable_ensure(r->tab, m_lo - 2, m_hi + 3);
+  if (bd && lx == lx) {
+    /* the hull of the moderate elements' c, whose nodes are now all built */
+    bd->tab_id = tb->id;
     bd->lo_x = lx;
     bd->lo_y = ly;
     bd->hi_x = hx;

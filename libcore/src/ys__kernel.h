@@ -68,6 +68,7 @@ typedef struct ys__ktable {
    * read); a node's values do not depend on when, by which thread or in
    * which order its chunk was built. */
   ys__ktable_lazy *lazy;
+  uint64_t id; /* unique among the process's tables, never 0 (ys__kbounds) */
 } ys__ktable;
 #define YS__KCHUNK 64
 
@@ -82,7 +83,7 @@ int ys__ktable_ensure(const ys__ktable *t, int64_t m_lo, int64_t m_hi);
  * so that ring_solve checks its elements against it with a few multiplies
  * and builds nothing most of the time. */
 typedef struct ys__kbounds {
-  const ys__ktable *tab; /* the table it refers to; NULL: nothing known */
+  uint64_t tab_id; /* the table's ys__ktable.id; 0: nothing known */
   double lo_x, lo_y, hi_x, hi_y;
 } ys__kbounds;
 
