@@ -179,13 +179,8 @@ static int kp_bins(ys__kpolar *p)
         most = inside;
     }
     p->scan = most;
-    if (most <= YS__KP_SCAN) {
-      /* the lookup reads split and coef only */
-      const int rc = kp_by_bin(p);
-      free(p->start);
-      p->start = NULL;
-      return rc;
-    }
+    if (most <= YS__KP_SCAN)
+      return kp_by_bin(p);
     if (nb >= KP_MAX_BINS)
       return YS_ERR_RANGE;
   }
@@ -251,9 +246,20 @@ static int kp_blend(ys__kpolar *p, const double *alpha_a, const double *cl_a, co
   p->a0 = al[0];
   p->a1 = al[n - 1];
   const int rc = n < 2 ? YS_ERR_INVAL : kp_bins(p);
-  if (rc != YS_OK)
+  if (rc != YS_OK) {
     ys__kpolar_free(p);
-  return rc;
+    return rc;
+  }
+  /* The lookup reads split and coef only: the rows they were made from go. */
+  free(p->alpha);
+  free(p->cl0);
+  free(p->cl1);
+  free(p->cd0);
+  free(p->cd1);
+  free(p->start);
+  p->alpha = p->cl0 = p->cl1 = p->cd0 = p->cd1 = NULL;
+  p->start = NULL;
+  return YS_OK;
 }
 
 int ys__kpolar_blend(ys__kpolar *p, const double *alpha_a, const double *cl_a, const double *cd_a,

@@ -22,10 +22,11 @@ typedef struct ys__kpolar {
   int32_t n_bins; /* bins over [alpha[0], alpha[n - 1]] */
   int32_t scan;   /* the most rows starting inside one bin, <= YS__KP_SCAN */
   double a0, a1, inv_h;
+  /* While building only (NULL after): */
   double *alpha;     /* n: the rows' angles */
   double *cl0, *cl1; /* n: C_L = cl0 + aoa cl1 on [alpha[i], alpha[i + 1]] */
   double *cd0, *cd1; /* n: C_D likewise */
-  int64_t *start;    /* while building: the last row starting below each bin */
+  int64_t *start;    /* n_bins + 1: the last row starting below each bin */
   /* The lookup's form of the same rows, by bin: split[b] is the angle where
    * the row after start[b] begins inside bin b (+inf if none does), and
    * coef[8 b + 4 h + {0, 1, 2, 3}] the rows' cl0, cl1, cd0, cd1 below

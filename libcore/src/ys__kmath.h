@@ -172,21 +172,9 @@ static inline void km_sincos(double x, double *s, double *c)
   *c = ((q + 1) & 2) ? -c1 : c1;
 }
 
-/* exp(x) for x <= 0 (0 below -708): x = k ln 2 + r, |r| <= ln(2)/2, the
- * power of two built in the exponent bits. */
-static inline double km_exp_neg(double x)
-{
-  const double xc = x < -708.0 ? -708.0 : x;
-  const double t = xc * KM_LOG2E + KM_SHIFT;
-  const double fk = t - KM_SHIFT;
-  const double r = (xc - fk * KM_LN2_HI) - fk * KM_LN2_LO;
-  const double p = km_exp_poly(KM_EXP, r);
-  const double scale = km_from_bits((km_bits(t) + 1023) << 52);
-  return x < -708.0 ? 0.0 : p * scale;
-}
-
 /* exp(x) for |x| <= 708 (0 below, the largest double above the range is
- * not needed by any caller): as km_exp_neg. */
+ * not needed by any caller): x = k ln 2 + r, |r| <= ln(2)/2, the power of
+ * two built in the exponent bits. */
 static inline double km_exp(double x)
 {
   const double xc = x < -708.0 ? -708.0 : (x > 708.0 ? 708.0 : x);
@@ -196,6 +184,12 @@ static inline double km_exp(double x)
   const double p = km_exp_poly(KM_EXP, r);
   const double scale = km_from_bits((km_bits(t) + 1023) << 52);
   return x < -708.0 ? 0.0 : p * scale;
+}
+
+/* exp(x) for x <= 0 (Prandtl's factor): km_exp, the same bits there. */
+static inline double km_exp_neg(double x)
+{
+  return km_exp(x);
 }
 
 /* exp(x) - 1 for |x| <= 708, accurate for small x: the polynomial on
