@@ -923,7 +923,7 @@ static void *kt_thread_main(void *arg)
  * the top at a pseudo-random node of each, a third from four threads at
  * once in pseudo-random overlapping ranges; nodes compare bitwise (NaN where
  * a node has no unique root), and before any use a node away from u = pi/4
- * is unbuilt. Then the kernel with a ring's bounds kept across calls (as a
+ * is unbuilt (zero, not ok). Then the kernel with a ring's bounds kept across calls (as a
  * case keeps them) against the kernel without, on a fourth rotor: rings of
  * random inflow whose range drifts from call to call give the same roots,
  * inductions and iteration counts, so the bounds never skip a chunk that an
@@ -954,12 +954,14 @@ static void check_ktable_order(which_turbine wt)
   unsigned seed = 977u;
   for (size_t j = 0; j < nr; j++) {
     const int64_t top = 2 * (int64_t)ta[j].n;
-    assert_true(isnan(tb[j].phi[3 * top / 4]) && tb[j].ok[3 * top / 4] == 0);
-    assert_true(isnan(tb[j].phi[top / 8]) && tb[j].ok[top / 8] == 0);
+    /* unbuilt: zero, and not ok */
+    assert_true(tb[j].phi[3 * top / 4] == 0.0 && tb[j].ok[3 * top / 4] == 0);
+    assert_true(tb[j].phi[top / 8] == 0.0 && tb[j].ok[top / 8] == 0);
     assert_int_equal(ys__ktable_ensure(&ta[j], 0, top), YS_OK);
     for (int64_t c = top / YS__KCHUNK; c >= 0; c--) {
       seed = seed * 1103515245u + 12345u;
-      const int64_t m = c * YS__KCHUNK + (int64_t)(seed >> 16) % YS__KCHUNK;
+      int64_t m = c * YS__KCHUNK + (int64_t)(seed >> 16) % YS__KCHUNK;
+      m = m < top ? m : top; /* the last chunk holds node 2n only */
       assert_int_equal(ys__ktable_ensure(&tb[j], m, m), YS_OK);
     }
   }

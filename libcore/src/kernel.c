@@ -3,9 +3,13 @@
 #include <math.h>
 #include <pthread.h>
 #include <stdatomic.h>
+#include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#if defined(__linux__)
+#include <sys/mman.h>
+#endif
 
 #include "yawsweep/rotor.h"
 #include "yawsweep/status.h"
@@ -421,7 +425,8 @@ static void kt_guess(const kt_region *rg, double rho, double *guess, double *gd)
 struct ys__ktable_lazy {
   ys__kstation st;
   ys__kcfg cfg;
-  kt_region reg[2]; /* momentum, reversed flow */
+  kt_region reg[2];     /* momentum, reversed flow */
+  int reversed_scanned; /* reg[1] is scanned when a chunk first needs it */
   pthread_mutex_t lock;
   int32_t n_chunks;
   _Atomic uint8_t *built; /* n_chunks */
@@ -445,6 +450,11 @@ static void kt_build_chunk(const ys__ktable *t, ys__ktable_lazy *z, int32_t c)
   const int32_t c0 = c * YS__KCHUNK, c1 = c0 + YS__KCHUNK - 1 < n2 ? c0 + YS__KCHUNK - 1 : n2;
   const int32_t a = c0 - 2 > 0 ? c0 - 2 : 0, b = c1 + 2 < n2 ? c1 + 2 : n2;
   const size_t nb = (size_t)(b - a + 1);
+  if (b > n && !z->reversed_scanned) {
+    /* reversed in-plane flow: the elements of few cases reach it */
+    kt_scan(&z->st, &z->cfg, 0.5 * KM_PI + KT_EPS, KM_PI - KT_EPS, 0, &z->reg[1]);
+    z->reversed_scanned = 1;
+  }
   for (int32_t m = a; m <= b; m++) {
     const size_t i = (size_t)(m - a);
     /* Node velocities: only V_x/V_y matters; the scale keeps V_y far above
@@ -530,37 +540,48 @@ int ys__ktable_ensure(const ys__ktable *t, int64_t m_lo, int64_t m_hi)
   return YS_OK;
 }
 
-int ys__ktable_build(ys__ktable *t, const ys__kstation *st, const ys__kcfg *cfg)
+/* The storage of one table, ys__ktable_bytes() in all: the build state,
+ * then phi, dphi, the chunks' flags and ok, each 64-byte aligned. */
+#define KT_ROUND(x) (((x) + 63) & ~(size_t)63)
+#define KT_NN       ((size_t)2 * YS__KTABLE_N + 1)
+#define KT_CHUNKS   ((KT_NN + YS__KCHUNK - 1) / YS__KCHUNK)
+#define KT_AT_PHI   KT_ROUND(sizeof(ys__ktable_lazy))
+#define KT_AT_DPHI  (KT_AT_PHI + KT_ROUND(KT_NN * sizeof(double)))
+#define KT_AT_BUILT (KT_AT_DPHI + KT_ROUND(KT_NN * sizeof(double)))
+#define KT_AT_OK    (KT_AT_BUILT + KT_ROUND(KT_CHUNKS * sizeof(_Atomic uint8_t)))
+#define KT_BYTES    (KT_AT_OK + KT_ROUND(KT_NN))
+
+size_t ys__ktable_bytes(void)
+{
+  return KT_BYTES;
+}
+
+int ys__ktable_build(ys__ktable *t, const ys__kstation *st, const ys__kcfg *cfg, void *mem)
 {
   memset(t, 0, sizeof(*t));
-  const int32_t n = YS__KTABLE_N, n2 = 2 * n;
-  const size_t nn = (size_t)n2 + 1;
+  const int32_t n = YS__KTABLE_N;
+  unsigned char *b = mem;
+  ys__ktable_lazy *z = mem;
+  if (pthread_mutex_init(&z->lock, NULL) != 0)
+    return YS_ERR_NOMEM;
   t->n = n;
   t->inv_du = (double)n / (0.5 * KM_PI);
-  t->phi = malloc(nn * sizeof(double));
-  t->dphi = malloc(nn * sizeof(double));
-  t->ok = calloc(nn, 1);
-  ys__ktable_lazy *z = calloc(1, sizeof(*z));
-  const int32_t n_chunks = (int32_t)((nn + YS__KCHUNK - 1) / YS__KCHUNK);
-  _Atomic uint8_t *built = z ? calloc((size_t)n_chunks, sizeof(*built)) : NULL;
-  if (!t->phi || !t->dphi || !t->ok || !z || !built || pthread_mutex_init(&z->lock, NULL) != 0) {
-    free(built);
-    free(z);
-    ys__ktable_free(t);
-    return YS_ERR_NOMEM;
-  }
-  for (size_t m = 0; m < nn; m++)
-    t->phi[m] = t->dphi[m] = NAN;
-  for (int32_t c = 0; c < n_chunks; c++)
-    atomic_init(&built[c], 0);
+  t->phi = (double *)(void *)(b + KT_AT_PHI);
+  t->dphi = (double *)(void *)(b + KT_AT_DPHI);
+  /* Zeroed: ok is 0 and phi, dphi are 0 at the nodes of a chunk not built
+   * yet, which no kernel reads (they build the nodes their elements read
+   * first, ys__ktable_ensure). Not filled with NaN: writing all of a
+   * table's pages would cost more than building the nodes a job needs. */
+  t->ok = b + KT_AT_OK;
+  z->built = (_Atomic uint8_t *)(void *)(b + KT_AT_BUILT);
+  for (size_t c = 0; c < KT_CHUNKS; c++)
+    atomic_init(&z->built[c], 0);
   static _Atomic uint64_t next_id = 1;
   t->id = atomic_fetch_add_explicit(&next_id, 1, memory_order_relaxed);
   z->st = *st;
   z->cfg = *cfg;
-  z->n_chunks = n_chunks;
-  z->built = built;
+  z->n_chunks = (int32_t)KT_CHUNKS;
   kt_scan(st, cfg, KT_EPS, 0.5 * KM_PI, 1, &z->reg[0]);
-  kt_scan(st, cfg, 0.5 * KM_PI + KT_EPS, KM_PI - KT_EPS, 0, &z->reg[1]);
   t->lazy = z;
   /* The nodes at u = pi/4 now: elements with a non-finite or non-positive
    * V_x read them (without using them). The rest when elements need them. */
@@ -571,13 +592,48 @@ void ys__ktable_free(ys__ktable *t)
 {
   if (t == NULL)
     return;
-  if (t->lazy) {
+  if (t->lazy)
     pthread_mutex_destroy(&t->lazy->lock);
-    free((void *)t->lazy->built);
-    free(t->lazy);
-  }
-  free(t->phi);
-  free(t->dphi);
-  free(t->ok);
   memset(t, 0, sizeof(*t));
+}
+
+#define KT_HUGE ((size_t)2 << 20)
+
+void *ys__kpages_alloc(size_t n)
+{
+#if defined(__linux__) && defined(MADV_HUGEPAGE)
+  /* Map one huge page more, keep the aligned part, give back the rest. */
+  const size_t len = (n + KT_HUGE - 1) / KT_HUGE * KT_HUGE;
+  if (len < n || len + KT_HUGE < len)
+    return NULL;
+  unsigned char *p =
+      mmap(NULL, len + KT_HUGE, PROT_READ | PROT_WRITE, MAP_PRIVATE | MAP_ANONYMOUS, -1, 0);
+  if (p == MAP_FAILED)
+    return NULL;
+  const size_t head = (KT_HUGE - (uintptr_t)p % KT_HUGE) % KT_HUGE;
+  if (head > 0)
+    munmap(p, head);
+  if (KT_HUGE - head > 0)
+    munmap(p + head + len, KT_HUGE - head);
+  p += head;
+  (void)madvise(p, len, MADV_HUGEPAGE); /* a hint: without it, 4 KiB pages */
+  return p;
+#else
+  void *p = aligned_alloc(64, (n + 63) & ~(size_t)63);
+  if (p)
+    memset(p, 0, n);
+  return p;
+#endif
+}
+
+void ys__kpages_free(void *p, size_t n)
+{
+  if (p == NULL)
+    return;
+#if defined(__linux__) && defined(MADV_HUGEPAGE)
+  munmap(p, (n + KT_HUGE - 1) / KT_HUGE * KT_HUGE);
+#else
+  (void)n;
+  free(p);
+#endif
 }

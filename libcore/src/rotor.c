@@ -2,6 +2,7 @@
  * docs/model.md (Howland et al., "Power production model with shear and veer",
  * after Kragh & Hansen 2014). */
 #include <math.h>
+#include <stdint.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -39,23 +40,31 @@ const ys__ktable *ys__rotor_tables_get(const ys_rotor *crt, double pitch, const 
       found = t->tab;
   }
   if (!found && rt->n_tables < YS__ROTOR_TABLE_SLOTS) {
+    /* One block for every station's table (huge pages where the system
+     * has them), so that building nodes maps few pages. */
+    const size_t each = ys__ktable_bytes();
     ys__ktable *tab = calloc(rt->n_radial, sizeof(*tab));
-    int rc = tab ? YS_OK : YS_ERR_NOMEM;
+    unsigned char *mem =
+        rt->n_radial <= SIZE_MAX / each ? ys__kpages_alloc(rt->n_radial * each) : NULL;
+    int rc = tab && mem ? YS_OK : YS_ERR_NOMEM;
     for (size_t j = 0; j < rt->n_radial && rc == YS_OK; j++) {
       ys__kstation ks;
       ys__station_kernel(&rt->st[j], pitch, &ks);
-      rc = ys__ktable_build(&tab[j], &ks, cfg);
+      rc = ys__ktable_build(&tab[j], &ks, cfg, mem + j * each);
     }
     if (rc == YS_OK) {
       ys__rotor_tables *t = &rt->tables[rt->n_tables++];
       t->pitch = pitch;
       t->cfg = *cfg;
       t->tab = tab;
+      t->mem = mem;
       found = tab;
-    } else if (tab) {
-      for (size_t j = 0; j < rt->n_radial; j++)
-        ys__ktable_free(&tab[j]);
+    } else {
+      if (tab)
+        for (size_t j = 0; j < rt->n_radial; j++)
+          ys__ktable_free(&tab[j]);
       free(tab);
+      ys__kpages_free(mem, rt->n_radial * each);
     }
   }
   pthread_mutex_unlock(&rt->lock);
@@ -241,6 +250,7 @@ void ys_rotor_destroy(ys_rotor *rt)
     for (size_t j = 0; j < rt->n_radial; j++)
       ys__ktable_free(&rt->tables[i].tab[j]);
     free(rt->tables[i].tab);
+    ys__kpages_free(rt->tables[i].mem, rt->n_radial * ys__ktable_bytes());
   }
   if (rt->lock_ok)
     pthread_mutex_destroy(&rt->lock);

@@ -187,7 +187,20 @@ void ys__kpolar_free(ys__kpolar *p);
  * tolerance for 93 % of elements (1.07 residual evaluations each; 2048: 77 %,
  * 1.23), for 7.3 MB and about 80 ms per rotor of the built-in turbine. */
 #define YS__KTABLE_N 4096
-int ys__ktable_build(ys__ktable *t, const ys__kstation *st, const ys__kcfg *cfg);
+/* Bytes of one table's storage (its nodes and the state of their lazy
+ * build), a multiple of 64. */
+size_t ys__ktable_bytes(void);
+/* Builds t in mem: ys__ktable_bytes() zeroed bytes, 64-byte aligned, which
+ * the table uses until ys__ktable_free and does not free. */
+int ys__ktable_build(ys__ktable *t, const ys__kstation *st, const ys__kcfg *cfg, void *mem);
 void ys__ktable_free(ys__ktable *t);
+
+/* n zeroed bytes, 64-byte aligned, for a rotor's tables: on Linux in
+ * transparent huge pages where the system gives them (a rotor's tables are
+ * megabytes that its first points write, and a virtual machine can take
+ * 10 us for each 4 KiB page it maps), else from malloc. NULL: out of
+ * memory. ys__kpages_free(p, n) with the same n. */
+void *ys__kpages_alloc(size_t n);
+void ys__kpages_free(void *p, size_t n);
 
 #endif

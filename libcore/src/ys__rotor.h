@@ -32,6 +32,7 @@ typedef struct ys__rotor_tables {
   double pitch;
   ys__kcfg cfg;
   ys__ktable *tab; /* n_radial */
+  void *mem;       /* their storage, n_radial x ys__ktable_bytes() (ys__kpages_alloc) */
 } ys__rotor_tables;
 #define YS__ROTOR_TABLE_SLOTS 8
 
