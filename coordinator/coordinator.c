@@ -97,7 +97,11 @@ static int open_bus(coord *c)
   if (c->rc_status < 0 || c->rc_result < 0 ||
       dds_waitset_attach(c->ws, c->rc_status, c->rc_status) < 0 ||
       dds_waitset_attach(c->ws, c->rc_result, c->rc_result) < 0 ||
-      dds_waitset_attach(c->ws, c->guard, c->guard) < 0) {
+      dds_waitset_attach(c->ws, c->guard, c->guard) < 0 ||
+      dds_set_status_mask(c->w_job, DDS_PUBLICATION_MATCHED_STATUS) < 0 ||
+      dds_set_status_mask(c->w_assign, DDS_PUBLICATION_MATCHED_STATUS) < 0 ||
+      dds_waitset_attach(c->ws, c->w_job, c->w_job) < 0 ||
+      dds_waitset_attach(c->ws, c->w_assign, c->w_assign) < 0) {
     ERR(c, "creating the waitset");
     return YS_ERR_DDS;
   }

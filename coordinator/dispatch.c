@@ -165,6 +165,8 @@ static int assign(coord *c, cjob *j, uint32_t k, int32_t slot)
    * time spent waiting for the first worker is not computing time, and
    * would only lower points/s. */
   if (!j->clock_started) {
+    LOG(c, 2, "job %s: first assignment %.3f s after publication, %u compute threads reachable",
+        j->job.name, it->t_assigned - j->t_start, (unsigned)ys__workers_reachable_slots(c));
     j->clock_started = 1;
     j->t_start = it->t_assigned;
     j->cpu_start = ys__progress_cpu();
@@ -181,6 +183,29 @@ static int assign(coord *c, cjob *j, uint32_t k, int32_t slot)
   if (j->n_retry == 0 && j->next_fresh == j->n_items)
     j->t_drained = it->t_assigned; /* from now on a worker that runs dry idles */
   return YS_OK;
+}
+
+/* With --expect-workers N, a job's first assignment waits until the
+ * workers whose readers of the job and of its assignments have matched this
+ * coordinator's writers bring N compute threads, or --start-wait s after the
+ * first of them did: every expected worker then starts with the job at hand
+ * (a worker's Job reader can match a few tens of ms after its status
+ * reached us), and the job's clock does not run while DDS discovery ends. */
+static int start_ok(coord *c, cjob *j, double now)
+{
+  if (j->clock_started || c->o->expect_workers == 0)
+    return 1;
+  const uint32_t slots = ys__workers_reachable_slots(c);
+  if (slots >= c->o->expect_workers)
+    return 1;
+  if (c->t_reach_first == 0 || now - c->t_reach_first < c->o->start_wait)
+    return 0;
+  if (!j->start_logged) {
+    j->start_logged = 1;
+    LOG(c, 1, "job %s: starting with %u of the %u compute threads expected (waited %.1f s)",
+        j->job.name, (unsigned)slots, (unsigned)c->o->expect_workers, now - c->t_reach_first);
+  }
+  return 1;
 }
 
 /* A suspended worker that holds nothing gets items again one item timeout
@@ -224,7 +249,8 @@ void ys__dispatch_schedule(coord *c)
         size_t ji = (c->rr_job + m) % c->n_jobs;
         cjob *j = &c->jobs[ji];
         uint32_t k;
-        if (j->state != yawsweep_JOB_RUNNING || w->refuse_until[ji] > now || !job_next_item(j, &k))
+        if (j->state != yawsweep_JOB_RUNNING || w->refuse_until[ji] > now || !start_ok(c, j, now) ||
+            !job_next_item(j, &k))
           continue;
         c->rr_job = (c->rr_job + m + 1) % c->n_jobs;
         if (assign(c, j, k, (int32_t)i) == YS_OK)

@@ -27,6 +27,7 @@ enum {
   OPT_NO_STANDBY,
   OPT_YAWS,
   OPT_EXPECT,
+  OPT_START_WAIT,
 };
 
 _Static_assert(YS_MAX_AXIS_LEN == 100000, "--yaws-per-item's message names the limit");
@@ -52,6 +53,7 @@ int ys_cli_coordinator(int argc, char **argv)
                                        {"no-standby", no_argument, NULL, OPT_NO_STANDBY},
                                        {"yaws-per-item", required_argument, NULL, OPT_YAWS},
                                        {"expect-workers", required_argument, NULL, OPT_EXPECT},
+                                       {"start-wait", required_argument, NULL, OPT_START_WAIT},
                                        {NULL, 0, NULL, 0}};
   ys__coord_opts o;
   memset(&o, 0, sizeof(o));
@@ -61,6 +63,7 @@ int ys_cli_coordinator(int argc, char **argv)
   o.yaws_per_item = -1;
   o.prefetch = 1;
   o.worker_timeout = 2.0;
+  o.start_wait = 2.0;
   o.progress = -1;
   int demo = 0, c, r;
   long v;
@@ -85,7 +88,10 @@ int ys_cli_coordinator(int argc, char **argv)
              "                       a job with fewer than %d pairs per compute thread, into\n"
              "                       about %d items per thread; off: whole pairs\n"
              "  --expect-workers N   compute threads the automatic cut plans for (default:\n"
-             "                       those of the workers that join within a second)\n"
+             "                       those of the workers that join within a second); a job's\n"
+             "                       first item waits until workers whose readers have matched\n"
+             "                       bring them, or --start-wait after the first such worker\n"
+             "  --start-wait S       that wait (default 2; 0: start with the first worker)\n"
              "  --prefetch N         items in flight per worker beyond its capacity (default 1)\n"
              "  --worker-timeout S   heartbeat silence before a worker counts as lost (default 2,\n"
              "                       at least 3 of the worker's heartbeat periods)\n"
@@ -179,6 +185,10 @@ int ys_cli_coordinator(int argc, char **argv)
       if (ys__parse_long("coordinator", "--expect-workers", optarg, 1, 1 << 20, &v) != 0)
         return 2;
       o.expect_workers = (uint32_t)v;
+      break;
+    case OPT_START_WAIT:
+      if (ys__parse_double("coordinator", "--start-wait", optarg, 0, 86400, &o.start_wait) != 0)
+        return 2;
       break;
     default: return ys__usage_error("coordinator", "%s", "unknown option");
     }

@@ -150,7 +150,72 @@ static double worker_deadline(const coord *c, const cworker *w)
   return p > d ? p : d;
 }
 
-static void status_sample(coord *c, const yawsweep_WorkerStatus *s, double now)
+/* Whether a reader of participant p is matched with writer wr: 1 yes, 0
+ * no, -1 unknown. */
+static int matched_reader_of(dds_entity_t wr, const dds_guid_t *p)
+{
+  dds_instance_handle_t some[32], *hs = some;
+  dds_return_t n = dds_get_matched_subscriptions(wr, some, 32);
+  if (n > 32) {
+    hs = malloc((size_t)n * sizeof(*hs));
+    n = hs ? dds_get_matched_subscriptions(wr, hs, (size_t)n) : -1;
+  }
+  int found = n < 0 ? -1 : 0;
+  for (dds_return_t i = 0; i < n && found == 0; i++) {
+    dds_builtintopic_endpoint_t *ep = dds_get_matched_subscription_data(wr, hs[i]);
+    if (ep == NULL)
+      continue; /* unmatched since */
+    found = memcmp(&ep->participant_key, p, sizeof(*p)) == 0;
+    dds_builtintopic_free_endpoint(ep);
+  }
+  if (hs != some)
+    free(hs);
+  return found;
+}
+
+static void worker_reach(coord *c, cworker *w, double now)
+{
+  if (!w->have_participant || w->reachable)
+    return;
+  const int job = matched_reader_of(c->w_job, &w->participant);
+  const int assign = job != 0 ? matched_reader_of(c->w_assign, &w->participant) : 0;
+  if (job < 0 || assign < 0) {
+    w->have_participant = 0; /* cannot tell: do not wait for it */
+    return;
+  }
+  w->reachable = job && assign;
+  if (w->reachable && c->t_reach_first == 0)
+    c->t_reach_first = now;
+}
+
+void ys__workers_update_reach(coord *c)
+{
+  /* reading the statuses resets them, and so the waitset's trigger */
+  dds_publication_matched_status_t sj, sa;
+  if (dds_get_publication_matched_status(c->w_job, &sj) < 0 ||
+      dds_get_publication_matched_status(c->w_assign, &sa) < 0)
+    return;
+  if (sj.total_count_change == 0 && sa.total_count_change == 0)
+    return; /* no reader matched since the last look */
+  const double now = ys__now();
+  for (size_t i = 0; i < c->n_workers; i++)
+    if (c->workers[i].used && c->workers[i].alive)
+      worker_reach(c, &c->workers[i], now);
+}
+
+uint32_t ys__workers_reachable_slots(const coord *c)
+{
+  uint64_t slots = 0;
+  for (size_t i = 0; i < c->n_workers; i++) {
+    const cworker *w = &c->workers[i];
+    if (w->used && w->alive && w->ready && (w->reachable || !w->have_participant))
+      slots += w->capacity;
+  }
+  return slots > UINT32_MAX ? UINT32_MAX : (uint32_t)slots;
+}
+
+static void status_sample(coord *c, const yawsweep_WorkerStatus *s, dds_instance_handle_t writer,
+                          double now)
 {
   int reason = status_reason(s);
   if (reason >= 0) {
@@ -187,6 +252,15 @@ static void status_sample(coord *c, const yawsweep_WorkerStatus *s, double now)
     /* The progress bar counts workers; the log need not. */
     LOG(c, c->bar && !again ? 2 : 1, "worker %s %s (%s, capacity %u)", w->id,
         again ? "rejoined" : "joined", s->version, (unsigned)s->capacity);
+    /* its participant, to tell when its readers have matched ours */
+    dds_builtintopic_endpoint_t *ep = dds_get_matched_publication_data(c->r_status, writer);
+    w->have_participant = ep != NULL;
+    w->reachable = 0;
+    if (ep != NULL) {
+      w->participant = ep->participant_key;
+      dds_builtintopic_free_endpoint(ep);
+    }
+    worker_reach(c, w, now);
   }
   w->alive = 1;
   w->ready = s->state == yawsweep_WORKER_READY;
@@ -212,7 +286,7 @@ void ys__workers_take_status(coord *c)
     for (int i = 0; i < n; i++) {
       const yawsweep_WorkerStatus *s = buf[i];
       if (si[i].valid_data) {
-        status_sample(c, s, now);
+        status_sample(c, s, si[i].publication_handle, now);
         continue;
       }
       /* A dispose or the loss of every writer of that worker id. */
@@ -227,6 +301,7 @@ void ys__workers_take_status(coord *c)
     if (n > 0)
       dds_return_loan(c->r_status, buf, n);
   } while (n == TAKE_BATCH);
+  ys__workers_update_reach(c);
 }
 
 void ys__workers_check_deadlines(coord *c)

@@ -128,6 +128,7 @@ typedef struct cjob {
   double t_drained;           /* when the last item to hand out was handed out (0: not yet) */
   double cpu_start, cpu_done; /* this process's CPU seconds at t_start and t_done */
   int clock_started;          /* t_start is the first assignment (until then, the publication) */
+  int start_logged;           /* it started without the expected workers, and said so */
   double slowest;             /* s, longest assignment-to-acceptance time seen */
   int state;                  /* yawsweep_JOB_* */
   dds_instance_handle_t job_ih;
@@ -149,6 +150,11 @@ typedef struct cworker {
   double compute;
   double t_last_result; /* when its last result was accepted, */
   size_t last_job;      /* and for which job (index in coord.jobs) */
+  /* Its participant (that of its status writer), and whether that has
+   * readers matched with this coordinator's Job and Assignment writers: an
+   * item handed to it now reaches it with the job. */
+  dds_guid_t participant;
+  int have_participant, reachable;
 } cworker;
 
 typedef struct coord {
@@ -172,7 +178,8 @@ typedef struct coord {
   counter srej[RS_COUNT];
   int bar, bar_drawn;
   double t_bar, t_scan;
-  rate_window rate; /* all jobs together, for the progress bar */
+  rate_window rate;     /* all jobs together, for the progress bar */
+  double t_reach_first; /* when the first worker became reachable (0: not yet) */
 } coord;
 
 /* Log lines and errors of the coordinator: the progress bar is cleared
@@ -244,6 +251,13 @@ size_t ys__workers_live(const coord *c);
 void ys__workers_take_status(coord *c);
 /* Declares lost every worker past its heartbeat deadline. */
 void ys__workers_check_deadlines(coord *c);
+/* After a change of the Job or Assignment writer's matched readers (a
+ * status the waitset wakes on; reading it here resets it): which workers are
+ * reachable (cworker.reachable). ys__workers_take_status calls it. */
+void ys__workers_update_reach(coord *c);
+/* Compute threads of the live, ready workers that are reachable (or whose
+ * participant is unknown). */
+uint32_t ys__workers_reachable_slots(const coord *c);
 
 /* ---- dispatch and flow control (dispatch.c) ---- */
 

@@ -63,7 +63,7 @@ typedef struct ys__ktable {
   double inv_du; /* n / (pi/2) */
   double *phi;   /* 2n + 1 */
   double *dphi;  /* 2n + 1: the slope d phi / du times (pi/2) / n */
-  uint8_t *ok;   /* 2n + 1; phi and dphi are NaN where ok is 0 */
+  uint8_t *ok;   /* 2n + 1; where 0, phi and dphi are NaN (no root) or 0 (not built) */
   /* The nodes are solved in chunks of YS__KCHUNK on first use
    * (ys__ktable_ensure, which ring_solve calls for the nodes its elements
    * read); a node's values do not depend on when, by which thread or in
