@@ -186,24 +186,30 @@ static int assign(coord *c, cjob *j, uint32_t k, int32_t slot)
 }
 
 /* With --expect-workers N, a job's first assignment waits until the
- * workers whose readers of the job and of its assignments have matched this
- * coordinator's writers bring N compute threads, or --start-wait s after the
- * first of them did: every expected worker then starts with the job at hand
+ * workers whose readers of the job and of its assignments this
+ * coordinator's writers have matched bring N compute threads (a worker whose
+ * participant is unknown counts at once), or --start-wait s after the job
+ * first had a ready worker: every expected worker then starts with the job
  * (a worker's Job reader can match a few tens of ms after its status
- * reached us), and the job's clock does not run while DDS discovery ends. */
+ * reached us, and its first item would wait there for the job while the
+ * others compute), and the job's clock does not run while DDS discovery
+ * ends. A matter of timing only: a worker's reachability is what discovery
+ * says, not a check of who it is. */
 static int start_ok(coord *c, cjob *j, double now)
 {
   if (j->clock_started || c->o->expect_workers == 0)
     return 1;
+  if (j->t_gate == 0)
+    j->t_gate = now; /* the first ready worker asks for the job's first item */
   const uint32_t slots = ys__workers_reachable_slots(c);
   if (slots >= c->o->expect_workers)
     return 1;
-  if (c->t_reach_first == 0 || now - c->t_reach_first < c->o->start_wait)
+  if (now - j->t_gate < c->o->start_wait)
     return 0;
   if (!j->start_logged) {
     j->start_logged = 1;
     LOG(c, 1, "job %s: starting with %u of the %u compute threads expected (waited %.1f s)",
-        j->job.name, (unsigned)slots, (unsigned)c->o->expect_workers, now - c->t_reach_first);
+        j->job.name, (unsigned)slots, (unsigned)c->o->expect_workers, now - j->t_gate);
   }
   return 1;
 }

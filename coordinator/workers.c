@@ -150,57 +150,84 @@ static double worker_deadline(const coord *c, const cworker *w)
   return p > d ? p : d;
 }
 
-/* Whether a reader of participant p is matched with writer wr: 1 yes, 0
- * no, -1 unknown. */
-static int matched_reader_of(dds_entity_t wr, const dds_guid_t *p)
+static int guid_cmp(const void *a, const void *b)
 {
-  dds_instance_handle_t some[32], *hs = some;
-  dds_return_t n = dds_get_matched_subscriptions(wr, some, 32);
-  if (n > 32) {
-    hs = malloc((size_t)n * sizeof(*hs));
-    n = hs ? dds_get_matched_subscriptions(wr, hs, (size_t)n) : -1;
+  return memcmp(a, b, sizeof(dds_guid_t));
+}
+
+/* The participants of the readers matched with writer wr, sorted, in *out
+ * (malloc'ed; NULL when there are none). The number, or < 0: cannot tell. */
+static dds_return_t matched_participants(dds_entity_t wr, dds_guid_t **out)
+{
+  *out = NULL;
+  dds_instance_handle_t some[64], *hs = some;
+  size_t cap = 64;
+  dds_return_t n = dds_get_matched_subscriptions(wr, hs, cap);
+  while (n > (dds_return_t)cap) { /* more readers than room: again, with room for them */
+    if (hs != some)
+      free(hs);
+    cap = (size_t)n + 16;
+    if ((hs = malloc(cap * sizeof(*hs))) == NULL)
+      return -1;
+    n = dds_get_matched_subscriptions(wr, hs, cap);
   }
-  int found = n < 0 ? -1 : 0;
-  for (dds_return_t i = 0; i < n && found == 0; i++) {
+  dds_guid_t *keys = n > 0 ? malloc((size_t)n * sizeof(*keys)) : NULL;
+  if (n > 0 && keys == NULL)
+    n = -1;
+  dds_return_t k = 0;
+  for (dds_return_t i = 0; i < n; i++) {
     dds_builtintopic_endpoint_t *ep = dds_get_matched_subscription_data(wr, hs[i]);
     if (ep == NULL)
       continue; /* unmatched since */
-    found = memcmp(&ep->participant_key, p, sizeof(*p)) == 0;
+    keys[k++] = ep->participant_key;
     dds_builtintopic_free_endpoint(ep);
   }
   if (hs != some)
     free(hs);
-  return found;
-}
-
-static void worker_reach(coord *c, cworker *w, double now)
-{
-  if (!w->have_participant || w->reachable)
-    return;
-  const int job = matched_reader_of(c->w_job, &w->participant);
-  const int assign = job != 0 ? matched_reader_of(c->w_assign, &w->participant) : 0;
-  if (job < 0 || assign < 0) {
-    w->have_participant = 0; /* cannot tell: do not wait for it */
-    return;
+  if (n < 0) {
+    free(keys);
+    return n;
   }
-  w->reachable = job && assign;
-  if (w->reachable && c->t_reach_first == 0)
-    c->t_reach_first = now;
+  if (k > 1)
+    qsort(keys, (size_t)k, sizeof(*keys), guid_cmp);
+  *out = keys;
+  return k;
 }
 
 void ys__workers_update_reach(coord *c)
 {
-  /* reading the statuses resets them, and so the waitset's trigger */
+  /* Reading the statuses resets them, and so the waitset's trigger. */
   dds_publication_matched_status_t sj, sa;
-  if (dds_get_publication_matched_status(c->w_job, &sj) < 0 ||
-      dds_get_publication_matched_status(c->w_assign, &sa) < 0)
+  const int changed = (dds_get_publication_matched_status(c->w_job, &sj) == DDS_RETCODE_OK &&
+                       sj.total_count_change != 0) |
+                      (dds_get_publication_matched_status(c->w_assign, &sa) == DDS_RETCODE_OK &&
+                       sa.total_count_change != 0);
+  if (!changed && !c->reach_dirty)
+    return; /* no reader matched, and no worker joined, since the last look */
+  c->reach_dirty = 0;
+  int waiting = 0;
+  for (size_t i = 0; i < c->n_workers && !waiting; i++) {
+    const cworker *w = &c->workers[i];
+    waiting = w->used && w->alive && w->have_participant && !w->reachable;
+  }
+  if (!waiting)
     return;
-  if (sj.total_count_change == 0 && sa.total_count_change == 0)
-    return; /* no reader matched since the last look */
-  const double now = ys__now();
-  for (size_t i = 0; i < c->n_workers; i++)
-    if (c->workers[i].used && c->workers[i].alive)
-      worker_reach(c, &c->workers[i], now);
+  dds_guid_t *kj = NULL, *ka = NULL;
+  const dds_return_t nj = matched_participants(c->w_job, &kj);
+  const dds_return_t na = nj >= 0 ? matched_participants(c->w_assign, &ka) : -1;
+  for (size_t i = 0; i < c->n_workers; i++) {
+    cworker *w = &c->workers[i];
+    if (!w->used || !w->alive || !w->have_participant || w->reachable)
+      continue;
+    if (nj < 0 || na < 0)
+      w->have_participant = 0; /* cannot tell: do not wait for it */
+    else
+      w->reachable = nj > 0 && na > 0 &&
+                     bsearch(&w->participant, kj, (size_t)nj, sizeof(*kj), guid_cmp) &&
+                     bsearch(&w->participant, ka, (size_t)na, sizeof(*ka), guid_cmp);
+  }
+  free(kj);
+  free(ka);
 }
 
 uint32_t ys__workers_reachable_slots(const coord *c)
@@ -260,7 +287,7 @@ static void status_sample(coord *c, const yawsweep_WorkerStatus *s, dds_instance
       w->participant = ep->participant_key;
       dds_builtintopic_free_endpoint(ep);
     }
-    worker_reach(c, w, now);
+    c->reach_dirty = 1; /* ys__workers_update_reach looks at it */
   }
   w->alive = 1;
   w->ready = s->state == yawsweep_WORKER_READY;
@@ -280,7 +307,7 @@ void ys__workers_take_status(coord *c)
     n = dds_take(c->r_status, buf, si, TAKE_BATCH, TAKE_BATCH);
     if (n < 0) {
       ERR(c, "reading worker status: %s", dds_strretcode(n));
-      return;
+      break;
     }
     double now = ys__now();
     for (int i = 0; i < n; i++) {

@@ -128,6 +128,7 @@ typedef struct cjob {
   double t_drained;           /* when the last item to hand out was handed out (0: not yet) */
   double cpu_start, cpu_done; /* this process's CPU seconds at t_start and t_done */
   int clock_started;          /* t_start is the first assignment (until then, the publication) */
+  double t_gate;              /* when it first had a ready worker while waiting to start */
   int start_logged;           /* it started without the expected workers, and said so */
   double slowest;             /* s, longest assignment-to-acceptance time seen */
   int state;                  /* yawsweep_JOB_* */
@@ -178,8 +179,8 @@ typedef struct coord {
   counter srej[RS_COUNT];
   int bar, bar_drawn;
   double t_bar, t_scan;
-  rate_window rate;     /* all jobs together, for the progress bar */
-  double t_reach_first; /* when the first worker became reachable (0: not yet) */
+  rate_window rate; /* all jobs together, for the progress bar */
+  int reach_dirty;  /* a worker joined: ys__workers_update_reach looks again */
 } coord;
 
 /* Log lines and errors of the coordinator: the progress bar is cleared

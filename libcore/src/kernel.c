@@ -597,32 +597,25 @@ void ys__ktable_free(ys__ktable *t)
   memset(t, 0, sizeof(*t));
 }
 
-#define KT_HUGE ((size_t)2 << 20)
+int ys__ktable_built(const ys__ktable *t, int64_t m)
+{
+  if (t->lazy == NULL)
+    return 1;
+  if (m < 0 || m > 2 * (int64_t)t->n)
+    return 0;
+  return atomic_load_explicit(&t->lazy->built[m / YS__KCHUNK], memory_order_acquire) != 0;
+}
 
 void *ys__kpages_alloc(size_t n)
 {
-#if defined(__linux__) && defined(MADV_HUGEPAGE)
-  /* Map one huge page more, keep the aligned part, give back the rest. */
-  const size_t len = (n + KT_HUGE - 1) / KT_HUGE * KT_HUGE;
-  if (len < n || len + KT_HUGE < len)
+  if (n == 0)
     return NULL;
-  unsigned char *p =
-      mmap(NULL, len + KT_HUGE, PROT_READ | PROT_WRITE, MAP_PRIVATE | MAP_ANONYMOUS, -1, 0);
-  if (p == MAP_FAILED)
-    return NULL;
-  const size_t head = (KT_HUGE - (uintptr_t)p % KT_HUGE) % KT_HUGE;
-  if (head > 0)
-    munmap(p, head);
-  if (KT_HUGE - head > 0)
-    munmap(p + head + len, KT_HUGE - head);
-  p += head;
-  (void)madvise(p, len, MADV_HUGEPAGE); /* a hint: without it, 4 KiB pages */
-  return p;
+#if defined(__linux__)
+  /* Anonymous pages: zero, and mapped only when first written. */
+  void *p = mmap(NULL, n, PROT_READ | PROT_WRITE, MAP_PRIVATE | MAP_ANONYMOUS, -1, 0);
+  return p == MAP_FAILED ? NULL : p;
 #else
-  void *p = aligned_alloc(64, (n + 63) & ~(size_t)63);
-  if (p)
-    memset(p, 0, n);
-  return p;
+  return calloc(1, n);
 #endif
 }
 
@@ -630,8 +623,8 @@ void ys__kpages_free(void *p, size_t n)
 {
   if (p == NULL)
     return;
-#if defined(__linux__) && defined(MADV_HUGEPAGE)
-  munmap(p, (n + KT_HUGE - 1) / KT_HUGE * KT_HUGE);
+#if defined(__linux__)
+  munmap(p, n);
 #else
   (void)n;
   free(p);

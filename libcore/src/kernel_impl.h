@@ -5,6 +5,7 @@
  * loops over the lanes with no calls and no branches inside, which the
  * compiler turns into vector code; lanes never mix, so a lane's result does
  * not depend on the block it is in or on the vector width. */
+#include <assert.h>
 #include <math.h>
 
 #include "ys__kresid.h"
@@ -199,6 +200,23 @@ static void KFN(ring_ensure)(const ys__kring *r, const ys__ktable *tb)
   }
 }
 
+#ifndef NDEBUG
+/* Debug builds: every node phase one will read (as it computes them) is
+ * built, so that a node of an unbuilt chunk (zero, not NaN) never gives a
+ * guess. */
+static void KFN(ring_check_built)(const ys__kring *r, const ys__ktable *tb)
+{
+  const ys__kidx m_top = 2 * (ys__kidx)tb->n - 1;
+  for (size_t k = 0; k < r->nt; k++) {
+    const double vx = r->vx[k], vy = r->vy[k], avy = vy < 0.0 ? -vy : vy;
+    const int fin = vx > 0.0 && vx < 1e300 && avy < 1e300;
+    const ys__kidx m0 = (ys__kidx)(km_atan2(fin ? vx : 1.0, fin ? vy : 1.0) * tb->inv_du);
+    const ys__kidx m = m0 < m_top ? m0 : m_top;
+    assert(ys__ktable_built(r->tab, m) && ys__ktable_built(r->tab, m + 1));
+  }
+}
+#endif
+
 /* The root of every element of a ring: in the momentum region (0, pi/2)
  * where V_y > 0, in the reversed-flow region (pi/2, pi) where V_y < 0 (Ning's
  * first bracket there). Phase one takes every element through one
@@ -213,8 +231,12 @@ static void KFN(ring_solve)(const ys__kring *r)
             hub = ys__khub_on(r->st, r->cfg->hub_loss);
   const ys__ktable tab0 = r->tab ? *r->tab : (ys__ktable){0}, *tb = &tab0;
   size_t n_queue = 0;
-  if (r->tab && !r->guess && r->tab->lazy)
+  if (r->tab && !r->guess && r->tab->lazy) {
     KFN(ring_ensure)(r, tb);
+#ifndef NDEBUG
+    KFN(ring_check_built)(r, tb);
+#endif
+  }
   K_BLOCKS(r->nt, KBN(phase1, 24)(r, st, tb, drag, tang, tip, hub, k0, nl, &n_queue),
            KBN(phase1, 16)(r, st, tb, drag, tang, tip, hub, k0, nl, &n_queue),
            KBN(phase1, 8)(r, st, tb, drag, tang, tip, hub, k0, nl, &n_queue));

@@ -40,8 +40,8 @@ const ys__ktable *ys__rotor_tables_get(const ys_rotor *crt, double pitch, const 
       found = t->tab;
   }
   if (!found && rt->n_tables < YS__ROTOR_TABLE_SLOTS) {
-    /* One block for every station's table (huge pages where the system
-     * has them), so that building nodes maps few pages. */
+    /* One block for every station's table, of pages mapped only where
+     * nodes are built. */
     const size_t each = ys__ktable_bytes();
     ys__ktable *tab = calloc(rt->n_radial, sizeof(*tab));
     unsigned char *mem =

@@ -185,21 +185,27 @@ void ys__kpolar_free(ys__kpolar *p);
 
 /* Nodes of a root table per quarter of u: 4096 leave the guess within the
  * tolerance for 93 % of elements (1.07 residual evaluations each; 2048: 77 %,
- * 1.23), for 7.3 MB and about 80 ms per rotor of the built-in turbine. */
+ * 1.23), for 7.8 MB of address space per rotor of the built-in turbine (of
+ * which the pages of built nodes are mapped) and about 80 ms to build all. */
 #define YS__KTABLE_N 4096
 /* Bytes of one table's storage (its nodes and the state of their lazy
  * build), a multiple of 64. */
 size_t ys__ktable_bytes(void);
-/* Builds t in mem: ys__ktable_bytes() zeroed bytes, 64-byte aligned, which
+/* Builds t in mem: ys__ktable_bytes() zeroed bytes aligned for any object
+ * (a piece of a rotor's block from ys__kpages_alloc), which
  * the table uses until ys__ktable_free and does not free. */
 int ys__ktable_build(ys__ktable *t, const ys__kstation *st, const ys__kcfg *cfg, void *mem);
 void ys__ktable_free(ys__ktable *t);
 
-/* n zeroed bytes, 64-byte aligned, for a rotor's tables: on Linux in
- * transparent huge pages where the system gives them (a rotor's tables are
- * megabytes that its first points write, and a virtual machine can take
- * 10 us for each 4 KiB page it maps), else from malloc. NULL: out of
- * memory. ys__kpages_free(p, n) with the same n. */
+/* Whether node m is built (its chunk is; ys__ktable_ensure): for the debug
+ * check that kernels read only built nodes. */
+int ys__ktable_built(const ys__ktable *t, int64_t m);
+
+/* n zeroed bytes, page-aligned, for a rotor's tables: on Linux anonymous
+ * pages, mapped only where first written (a rotor's tables are megabytes of
+ * which a job writes a fifth, and a virtual machine can take 10 us for each
+ * 4 KiB page it maps), else calloc. NULL: out of memory, or n = 0.
+ * ys__kpages_free(p, n) with the same n. */
 void *ys__kpages_alloc(size_t n);
 void ys__kpages_free(void *p, size_t n);
 
