@@ -90,7 +90,7 @@ int ys_cli_coordinator(int argc, char **argv)
              "  --expect-workers N   compute threads the automatic cut plans for (default:\n"
              "                       those of the workers that join within a second); a job's\n"
              "                       first item waits until workers whose readers have matched\n"
-             "                       bring them, or --start-wait after the first such worker\n"
+             "                       bring them, or --start-wait after a worker was ready\n"
              "  --start-wait S       that wait (default 2; 0: start with the first worker)\n"
              "  --prefetch N         items in flight per worker beyond its capacity (default 1)\n"
              "  --worker-timeout S   heartbeat silence before a worker counts as lost (default 2,\n"

@@ -27,7 +27,7 @@ typedef struct ys__coord_opts {
   uint32_t expect_workers; /* --expect-workers: compute threads the automatic cut plans for;
                               0 = those whose workers joined in the first second */
   double start_wait;       /* --start-wait: s a job's first assignment waits for the expected
-                              compute threads after the first worker is reachable */
+                              compute threads, from the job's first ready worker */
   uint32_t prefetch;       /* items in flight per worker beyond its capacity */
   double worker_timeout;   /* s without a heartbeat before a worker counts as lost (at least 3
                               of the worker's own heartbeat periods) */

@@ -428,8 +428,7 @@ struct ys__ktable_lazy {
   kt_region reg[2];     /* momentum, reversed flow */
   int reversed_scanned; /* reg[1] is scanned when a chunk first needs it */
   pthread_mutex_t lock;
-  int32_t n_chunks;
-  _Atomic uint8_t *built; /* n_chunks */
+  _Atomic uint8_t *built; /* KT_CHUNKS */
   /* one chunk's work, under the lock */
   double vx[KT_SPAN], vy[KT_SPAN], guess[KT_SPAN], gd[KT_SPAN], phi[KT_SPAN], a[KT_SPAN],
       ap[KT_SPAN];
@@ -580,7 +579,6 @@ int ys__ktable_build(ys__ktable *t, const ys__kstation *st, const ys__kcfg *cfg,
   t->id = atomic_fetch_add_explicit(&next_id, 1, memory_order_relaxed);
   z->st = *st;
   z->cfg = *cfg;
-  z->n_chunks = (int32_t)KT_CHUNKS;
   kt_scan(st, cfg, KT_EPS, 0.5 * KM_PI, 1, &z->reg[0]);
   t->lazy = z;
   /* The nodes at u = pi/4 now: elements with a non-finite or non-positive

@@ -201,7 +201,7 @@ void ys__ktable_free(ys__ktable *t);
  * check that kernels read only built nodes. */
 int ys__ktable_built(const ys__ktable *t, int64_t m);
 
-/* n zeroed bytes, page-aligned, for a rotor's tables: on Linux anonymous
+/* n zeroed bytes, aligned for any object, for a rotor's tables: on Linux anonymous
  * pages, mapped only where first written (a rotor's tables are megabytes of
  * which a job writes a fifth, and a virtual machine can take 10 us for each
  * 4 KiB page it maps), else calloc. NULL: out of memory, or n = 0.
