@@ -58,10 +58,11 @@ static double bench_kernel(const ys_turbine *t, ys_rotor *r)
 
 /* Nanoseconds per element of the sector BEM's loads (a momentum solve per
  * element) at the default resolution, and residual evaluations per element. */
-static double bench_kernel_sector(const ys_turbine *t, ys_rotor *r, const ys_model *m,
-                                  double *evals)
+double ys__bench_element(const ys_turbine *t, ys_rotor *r, const ys_model *m, double *evals,
+                         double *bracketed)
 {
   *evals = NAN;
+  *bracketed = NAN;
   double *field = malloc(ys_rotor_field_len(r) * sizeof(double));
   ys_sector_work *w = NULL;
   if (!field || ys_sector_work_create(r, &w) != YS_OK) {
@@ -77,7 +78,8 @@ static double bench_kernel_sector(const ys_turbine *t, ys_rotor *r, const ys_mod
   int reps = 0;
   /* The first call builds the rotor's solution tables: not timed. */
   ys_rotor_loads_sector(r, field, skew, u, om0, t->pitch, &m->bem, m->skew, w, &l);
-  const size_t e0 = ys_sector_work_evaluations(w);
+  size_t n0;
+  const size_t e0 = ys_sector_work_evaluations(w), b0 = ys_sector_work_bracketed(w, &n0);
   const double t0 = ys__now();
   double t1 = t0;
   while (t1 - t0 < 1.0) {
@@ -91,6 +93,9 @@ static double bench_kernel_sector(const ys_turbine *t, ys_rotor *r, const ys_mod
   }
   const double n_el = (double)(ys_rotor_n_radial(r) * ys_rotor_n_azimuth(r));
   *evals = (double)(ys_sector_work_evaluations(w) - e0) / ((double)reps * n_el);
+  size_t n1;
+  const size_t b1 = ys_sector_work_bracketed(w, &n1);
+  *bracketed = n1 > n0 ? (double)(b1 - b0) / (double)(n1 - n0) : NAN;
   ys_sector_work_destroy(w);
   free(field);
   if (sink == 0.0)
@@ -167,8 +172,8 @@ static void bench_kernels(const ys_turbine *t, ys_rotor *r, const ys_model *def)
       continue;
     ys_kernel_use(kernels[ik]);
     const double ns = bench_kernel(t, r);
-    double sev;
-    const double ns_sector = bench_kernel_sector(t, r, def, &sev);
+    double sev, sbr;
+    const double ns_sector = ys__bench_element(t, r, def, &sev, &sbr);
     if (isnan(ns_first[0])) {
       ns_first[0] = ns;
       ns_first[1] = ns_sector;

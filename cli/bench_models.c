@@ -33,14 +33,16 @@ static void row_model(const model_row *row, ys_model *m)
  * path) on the rotor, run twice: the second run's figure (NAN if either run
  * failed), the first's, which builds the root-table nodes, in *first (NAN
  * if it failed). */
-static double item_twice(const ys_turbine *t, ys_rotor *r, const ys_model *m, double *first)
+static double item_twice(const ys_turbine *t, ys_rotor *r, const ys_model *m, double *first,
+                         double *evals)
 {
-  double us = NAN, ev, *pv = malloc(61 * 30 * sizeof(double));
+  double us = NAN, ev = NAN, *pv = malloc(61 * 30 * sizeof(double));
   *first = NAN;
   int rc = pv ? ys__bench_item(t, r, m, YS_SOLVER_FAST, 0, 61, 30, first, &ev, pv) : YS_ERR_NOMEM;
   if (rc == YS_OK)
     rc = ys__bench_item(t, r, m, YS_SOLVER_FAST, 0, 61, 30, &us, &ev, pv);
   free(pv);
+  *evals = rc == YS_OK ? ev : NAN;
   return rc == YS_OK ? us : NAN;
 }
 
@@ -116,14 +118,18 @@ static void model_line(const char *label, ys_case *c, const ys_turbine *t, ys_ro
   /* The item twice: the first builds the root-table nodes its elements
    * read (with a skewed closure, of every skew node its yaws reach), the
    * second is what an item costs once they are built. */
-  double us0;
-  const double us = item_twice(t, r, m, &us0);
+  double us0, ev;
+  const double us = item_twice(t, r, m, &us0, &ev);
+  double res = NAN, br = NAN;
+  const double ns =
+      m->induction == YS_INDUCTION_SECTOR ? ys__bench_element(t, r, m, &res, &br) : NAN;
   char b0[32], b20[32];
   snprintf(b0, sizeof(b0), "%s%.3f (%.3f)", e0 ? "<=" : "", kb0, pr0);
   snprintf(b20, sizeof(b20), "%s%.3f (%.3f)", e20 ? "<=" : "", kb20, pr20);
   printf("  %-36s %8.4f %8.4f %8.4f %8.4f | %8.4f %8.4f %8.4f %8.4f | %-14s %-14s | %8.1f "
-         "(%.1f)\n",
-         label, fix[0], fix[1], fix[2], fix[3], k1[0], k1[1], k1[2], k1[3], b0, b20, us, us0);
+         "(%6.1f) %5.2f | %6.1f %5.2f %7.5f\n",
+         label, fix[0], fix[1], fix[2], fix[3], k1[0], k1[1], k1[2], k1[3], b0, b20, us, us0, ev,
+         ns, res, br);
 }
 
 /* docs/model.md's model comparison: uniform inflow at the model's wind
@@ -147,9 +153,9 @@ void ys__bench_models(const char *spec)
       {"sector BEM, unified + Pitt-Peters", "sector", "unified", "pitt-peters"},
   };
   printf("\nmodels: uniform inflow, 8 m/s; P_r at the aligned speed (fixed) and with k = 1\n");
-  printf("  %-36s %8s %8s %8s %8s | %8s %8s %8s %8s | %-14s %-14s | %8s\n", "model", "fix-30",
-         "fix-15", "fix+15", "fix+30", "k1-30", "k1-15", "k1+15", "k1+30", "best k yaw 0",
-         "best k yaw 20", "us/point");
+  printf("  %-36s %8s %8s %8s %8s | %8s %8s %8s %8s | %-14s %-14s | %17s %5s | %6s %5s %7s\n",
+         "model", "fix-30", "fix-15", "fix+15", "fix+30", "k1-30", "k1-15", "k1+15", "k1+30",
+         "best k yaw 0", "best k yaw 20", "us/point (first)", "T/pt", "ns/el", "R/el", "brack");
   for (size_t i = 0; i < sizeof(rows) / sizeof(rows[0]); i++) {
     ys_model m;
     row_model(&rows[i], &m);
@@ -177,7 +183,9 @@ void ys__bench_models(const char *spec)
   printf("  (best k: the gain k = K/K_0 that maximises P_r, with that P_r; <= marks the edge of "
          "the scanned 0.2-4, where the paper's model keeps gaining; us/point: one work item of "
          "61 yaws x 30 gains at shear 0.2, veer 20 deg, run twice on a new rotor, the second "
-         "(the first, which builds the root-table nodes, in brackets))\n");
+         "(the first, which builds the root-table nodes, in brackets); T/pt: torque evaluations "
+         "per point; ns/el, R/el, brack: the sector BEM's ns and residuals per blade element and "
+         "the fraction of elements left to bracketing, at yaw 20 deg of that inflow)\n");
 }
 
 /* The cosine exponent pP of the least-squares fit ln P_r = pP ln cos(gamma)
@@ -276,8 +284,8 @@ void ys__bench_evidence(const char *spec)
     char label[64];
     snprintf(label, sizeof(label), "%s%s", rows[i].name,
              strcmp(ys_model_name(&m), "default") == 0 ? " (default)" : "");
-    double us0;
-    const double us = item_twice(&t, r, &m, &us0);
+    double us0, ev;
+    const double us = item_twice(&t, r, &m, &us0, &ev);
     for (size_t j = 0; j < sizeof(profiles) / sizeof(profiles[0]); j++) {
       ys_profile p = ys_profile_power_law(profiles[j].shear, ys_angle_rad(profiles[j].veer_deg));
       ys_case *c = NULL;

@@ -29,6 +29,15 @@ int ys__bench_item(const ys_turbine *t, ys_rotor *r, const ys_model *model, ys_s
 int ys__bench_rotor(const char *spec, const ys_model *m, ys_turbine *t /* out */,
                     ys_rotor **r /* out */, ys_diag *d /* out */);
 
+/* ns per blade element of the sector BEM of model m (its closure, its skew
+ * correction) over the rotor at shear 0.2, veer and yaw 20 deg, 8 m/s, after
+ * a first untimed call that builds the root-table nodes it reads; the
+ * residuals evaluated per element in *evals, the fraction of the elements
+ * the root tables left to bracketing in *bracketed. NAN if it could not
+ * run. */
+double ys__bench_element(const ys_turbine *t, ys_rotor *r, const ys_model *m,
+                         double *evals /* out */, double *bracketed /* out */);
+
 /* --models: docs/model.md's comparison of the models (bench_models.c). */
 void ys__bench_models(const char *spec);
 /* --evidence: docs/model.md's evidence table (bench_models.c). */

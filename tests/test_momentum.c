@@ -43,9 +43,11 @@ static void kf_ring_random(unsigned *seed, double r_over_R, kf_ring *g)
 }
 
 /* What check_kfamily counts: elements at a running rotor's tip-speed ratios
- * (2 to 15), those the kernel solved, the worst |dphi| against Brent. */
+ * (2 to 15), those the kernel solved, the worst |dphi| against Brent; and
+ * the elements whose root Brent finds in the propeller brake (phi < 0, no
+ * root in the momentum region), those the kernel solved. */
 typedef struct kf_tally {
-  size_t n, solved;
+  size_t n, solved, n_brake, solved_brake;
   double worst;
 } kf_tally;
 
@@ -69,6 +71,8 @@ static void kf_against_brent(const ys_rotor *rotor, size_t j, ys__bem_cfg *bcfg,
     const double tsr = g->vy[k] / (g->vx[k] * sj->r_over_R);
     const int running = tsr >= 2.0 && tsr <= 15.0;
     tl->n += running;
+    tl->n_brake += sol.phi < 0.0;
+    tl->solved_brake += sol.phi < 0.0 && !todo[k];
     if (todo[k]) {
       if (getenv("YS_SHOW_TODO"))
         print_message("todo: %s station %zu r/R %.3f V_x %g V_y %g s2 %.4f u %.4f phi %.6f a "
@@ -165,13 +169,23 @@ static void check_kfamily(which_turbine wt, int mom)
     }
   }
   print_message("%s: the kernel solved %zu of %zu elements at tip-speed ratios 2-15 (the rest by "
-                "bracketing), worst |dphi| %.1e; %zu rings compared across kernels and bounds\n",
-                ys_momentum_name(mom), tl.solved, tl.n, tl.worst, compared);
+                "bracketing) and %zu of %zu propeller-brake roots, worst |dphi| %.1e; %zu rings "
+                "compared across kernels and bounds\n",
+                ys_momentum_name(mom), tl.solved, tl.n, tl.solved_brake, tl.n_brake, tl.worst,
+                compared);
   /* Of a running rotor's elements all but a few in a thousand; the rest of
    * the random set (tip-speed ratios up to 30, where Glauert's continuation
    * puts many roots into the propeller brake, and below 2) may go to the
    * bracketing solver, which the comparison above covers. */
   assert_true((double)tl.solved >= 0.995 * (double)tl.n);
+  /* The tables hold the propeller brake where the momentum region has no
+   * root: Glauert's high tip-speed ratios put many roots there, and the
+   * kernel solves nearly all of them (the others, next to the momentum
+   * region's end, are bracketed). */
+  if (mom == YS_MOMENTUM_GLAUERT) {
+    assert_true(tl.n_brake >= 20);
+    assert_true((double)tl.solved_brake >= 0.9 * (double)tl.n_brake);
+  }
   ys__bem_scratch_free(&bs);
   fixture_fini(&f);
 }

@@ -231,6 +231,32 @@ static void KB(phase1)(const ys__kring *r, const ys__kstation *st_in, const ys__
       gd[l] = (omt * d0 + t * d1) * inv_du / (1.0 + rh * rh);
     }
   }
+  /* A negative guess where V_y > 0: the propeller brake (-pi/4, -eps),
+   * Ning's bracket after the momentum region, taken only where the
+   * momentum region holds no root by the bracketing solver's test (the
+   * residual's signs at its ends, with the element's own closure); where it
+   * holds one, the element is left to that solver. */
+  int64_t brake[KW], any_brake = 0;
+  _Pragma("GCC unroll 1") for (int l = 0; l < KW; l++)
+  {
+    brake[l] = good[l] & (b.sg[l] > 0.0) & (gs[l] < 0.0);
+    b.lo[l] = brake[l] ? -0.25 * KM_PI : b.lo[l];
+    b.hi[l] = brake[l] ? -eps : b.hi[l];
+    any_brake |= brake[l];
+  }
+  if (any_brake)
+    for (int l = 0; l < KW; l++) {
+      ys__kmom km = {0};
+      if (mom != YS_MOMENTUM_NORMAL)
+        KB(kmom_get)(&b, l, &km);
+      double c1e, c2e, c1h, c2h, ae, ape;
+      ys__kresid_m(st, drag, tang, tip, hub, mom, &km, r->umm, eps, &c1e, &c2e, &ae, &ape);
+      ys__kresid_m(st, drag, tang, tip, hub, mom, &km, r->umm, half, &c1h, &c2h, &ae, &ape);
+      const double re = c1e - b.rho[l] * c2e, rh = c1h - b.rho[l] * c2h;
+      const int64_t fin = (re - re == 0.0) & (rh - rh == 0.0);
+      const int64_t momentum = fin & ((re < 0.0) != (rh < 0.0));
+      good[l] = brake[l] & momentum ? 0 : good[l];
+    }
   _Pragma("GCC unroll 1") for (int l = 0; l < KW; l++)
   {
     const double g = gs[l], dg = gd[l];

@@ -177,8 +177,9 @@ struct ys__ktable_lazy {
   /* the span's slopes, derivatives in s2 and whether each has them */
   double sd[KT_SPAN], sds[KT_SPAN];
   uint8_t sok[KT_SPAN];
-  kt_region reg[2];     /* momentum, reversed flow */
+  kt_region reg[3];     /* momentum, reversed flow, propeller brake */
   int reversed_scanned; /* reg[1] is scanned when a chunk first needs it */
+  int brake_scanned;    /* reg[2] likewise */
   pthread_mutex_t lock;
   _Atomic uint8_t *built; /* KT_CHUNKS */
   /* one chunk's work, under the lock */
@@ -190,7 +191,12 @@ struct ys__ktable_lazy {
 };
 
 /* The nodes a .. b of a chunk and its stencil: their velocities and, in the
- * momentum or reversed-flow region, the roots' guesses (else NaN). */
+ * momentum or reversed-flow region, the roots' guesses (else NaN). Where
+ * V_y > 0 and the momentum region holds no root because V_x/V_y lies at or
+ * below g at its lower end (R(eps) >= 0: at high local speed ratios, e.g.
+ * with Glauert's tangential balance, whose a' vanishes as a -> 1), Ning's
+ * next bracket, the propeller brake (-pi/4, -eps), as the bracketing solver
+ * takes it (the kernels check that order at each element). */
 static void kt_nodes(const ys__ktable *t, ys__ktable_lazy *z, int32_t a, int32_t b)
 {
   const int32_t n = t->n, n2 = 2 * n;
@@ -205,8 +211,16 @@ static void kt_nodes(const ys__ktable *t, ys__ktable_lazy *z, int32_t a, int32_t
     /* the momentum region for u in (0, pi/2), the reversed-flow region for
      * u in (pi/2, pi) */
     const kt_region *rg = m >= 1 && m < n ? &z->reg[0] : (m > n && m < n2 ? &z->reg[1] : NULL);
+    const double rho = z->vx[i] / z->vy[i];
     if (rg)
-      kt_guess(rg, z->vx[i] / z->vy[i], &z->guess[i], &z->gd[i]);
+      kt_guess(rg, rho, &z->guess[i], &z->gd[i]);
+    if (rg == &z->reg[0] && !z->reg[0].bad && rho <= z->reg[0].g_first) {
+      if (!z->brake_scanned) {
+        kt_scan(z->k, &z->st, &z->cfg, &z->km, z->umm, -0.25 * KM_PI, -KT_EPS, 1, &z->reg[2]);
+        z->brake_scanned = 1;
+      }
+      kt_guess(&z->reg[2], rho, &z->guess[i], &z->gd[i]);
+    }
   }
 }
 

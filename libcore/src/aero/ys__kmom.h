@@ -207,11 +207,12 @@ YS__KMOM_INLINE double ys__kmom_glauert(const ys__umm_table *restrict u, double 
                                         const ys__kmom *m)
 {
   const double kk = k > 0.0 ? k : 0.0;
-  const double t = kk / (1.0 + kk);
+  /* t, and the axial balance of a negative loading, from one division */
+  const double ka = k / (1.0 + k != 0.0 ? 1.0 + k : 1e-300);
+  const double t = k > 0.0 ? ka : 0.0;
   const double a = t + ys__kmom_table(u, t, m);
   const double ahi = ys__kmom_glauert_hi(kk, F, m);
-  const double axial = k / (1.0 + k != 0.0 ? 1.0 + k : 1e-300);
-  return k < 0.0 ? axial : (kk > m->gl_kc ? ahi : a);
+  return k < 0.0 ? ka : (kk > m->gl_kc ? ahi : a);
 }
 
 /* The root of Glauert's g(a) = a S - k (1 - a)^2 in [0, 1) for k >= 0 by

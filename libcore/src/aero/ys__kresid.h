@@ -154,10 +154,12 @@ YS__INLINE void ys__kresid_m(const ys__kstation *st, int drag, int tangential, i
     const double ab = brake ? k / (k - 1.0) : 0.0;
     a = wind ? aw : ab;
     if (mom == YS_MOMENTUM_GLAUERT) {
-      /* the tangential balance with the same total disk velocity (AeroDyn) */
+      /* the tangential balance with the same total disk velocity (AeroDyn):
+       * k' / sqrt(1 + tan^2 gamma_z / (1 - a)^2), as k' (1 - a) /
+       * sqrt((1 - a)^2 + tan^2 gamma_z) for a < 1 */
       const double om = 1.0 - a;
-      const double r2 = km->gl_t2 / (om * om != 0.0 ? om * om : 1e-300);
-      const double kpg = kp / sqrt(1.0 + r2);
+      const double sq = sqrt(om * om + km->gl_t2);
+      const double kpg = kp * om / (sq != 0.0 ? sq : 1e-300);
       kp = wind & (a < 1.0) ? kpg : kp;
     }
   }
