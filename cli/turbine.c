@@ -64,7 +64,8 @@ typedef struct row {
 } row;
 
 /* The files read (fst, elastodyn, ...), in the trace's order. */
-static const char *const FILE_KEYS[] = {"fst", "elastodyn", "aerodyn", "servodyn", "discon"};
+static const char *const FILE_KEYS[] = {"fst",      "elastodyn", "aerodyn",
+                                        "servodyn", "discon",    "windio"};
 #define N_FILE_KEYS (sizeof(FILE_KEYS) / sizeof(FILE_KEYS[0]))
 
 /* Where a row's value came from, in words. */
@@ -141,6 +142,22 @@ int ys_cli_turbine(int argc, char **argv)
   char opt_from[160];
   snprintf(opt_from, sizeof(opt_from), "the %s model's optimum (momentum theory)",
            ys_model_name(&m));
+  /* A windIO blade axis gives prebend and sweep: shown as read, never as
+   * modelled. */
+  char pre_buf[sizeof(from.row[0].from) + 64], sweep_buf[sizeof(pre_buf)];
+  const char *pre_from = NULL, *sweep_from = NULL;
+  if (ys_turbine_origin(&from, "prebend")) {
+    snprintf(pre_buf, sizeof(pre_buf),
+             "%s (read, not modelled: the model's blade axis is straight)",
+             ys_turbine_origin(&from, "prebend"));
+    pre_from = pre_buf;
+  }
+  if (ys_turbine_origin(&from, "sweep")) {
+    snprintf(sweep_buf, sizeof(sweep_buf),
+             "%s (read, not modelled: the model's blade axis is straight)",
+             ys_turbine_origin(&from, "sweep"));
+    sweep_from = sweep_buf;
+  }
   const row rows[] = {
       {"blades", "blades B", "-", (double)t.n_blades, NULL},
       {"tip_radius", "tip radius R", "m", t.r_tip, NULL},
@@ -149,7 +166,10 @@ int ys_cli_turbine(int argc, char **argv)
       {"air_density", "air density", "kg/m^3", t.rho, NULL},
       {"tilt_deg", "shaft tilt", "deg", ys_angle_deg(t.tilt), NULL},
       {"precone_deg", "precone", "deg", ys_angle_deg(t.precone), NULL},
-      {NULL, "prebend", "m", NAN, "not read (the model's blade axis is straight)"},
+      {NULL, "prebend (tip)", "m", pre_from ? t.prebend : NAN,
+       pre_from ? pre_from : "not read (the model's blade axis is straight)"},
+      {NULL, "sweep (tip)", "m", sweep_from ? t.sweep : NAN,
+       sweep_from ? sweep_from : "not read (the model's blade axis is straight)"},
       {"gearbox_ratio", "gearbox ratio N", "-", t.gearbox_ratio, NULL},
       {NULL, "K_0 (low-speed shaft)", "N m/(rad/s)^2", t.k0, k0_from},
       {"tsr_opt", "TSR* (design)", "-", tsr_given ? tsr_file : t.tsr_opt,

@@ -35,6 +35,7 @@ add_library(yawsweep_core_objects OBJECT
   src/io/turbine_load.c
   src/io/turbine_yaml.c
   src/io/turbine_yaml_rows.c
+  src/io/windio.c
   src/model/inflow.c
   src/io/profile_csv.c
   src/model/ekman.c

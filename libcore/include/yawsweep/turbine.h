@@ -35,6 +35,11 @@ typedef struct ys_turbine {
   double precone;       /* rad, read but not used by the model (the paper's
                            model has no cone or tilt) */
   double tilt;          /* rad, read but not used */
+  double prebend;       /* m, the blade axis' out-of-plane offset at the tip
+                           (windIO reference_axis.x; 0 when not read); read,
+                           not modelled: the model's blade axis is straight */
+  double sweep;         /* m, in-plane offset at the tip (reference_axis.y);
+                           read, not modelled */
   /* Operating envelope, 0 where unknown (then the flags that need it are
    * never raised). Low-speed shaft, aerodynamic side. */
   double rated_power; /* W: rotor power at rated (generator input), > 0 */

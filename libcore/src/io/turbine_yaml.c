@@ -50,7 +50,8 @@ static const char *const key_name[K_COUNT] = {"name",
                                               "constant_power",
                                               "cut_out_wind_speed",
                                               "peak_shaving",
-                                              "fst"};
+                                              "fst",
+                                              "windio"};
 
 #define RAD_S_PER_RPM (M_PI / 30.0)
 
@@ -61,7 +62,9 @@ static void loader_free(loader *L)
   free(L->dc_path);
   free(L->sd_path);
   free(L->fst_path);
+  free(L->wi_path);
   ys__aerodyn_free(&L->ad);
+  ys__windio_free(&L->wi);
 }
 
 /* ----------------------------------------------------------------- keys */
@@ -70,8 +73,9 @@ static int collect_keys(loader *L, yaml_node_t *root)
 {
   for (int i = 0; i < K_COUNT; i++)
     L->key[i].name = key_name[i];
-  /* A .fst given directly has no YAML: no key is given. */
-  return root ? ys__yaml_keys(&L->r, root, "", "<turbine>", L->key, K_COUNT) : YS_OK;
+  /* A .fst or windIO file given directly has no turbine YAML keys. */
+  return root && !L->direct_windio ? ys__yaml_keys(&L->r, root, "", "<turbine>", L->key, K_COUNT)
+                                   : YS_OK;
 }
 
 /* ---------------------------------------------------------------- files */
@@ -137,9 +141,39 @@ static int fst_uses(const ys__value *sw, double on)
   return sw->line == 0 || sw->v == on;
 }
 
+/* The windIO file, when the YAML names one (windio:) or is one (direct).
+ * It describes the whole rotor, so it does not mix with an OpenFAST deck's
+ * rotor files; a controller file (discon:, servodyn:) may go with it. */
+static int read_windio(loader *L)
+{
+  int rc;
+  if (L->direct_windio) {
+    if ((L->wi_path = strdup(L->path)) == NULL)
+      return YS_ERR_NOMEM;
+    L->named[F_WI] = (origin){NULL, 0, "the command line or job"};
+    return ys__windio_read(L->path, L->doc, NULL, &L->wi, L->d);
+  }
+  if (!L->key[K_WINDIO].value)
+    return YS_OK;
+  static const int rotor_keys[] = {K_FST, K_AERODYN, K_ELASTODYN};
+  for (size_t i = 0; i < sizeof(rotor_keys) / sizeof(rotor_keys[0]); i++)
+    if (L->key[rotor_keys[i]].value)
+      return ys__yaml_error(&L->r, YS_ERR_PARSE, L->key[rotor_keys[i]].value,
+                            key_name[rotor_keys[i]],
+                            "give windio: or %s:, not both (windio: is on line %ld)",
+                            key_name[rotor_keys[i]], L->key[K_WINDIO].line);
+  if ((rc = key_path(L, K_WINDIO, &L->wi_path)) != YS_OK)
+    return rc;
+  L->named[F_WI] = (origin){L->path, L->key[K_WINDIO].line, "windio"};
+  const ys__ref ref = {L->path, L->key[K_WINDIO].line, "windio"};
+  return ys__windio_read(L->wi_path, NULL, &ref, &L->wi, L->d);
+}
+
 static int read_files(loader *L)
 {
   int rc;
+  if ((rc = read_windio(L)) != YS_OK)
+    return rc;
   if (L->key[K_DISCON].value && L->key[K_SERVODYN].value)
     return ys__yaml_error(&L->r, YS_ERR_PARSE, L->key[K_SERVODYN].value, "servodyn",
                           "give discon: or servodyn:, not both (discon: is on line %ld)",
@@ -312,6 +346,20 @@ static int take_gain(loader *L, ys_turbine *t, int gb_set)
     if ((rc = ys__servodyn_gain_hss(&L->sd, L->sd_path, &k_gen, L->d)) != YS_OK)
       return rc;
     src = (origin){L->sd_path, L->sd.vs_rgn2k.line, "VS_Rgn2K"};
+  } else if (L->wi_path && L->wi.val[W_GAIN].line) {
+    /* windIO v2's region2_k is generator torque per (rotor rpm)^2:
+     * K_0 = k (30/pi)^2 N on the low-speed shaft. */
+    const double n = gb_set ? t->gearbox_ratio : 1.0;
+    t->k0 = L->wi.val[W_GAIN].v * (30.0 / M_PI) * (30.0 / M_PI) * n;
+    L->from[K_GAIN] = (origin){L->wi_path, L->wi.val[W_GAIN].line, "control.region2_k"};
+    origin_text(&L->from[K_GAIN], t->k0_source, sizeof(t->k0_source));
+    return YS_OK;
+  } else if (L->wi_path) {
+    /* windIO v1 has no torque gain: the rotor's optimum sets K_0. */
+    return gain_from_tsr(
+        L, t,
+        &(origin){L->wi_path, L->wi.val[W_TSR].line,
+                  "no torque gain in windIO: K_0 from the rotor's optimal tip-speed ratio"});
   } else {
     return ys__ty_need(
         L, K_GAIN, 0,
@@ -353,13 +401,20 @@ typedef struct file_value {
   const char *file, *key;
 } file_value;
 
+/* A windIO value as a rule's source: absent without a windIO file. */
+static const ys__value wi_none = {0.0, 0};
+#define WI_SRC(L, id)                                                                              \
+  {                                                                                                \
+    (L)->wi_path ? &(L)->wi.val[id] : &wi_none, (L)->wi.val[id].v, (L)->wi_path, (L)->wi.key[id]   \
+  }
+
 /* One turbine number: the inline key if given, else the first file value
  * present, else an error saying `how` to give it (NULL: optional, 0). */
 typedef struct scalar_rule {
   int id;
   double *out;
   double scale; /* inline units to turbine units */
-  file_value src[2];
+  file_value src[3];
   const char *how;
 } scalar_rule;
 
@@ -367,7 +422,7 @@ static int take_scalar(loader *L, const scalar_rule *r, int *set)
 {
   *set = 0;
   int rc = take_inline(L, r->id, r->scale, r->out, set);
-  for (size_t i = 0; rc == YS_OK && !*set && i < 2; i++) {
+  for (size_t i = 0; rc == YS_OK && !*set && i < 3; i++) {
     const file_value *s = &r->src[i];
     if (s->fv && s->fv->line > 0) {
       *r->out = s->v;
@@ -472,19 +527,22 @@ static int take_controller(loader *L, ys_turbine *t, int gb_set)
       {K_PITCH_DEG,
        &t->pitch,
        YS_RAD_PER_DEG,
-       {{L->dc_path ? &dc->pc_fine_pit : &none, dc->pc_fine_pit.v, L->dc_path, "PC_FinePit"}},
+       {{L->dc_path ? &dc->pc_fine_pit : &none, dc->pc_fine_pit.v, L->dc_path, "PC_FinePit"},
+        WI_SRC(L, W_FINE_PITCH)},
        NULL},
       {K_MAX_PITCH_DEG,
        &t->max_pitch,
        YS_RAD_PER_DEG,
-       {{L->dc_path ? &dc->pc_max_pit : &none, dc->pc_max_pit.v, L->dc_path, "PC_MaxPit"}},
+       {{L->dc_path ? &dc->pc_max_pit : &none, dc->pc_max_pit.v, L->dc_path, "PC_MaxPit"},
+        WI_SRC(L, W_MAX_PITCH)},
        NULL},
       {K_CONST_POWER,
        &const_power,
        1.0,
-       {{L->dc_path ? &dc->const_power : &none, dc->const_power.v, L->dc_path, "VS_ConstPower"}},
+       {{L->dc_path ? &dc->const_power : &none, dc->const_power.v, L->dc_path, "VS_ConstPower"},
+        WI_SRC(L, W_CONST_POWER)},
        NULL},
-      {K_CUT_OUT, &t->cut_out, 1.0, {{NULL, 0.0, NULL, NULL}}, NULL},
+      {K_CUT_OUT, &t->cut_out, 1.0, {WI_SRC(L, W_CUT_OUT)}, NULL},
   };
   for (size_t i = 0; i < sizeof(rules) / sizeof(rules[0]); i++)
     if ((rc = take_scalar(L, &rules[i], &set)) != YS_OK)
@@ -526,21 +584,28 @@ static int take_envelope(loader *L, ys_turbine *t, int gb_set)
        &t->rated_power,
        1.0,
        {{dc_pwr, dc->rt_pwr.v / eff, L->dc_path, "VS_RtPwr / VS_GenEff"},
-        {sd_pwr, sd->rt_tq.v * sd->rt_gn_sp.v * RAD_S_PER_RPM, L->sd_path, "VS_RtTq VS_RtGnSp"}},
+        {sd_pwr, sd->rt_tq.v * sd->rt_gn_sp.v * RAD_S_PER_RPM, L->sd_path, "VS_RtTq VS_RtGnSp"},
+        WI_SRC(L, W_RATED_POWER)},
        NULL},
       {K_RATED_RPM,
        &t->rated_speed,
        RAD_S_PER_RPM,
        {{dc_ref, dc->ref_spd.v / n, L->dc_path, "VS_RefSpd"},
-        {sd_ref, sd->rt_gn_sp.v * RAD_S_PER_RPM / n, L->sd_path, "VS_RtGnSp"}},
+        {sd_ref, sd->rt_gn_sp.v * RAD_S_PER_RPM / n, L->sd_path, "VS_RtGnSp"},
+        WI_SRC(L, W_RATED_SPEED)},
        NULL},
       {K_MIN_RPM,
        &t->min_speed,
        RAD_S_PER_RPM,
        {{dc_min, dc->min_spd.v / n, L->dc_path, "VS_MinOMSpd"},
-        {sd_min, sd->rgn2_sp.v * RAD_S_PER_RPM / n, L->sd_path, "VS_Rgn2Sp"}},
+        {sd_min, sd->rgn2_sp.v * RAD_S_PER_RPM / n, L->sd_path, "VS_Rgn2Sp"},
+        WI_SRC(L, W_MIN_SPEED)},
        NULL},
-      {K_TSR_OPT, &t->tsr_opt, 1.0, {{dc_tsr, dc->tsr_opt.v, L->dc_path, "VS_TSRopt"}}, NULL},
+      {K_TSR_OPT,
+       &t->tsr_opt,
+       1.0,
+       {{dc_tsr, dc->tsr_opt.v, L->dc_path, "VS_TSRopt"}, WI_SRC(L, W_TSR)},
+       NULL},
   };
   for (size_t i = 0; i < sizeof(rules) / sizeof(rules[0]); i++)
     if ((rc = take_scalar(L, &rules[i], &set)) != YS_OK)
@@ -588,43 +653,53 @@ static int take_scalars(loader *L, ys_turbine *t)
       {K_BLADES,
        &blades,
        1.0,
-       {{&ed->num_bl, ed->num_bl.v, edp, "NumBl"}},
-       "blades: or elastodyn:"},
+       {{&ed->num_bl, ed->num_bl.v, edp, "NumBl"}, WI_SRC(L, W_BLADES)},
+       "blades:, elastodyn: or windio:"},
       {K_TIP_RADIUS,
        &t->r_tip,
        1.0,
-       {{&ed->tip_rad, ed->tip_rad.v, edp, "TipRad"}},
-       "tip_radius: or elastodyn:"},
+       {{&ed->tip_rad, ed->tip_rad.v, edp, "TipRad"}, WI_SRC(L, W_TIP_RADIUS)},
+       "tip_radius:, elastodyn: or windio:"},
       {K_HUB_RADIUS,
        &t->r_hub,
        1.0,
-       {{&ed->hub_rad, ed->hub_rad.v, edp, "HubRad"}},
-       "hub_radius: or elastodyn:"},
+       {{&ed->hub_rad, ed->hub_rad.v, edp, "HubRad"}, WI_SRC(L, W_HUB_RADIUS)},
+       "hub_radius:, elastodyn: or windio: (components.hub.diameter)"},
       {K_HUB_HEIGHT,
        &t->z_hub,
        1.0,
-       {{&ed->tower_ht, ed->z_hub, edp, "TowerHt + Twr2Shft + OverHang sin(ShftTilt)"}},
-       "hub_height: or elastodyn:"},
+       {{&ed->tower_ht, ed->z_hub, edp, "TowerHt + Twr2Shft + OverHang sin(ShftTilt)"},
+        WI_SRC(L, W_HUB_HEIGHT)},
+       "hub_height:, elastodyn: or windio: (assembly.hub_height)"},
       {K_AIR_DENSITY,
        &t->rho,
        1.0,
        {{&L->ad.air_dens, L->ad.air_dens.v, L->ad_path, "AirDens"},
-        {fst_rho, L->fst.air_dens.v, L->fst_path, "AirDens"}},
+        {fst_rho, L->fst.air_dens.v, L->fst_path, "AirDens"},
+        WI_SRC(L, W_RHO)},
        NULL},
       {K_PRECONE_DEG,
        &t->precone,
        YS_RAD_PER_DEG,
-       {{&ed->precone, ed->precone.v, edp, "PreCone(1)"}},
+       {{&ed->precone, ed->precone.v, edp, "PreCone(1)"}, WI_SRC(L, W_PRECONE)},
        NULL},
       {K_TILT_DEG,
        &t->tilt,
        YS_RAD_PER_DEG,
-       {{&ed->shft_tilt, ed->shft_tilt.v, edp, "ShftTilt"}},
+       {{&ed->shft_tilt, ed->shft_tilt.v, edp, "ShftTilt"}, WI_SRC(L, W_TILT)},
        NULL},
   };
   for (size_t i = 0; i < sizeof(rules) / sizeof(rules[0]); i++)
     if ((rc = take_scalar(L, &rules[i], &set)) != YS_OK)
       return rc;
+  if (!L->from[K_AIR_DENSITY].file && L->wi_path) {
+    /* windIO v2 keeps the site out of the turbine file: sea-level air,
+     * said where the value is shown (docs/files.md). */
+    t->rho = YS__WINDIO_RHO;
+    L->from[K_AIR_DENSITY] = (origin){L->wi_path, 0,
+                                      "default 1.225 (the file has no environment.air_density; "
+                                      "give air_density: to set it)"};
+  }
   if (!L->from[K_AIR_DENSITY].file && (rc = need_density(L)) != YS_OK)
     return rc;
   if (blades != floor(blades) || blades < 1.0 || blades > 20.0)
@@ -637,7 +712,8 @@ static int take_scalars(loader *L, ys_turbine *t)
                           &t->gearbox_ratio,
                           1.0,
                           {{&ed->gb_ratio, ed->gb_ratio.v, edp, "GBRatio"},
-                           {&L->dc.gb_ratio, L->dc.gb_ratio.v, L->dc_path, "WE_GearboxRatio"}},
+                           {&L->dc.gb_ratio, L->dc.gb_ratio.v, L->dc_path, "WE_GearboxRatio"},
+                           WI_SRC(L, W_GEARBOX)},
                           NULL};
   if ((rc = take_scalar(L, &gb, &set)) != YS_OK || (rc = check_gearboxes(L)) != YS_OK ||
       (rc = take_gain(L, t, set)) != YS_OK)
@@ -701,10 +777,12 @@ static void trace_row(ys_turbine_origins *o, const char *key, const char *fmt, .
 /* The files read and who named them, then each key's origin. */
 static void trace(const loader *L, ys_turbine_origins *o)
 {
-  static const char *const file_key[5] = {"fst", "elastodyn", "aerodyn", "servodyn", "discon"};
-  const char *const path[5] = {L->fst_path, L->ed_path, L->ad_path, L->sd_path, L->dc_path};
+  static const char *const file_key[6] = {"fst",      "elastodyn", "aerodyn",
+                                          "servodyn", "discon",    "windio"};
+  const char *const path[6] = {L->fst_path, L->ed_path, L->ad_path,
+                               L->sd_path,  L->dc_path, L->wi_path};
   o->n = 0;
-  for (int f = 0; f < 5; f++) {
+  for (int f = 0; f < 6; f++) {
     const origin *by = &L->named[f];
     if (path[f] == NULL)
       continue;
@@ -715,10 +793,20 @@ static void trace(const loader *L, ys_turbine_origins *o)
   }
   for (int k = 0; k < K_COUNT; k++) {
     char buf[sizeof(o->row[0].from)];
-    if (L->from[k].file == NULL || k == K_FST)
+    if (L->from[k].file == NULL || k == K_FST || k == K_WINDIO)
       continue;
     origin_text(&L->from[k], buf, sizeof(buf));
     trace_row(o, key_name[k], "%s", buf);
+  }
+  /* What a windIO file gave that the model does not use. */
+  static const struct {
+    int id;
+    const char *row;
+  } unused[] = {{W_PREBEND, "prebend"}, {W_SWEEP, "sweep"}, {W_PITCH_AXIS, "pitch_axis"}};
+  for (size_t i = 0; L->wi_path && i < sizeof(unused) / sizeof(unused[0]); i++) {
+    const ys__value *v = &L->wi.val[unused[i].id];
+    if (v->line)
+      trace_row(o, unused[i].row, "%s:%ld: %s", L->wi_path, v->line, L->wi.key[unused[i].id]);
   }
 }
 
@@ -748,6 +836,8 @@ static int load(loader *L, ys_turbine *out)
   snprintf(t.source, sizeof(t.source), "%s", L->path);
   if ((rc = take_scalars(L, &t)) != YS_OK)
     return rc;
+  t.prebend = L->wi.val[W_PREBEND].v;
+  t.sweep = L->wi.val[W_SWEEP].v;
 
   ys_polar *pol;
   size_t n_pol;
@@ -791,6 +881,7 @@ int ys__turbine_load_yaml_traced(const char *path, int direct_fst, ys_turbine *o
   L.doc = direct_fst ? NULL : &doc;
   L.d = d;
   L.r = (ys__yaml_reader){path, L.doc, d};
+  L.direct_windio = !direct_fst && ys__windio_is_direct(&doc, key_name, K_COUNT);
   rc = load(&L, out);
   if (rc == YS_OK && from != NULL)
     trace(&L, from);

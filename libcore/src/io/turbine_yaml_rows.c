@@ -151,9 +151,22 @@ int ys__ty_take_airfoils(loader *L, ys_polar **out, size_t *n_out)
   *out = NULL;
   *n_out = 0;
   const yaml_node_t *list = L->key[K_AIRFOILS].value;
+  if (!list && L->wi.af) {
+    /* The windIO blade's polars (and blends), moved. */
+    *out = L->wi.af;
+    *n_out = L->wi.n_af;
+    L->wi.af = NULL;
+    L->wi.n_af = 0;
+    L->from[K_AIRFOILS] = (origin){L->wi_path, 0, "airfoils"};
+    return YS_OK;
+  }
+  if (list && L->wi.n && !L->key[K_BLADE].value)
+    return ys__yaml_error(&L->r, YS_ERR_PARSE, list, "airfoils",
+                          "the windIO blade names its own airfoils; inline airfoils: need an "
+                          "inline blade: too");
   if (!list) {
     if (!L->ad.af)
-      return ys__ty_need(L, K_AIRFOILS, 0, "airfoils: or aerodyn:");
+      return ys__ty_need(L, K_AIRFOILS, 0, "airfoils:, aerodyn: or windio:");
     /* Move AeroDyn's polars instead of copying them. */
     *out = L->ad.af;
     *n_out = L->ad.n_af;
@@ -276,8 +289,10 @@ int ys__ty_take_blade(loader *L, ys_turbine *t, ys_polar *pol, size_t n_pol)
                             n);
   } else if (L->ad.blade.n) {
     n = L->ad.blade.n;
+  } else if (L->wi.n) {
+    n = L->wi.n;
   } else {
-    return ys__ty_need(L, K_BLADE, 0, "blade: or aerodyn:");
+    return ys__ty_need(L, K_BLADE, 0, "blade:, aerodyn: or windio:");
   }
   if ((rc = ys_turbine_alloc(t, n, n_pol)) != YS_OK)
     return rc;
@@ -288,6 +303,19 @@ int ys__ty_take_blade(loader *L, ys_turbine *t, ys_polar *pol, size_t n_pol)
   if (list) {
     L->from[K_BLADE] = (origin){L->path, L->key[K_BLADE].line, "blade"};
     return inline_blade(L, t);
+  }
+  if (L->wi.n && !L->ad.blade.n) {
+    /* windIO spans run along z from the blade root: r = R_hub + z. */
+    for (size_t k = 0; k < n; k++) {
+      t->node_r[k] = t->r_hub + L->wi.span[k];
+      t->node_chord[k] = L->wi.chord[k];
+      t->node_twist[k] = L->wi.twist[k];
+      t->node_polar[k] = L->wi.polar[k];
+    }
+    L->from[K_BLADE] = (origin){L->wi_path, L->wi.blade_line,
+                                L->wi.version == 2 ? "components.blade.outer_shape"
+                                                   : "components.blade.outer_shape_bem"};
+    return YS_OK;
   }
   const ys__blade *b = &L->ad.blade;
   for (size_t k = 0; k < n; k++) {

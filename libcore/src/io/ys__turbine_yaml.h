@@ -8,6 +8,7 @@
 
 #include "yawsweep/turbine.h"
 #include "ys__openfast.h"
+#include "ys__windio.h"
 #include "ys__yaml.h"
 
 enum key_id {
@@ -41,6 +42,7 @@ enum key_id {
   K_CUT_OUT,
   K_PEAK_SHAVING,
   K_FST,
+  K_WINDIO,
   K_COUNT
 };
 
@@ -65,15 +67,19 @@ typedef struct loader {
   int direct;
   char *fst_path;
   ys__fst fst;
+  /* The windIO file: windio: in the YAML, or the file itself (direct). */
+  int direct_windio;
+  char *wi_path;
+  ys__windio wi;
   /* Who named each file (F_*), for the trace. */
-  origin named[5];
+  origin named[6];
   ys__elastodyn ed;
   ys__aerodyn ad;
   ys__discon dc;
   ys__servodyn sd;
 } loader;
 
-enum { F_FST, F_ED, F_AD, F_SD, F_DC };
+enum { F_FST, F_ED, F_AD, F_SD, F_DC, F_WI };
 
 /* An error for key id missing when nothing else gave its value (set 0). */
 int ys__ty_need(const loader *L, int id, int set, const char *how);
