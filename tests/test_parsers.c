@@ -607,6 +607,236 @@ static void fst_missing_file(void **state)
   assert_msg_has(&d, "not an OpenFAST primary input file");
 }
 
+/* ------------------------------------------------------------- windIO */
+
+/* tests/data/parsers/windio: the turbine of the .fst deck above written as
+ * a windIO ontology, v1 (turbine_v1.yaml) and v2 (turbine_v2.yaml, with
+ * with_density.yaml giving the deck's density, which v2 leaves out). */
+#define WINDIO_DIR   FIXTURES "/windio"
+#define WINDIO_V1    WINDIO_DIR "/turbine_v1.yaml"
+#define WINDIO_V2    WINDIO_DIR "/turbine_v2.yaml"
+#define WINDIO_V2RHO WINDIO_DIR "/with_density.yaml"
+
+/* The windIO turbine is the deck's, value by value. The one difference by
+ * construction: windIO's blade grid ends at the tip (z = 38 m), the deck's
+ * last node is at BlSpn 37.9999 m. Angles are written in rad (v1) or deg
+ * (v2) and converted here, so they agree to a few ulp, not bit for bit. */
+static void same_rotor(const ys_turbine *a /* the deck */, const ys_turbine *b)
+{
+  assert_int_equal(a->n_blades, b->n_blades);
+  assert_true(a->r_tip == b->r_tip && a->r_hub == b->r_hub);
+  ys_assert_near(b->z_hub, a->z_hub, 1e-12);
+  ys_assert_near(b->tilt, a->tilt, 1e-15);
+  ys_assert_near(b->precone, a->precone, 1e-15);
+  assert_true(a->gearbox_ratio == b->gearbox_ratio && a->pitch == b->pitch);
+  assert_rel(b->rated_speed, a->rated_speed, 1e-12);
+  assert_rel(b->min_speed, a->min_speed, 1e-12);
+  assert_true(a->tsr_opt == b->tsr_opt && a->max_pitch == b->max_pitch);
+  assert_int_equal(a->n_nodes, b->n_nodes);
+  for (size_t i = 0; i < a->n_nodes; i++) {
+    ys_assert_near(b->node_r[i], a->node_r[i], i + 1 == a->n_nodes ? 1.1e-4 : 1e-12);
+    ys_assert_near(b->node_chord[i], a->node_chord[i], 1e-12);
+    ys_assert_near(b->node_twist[i], a->node_twist[i], 1e-15);
+    const ys_polar *pa = &a->polars[a->node_polar[i]], *pb = &b->polars[b->node_polar[i]];
+    assert_string_equal(pa->name, pb->name);
+    assert_int_equal(pa->n, pb->n);
+    for (size_t k = 0; k < pa->n; k++) {
+      ys_assert_near(pb->alpha[k], pa->alpha[k], 1e-15);
+      assert_true(pb->cl[k] == pa->cl[k] && pb->cd[k] == pa->cd[k]);
+    }
+  }
+}
+
+/* The aligned rotor's C_p of two turbines at the deck's design tip-speed
+ * ratio and at the deck's optimum, with the default model. */
+static void same_cp(const ys_turbine *a, const ys_turbine *b, const char *what)
+{
+  ys_model m;
+  ys_model_default(&m);
+  double tsr_a, cp_opt_a, cp_a[2], cp_b[2];
+  assert_int_equal(ys_turbine_optimum(a, &m, &tsr_a, &cp_opt_a), YS_OK);
+  const double tsr[2] = {7.5, tsr_a};
+  for (int i = 0; i < 2; i++) {
+    assert_int_equal(ys_turbine_cp_at(a, &m, tsr[i], &cp_a[i]), YS_OK);
+    assert_int_equal(ys_turbine_cp_at(b, &m, tsr[i], &cp_b[i]), YS_OK);
+    print_message("%s: C_p at TSR %.4f: deck %.9f, windIO %.9f (relative difference %.2e)\n", what,
+                  tsr[i], cp_a[i], cp_b[i], fabs(cp_b[i] / cp_a[i] - 1.0));
+    /* The 0.1 mm of blade at the tip, where the tip loss takes the load to
+     * nothing, is worth far less than 1e-6 of C_p; anything else that
+     * differed (a twist, a polar, the cone's sign) would show at 1e-3. */
+    assert_rel(cp_b[i], cp_a[i], 1e-6);
+  }
+}
+
+static void windio_v1_is_the_deck(void **state)
+{
+  (void)state;
+  ys_turbine a = {0}, b = {0};
+  ys_turbine_origins from;
+  ys_diag d;
+  ys_diag_clear(&d);
+  assert_int_equal(ys_turbine_load(FST, &a, &d), YS_OK);
+  /* A windIO file given as the turbine is recognised by its root keys. */
+  int rc = ys_turbine_load_traced(WINDIO_V1, &b, &from, &d);
+  if (rc != YS_OK)
+    show("windio v1", &d), fail();
+  same_rotor(&a, &b);
+  assert_true(b.rho == a.rho);
+  /* Thin has polars at Re 1e6 (lift halved) and 6e6; its first station's
+   * design Re, rho Omega_rated r c / mu = 1.2 * 2.06 * 32 * 1.4 / 1.81e-5
+   * = 6.1e6, takes the 6e6 one, the deck's (same_rotor compared C_L). */
+  assert_true(b.rated_power == 1.5e6);
+  /* No torque gain in windIO v1: K_0 from the rotor's optimum, said so. */
+  assert_int_equal(b.k0_from_tsr, 1);
+  assert_non_null(strstr(b.k0_source, "turbine_v1.yaml:94"));
+  /* Read but not modelled: prebend and sweep, with where they came from. */
+  assert_true(b.prebend == 0.0 && b.sweep == 0.0);
+  const char *o = ys_turbine_origin(&from, "prebend");
+  assert_non_null(o);
+  assert_non_null(strstr(o, "components.blade.outer_shape_bem.reference_axis.x"));
+  o = ys_turbine_origin(&from, "precone_deg");
+  assert_non_null(o);
+  assert_non_null(strstr(o, "turbine_v1.yaml:40: components.hub.cone_angle"));
+  assert_non_null(ys_turbine_origin(&from, "windio"));
+  same_cp(&a, &b, "v1");
+  ys_turbine_free(&a);
+  ys_turbine_free(&b);
+}
+
+static void windio_v2_is_the_deck(void **state)
+{
+  (void)state;
+  ys_turbine a = {0}, b = {0}, c = {0};
+  ys_turbine_origins from;
+  ys_diag d;
+  ys_diag_clear(&d);
+  assert_int_equal(ys_turbine_load(FST, &a, &d), YS_OK);
+  int rc = ys_turbine_load_traced(WINDIO_V2RHO, &b, &from, &d);
+  if (rc != YS_OK)
+    show("windio v2", &d), fail();
+  same_rotor(&a, &b);
+  assert_true(b.rho == 1.2);
+  assert_non_null(strstr(ys_turbine_origin(&from, "air_density"), "with_density.yaml:4"));
+  /* region2_k, generator N m per rotor rpm^2, is the deck's VS_Rgn2K. */
+  assert_int_equal(b.k0_from_tsr, 0);
+  assert_rel(b.k0, a.k0, 1e-12);
+  assert_true(b.prebend == -0.5);
+  assert_true(b.cut_out == 25.0 && b.const_power == 1);
+  same_cp(&a, &b, "v2");
+  /* Without a density anywhere: sea-level air, and the origin says so. */
+  rc = ys_turbine_load_traced(WINDIO_V2, &c, &from, &d);
+  if (rc != YS_OK)
+    show("windio v2 alone", &d), fail();
+  assert_true(c.rho == 1.225);
+  assert_non_null(strstr(ys_turbine_origin(&from, "air_density"), "default 1.225"));
+  ys_turbine_free(&a);
+  ys_turbine_free(&b);
+  ys_turbine_free(&c);
+}
+
+/* windio: in a turbine YAML, its inline keys over the file; not with an
+ * OpenFAST rotor file. */
+static void windio_key_with_overrides(void **state)
+{
+  const scratch *s = *state;
+  ys_turbine t;
+  ys_diag d;
+  int rc = load_text(s, "turbine.yaml", "windio: " WINDIO_V1 "\ntip_radius: 41\nair_density: 1.1\n",
+                     &t, &d);
+  if (rc != YS_OK)
+    show("windio_key_with_overrides", &d), fail();
+  assert_true(t.r_tip == 41.0 && t.rho == 1.1 && t.r_hub == 2.0 && t.n_nodes == 6);
+  assert_string_equal(t.name, "turbine");
+  ys_turbine_free(&t);
+  CHECK_DIAG(
+      load_text(s, "both.yaml", "windio: " WINDIO_V1 "\naerodyn: " FST_DIR "/x.dat\n", &t, &d), &d,
+      YS_ERR_PARSE, in(s, "both.yaml"), 2, "aerodyn");
+  assert_msg_has(&d, "give windio: or aerodyn:, not both");
+  CHECK_DIAG(load_text(s, "ref.yaml", "windio: nope.yaml\n", &t, &d), &d, YS_ERR_IO,
+             in(s, "ref.yaml"), 1, "windio");
+}
+
+/* A copy of `src` with the first `old` replaced by `new`, as dir/name;
+ * returns the line of the edit. */
+static long edit_copy(const scratch *s, const char *src, const char *name, const char *old,
+                      const char *new)
+{
+  size_t n;
+  char *b = slurp(src, &n);
+  char *at = strstr(b, old);
+  if (at == NULL)
+    fail_msg("'%s' is not in %s", old, src);
+  long line = 1;
+  for (const char *c = b; c < at; c++)
+    line += *c == '\n';
+  const size_t lo = strlen(old), ln = strlen(new);
+  char *out = malloc(n - lo + ln + 1);
+  assert_non_null(out);
+  memcpy(out, b, (size_t)(at - b));
+  memcpy(out + (at - b), new, ln);
+  memcpy(out + (at - b) + ln, at + lo, n - (size_t)(at - b) - lo + 1);
+  spit_text(in(s, name), out);
+  free(out);
+  free(b);
+  return line;
+}
+
+/* Malformed windIO files: each error names the file, the line and the
+ * windIO path; nothing is loaded. */
+static void windio_malformed(void **state)
+{
+  const scratch *s = *state;
+  static const struct {
+    const char *src, *old, *new;
+    int status;
+    const char *field, *msg;
+  } rows[] = {
+      {WINDIO_V1, "values: [2.5, 3.0, 2.8, 2.0, 1.4, 1.0]", "values: [2.5, 3.0, 2.8, 2.0, 1.4]",
+       YS_ERR_RANGE, "components.blade.outer_shape_bem.chord.values", "5 values, grid has 6"},
+      {WINDIO_V1, "values: [0.20943951023931956", "values: [.nan", YS_ERR_NONFINITE,
+       "components.blade.outer_shape_bem.twist.values", "not a finite number"},
+      {WINDIO_V1, "values: [2.5, 3.0, 2.8", "values: [2.5, -3.0, 2.8", YS_ERR_RANGE,
+       "components.blade.outer_shape_bem.chord.values", "not positive"},
+      {WINDIO_V1, "labels: [Cylinder, Cylinder, Thick", "labels: [Cylinder, Cylinder, Thik",
+       YS_ERR_NOT_FOUND, "components.blade.outer_shape_bem.airfoil_position.labels",
+       "no airfoil named 'Thik'"},
+      {WINDIO_V1, "diameter: 4.0", "diameter: '4.0'", YS_ERR_PARSE, "components.hub.diameter",
+       "quoted"},
+      {WINDIO_V1, "number_of_blades: 3", "number_of_blades: 2.5", YS_ERR_PARSE,
+       "assembly.number_of_blades", "integer"},
+      {WINDIO_V1, "grid: [0.0, 0.10526315789473684", "grid: [0.1, 0.10526315789473684",
+       YS_ERR_RANGE, "components.blade.outer_shape_bem.airfoil_position.grid", "run from"},
+      {WINDIO_V1, "grid: [-3.141592653589793, 0.0, 3.141592653589793]",
+       "grid: [-2.0, 0.0, 3.141592653589793]", YS_ERR_RANGE, "airfoils.polars.c_l.grid",
+       "must cover [-180, 180] deg"},
+      {WINDIO_V1, "outer_shape_bem:", "outer_shape_xyz:", YS_ERR_PARSE,
+       "components.blade.outer_shape_bem", "missing"},
+      {WINDIO_V2, "weight: [1.0]", "weight: [0.5, 0.5]", YS_ERR_RANGE,
+       "components.blade.outer_shape.airfoils.weight", "2 weights for 1 configurations"},
+      {WINDIO_V2, "uptilt: 5.0", "uptilt: [5.0]", YS_ERR_PARSE,
+       "components.drivetrain.outer_shape.uptilt", "expected a number"},
+      {WINDIO_V2, "configuration: [default]", "configuration: [clean]", YS_ERR_NOT_FOUND,
+       "components.blade.outer_shape.airfoils.configuration", "no polar set 'clean'"},
+  };
+  for (size_t i = 0; i < sizeof(rows) / sizeof(rows[0]); i++) {
+    char name[32];
+    snprintf(name, sizeof(name), "bad%zu.yaml", i);
+    const long line = edit_copy(s, rows[i].src, name, rows[i].old, rows[i].new);
+    ys_turbine t;
+    ys_diag d;
+    const int rc = load(in(s, name), &t, &d);
+    /* The line of the edit, or of the mapping or list that holds it. */
+    char buf[1400];
+    ys_diag_format(&d, buf, sizeof(buf));
+    if (rc != rows[i].status || strcmp(d.file, in(s, name)) != 0 || d.line <= 0 || d.line > line ||
+        line - d.line > 3 || strcmp(d.field, rows[i].field) != 0 ||
+        strstr(d.msg, rows[i].msg) == NULL)
+      fail_msg("row %zu: got %d \"%s\"; want %d at line %ld of %s, field %s, \"%s\"", i, rc, buf,
+               rows[i].status, line, name, rows[i].field, rows[i].msg);
+    print_message("row %zu: %s\n", i, buf);
+  }
+}
+
 /* discon: or servodyn: naming a file with none of their keys (the shape of
  * /etc/passwd): refused, naming the file and the YAML line. */
 static void controller_file_not_a_controller(void **state)
@@ -808,6 +1038,10 @@ static const struct CMUnitTest tests[] = {
     DECK(servodyn_with_inline_gain),
     cmocka_unit_test(fst_deck_is_its_yaml),
     cmocka_unit_test(controller_file_not_a_controller),
+    cmocka_unit_test(windio_v1_is_the_deck),
+    cmocka_unit_test(windio_v2_is_the_deck),
+    SCRATCH(windio_key_with_overrides),
+    SCRATCH(windio_malformed),
     SCRATCH(fst_key_with_overrides),
     SCRATCH(fst_default_unresolved),
     SCRATCH(fst_missing_file),

@@ -82,7 +82,7 @@ static int take(wr *R, const yaml_node_t *root, int id, const char *path, double
 typedef struct gv {
   size_t n;
   double *grid, *values;
-  long line;
+  long line, values_line; /* the mapping's, its values' */
 } gv;
 
 static void gv_free(gv *g)
@@ -126,6 +126,7 @@ static int take_gv(const wr *R, const yaml_node_t *base, const char *path, const
                           "expected a mapping with grid: and values:, got %s", ys__yaml_kind(n));
   out->line = ys__yaml_line(n);
   const yaml_node_t *g = child(R, n, "grid"), *v = child(R, n, "values");
+  out->values_line = ys__yaml_line(v);
   char fg[220], fv[220];
   snprintf(fg, sizeof(fg), "%s.grid", field);
   snprintf(fv, sizeof(fv), "%s.values", field);
@@ -165,7 +166,9 @@ static double interp(const gv *g, double s)
   if (s <= g->grid[0])
     return g->values[0];
   for (size_t i = 1; i < g->n; i++)
-    if (s <= g->grid[i]) {
+    if (s == g->grid[i])
+      return g->values[i];
+    else if (s < g->grid[i]) {
       const double t = (s - g->grid[i - 1]) / (g->grid[i] - g->grid[i - 1]);
       return g->values[i - 1] + t * (g->values[i] - g->values[i - 1]);
     }
@@ -178,9 +181,10 @@ static double interp(const gv *g, double s)
 typedef struct stations {
   size_t n;
   double *pos;
-  const char **name;      /* into the document */
-  const char **config;    /* v2: the station's polar configuration, or NULL */
-  const yaml_node_t **at; /* the node that names it, for errors */
+  const char **name;          /* into the document */
+  const char **config;        /* v2: the station's polar configuration, or NULL */
+  const yaml_node_t **at;     /* the node that names it, for errors */
+  const yaml_node_t **pos_at; /* the node that places it */
 } stations;
 
 static void stations_free(stations *s)
@@ -189,6 +193,7 @@ static void stations_free(stations *s)
   free(s->name);
   free(s->config);
   free(s->at);
+  free(s->pos_at);
   memset(s, 0, sizeof(*s));
 }
 
@@ -198,8 +203,9 @@ static int stations_alloc(stations *s, size_t n)
   s->name = calloc(n, sizeof(char *));
   s->config = calloc(n, sizeof(char *));
   s->at = calloc(n, sizeof(yaml_node_t *));
+  s->pos_at = calloc(n, sizeof(yaml_node_t *));
   s->n = n;
-  return s->pos && s->name && s->config && s->at ? YS_OK : YS_ERR_NOMEM;
+  return s->pos && s->name && s->config && s->at && s->pos_at ? YS_OK : YS_ERR_NOMEM;
 }
 
 /* v1: outer_shape_bem.airfoil_position {grid, labels}. */
@@ -232,6 +238,7 @@ static int stations_v1(const wr *R, const yaml_node_t *shape, const char *fb, st
     const yaml_node_t *ln = ys__yaml_node(&R->r, l->data.sequence.items.start[i]);
     s->pos[i] = grid[i];
     s->at[i] = ln;
+    s->pos_at[i] = g;
     rc = ys__yaml_text(&R->r, ln, fl, &s->name[i]);
   }
   free(grid);
@@ -270,6 +277,7 @@ static int stations_v2(const wr *R, const yaml_node_t *shape, const char *fb, st
       return ys__yaml_error(&R->r, YS_ERR_PARSE, e, field,
                             "entry %zu needs name: and spanwise_position:", i + 1);
     s->at[i] = nm;
+    s->pos_at[i] = ps;
     if ((rc = ys__yaml_text(&R->r, nm, f_name, &s->name[i])) != YS_OK ||
         (rc = ys__yaml_number(&R->r, ps, f_pos, &s->pos[i])) != YS_OK)
       return rc;
@@ -302,7 +310,7 @@ static int stations_v2(const wr *R, const yaml_node_t *shape, const char *fb, st
   }
   for (size_t i = 1; i < k; i++)
     if (!(s->pos[i] > s->pos[i - 1]))
-      return ys__yaml_error(&R->r, YS_ERR_RANGE, s->at[i], f_pos,
+      return ys__yaml_error(&R->r, YS_ERR_RANGE, s->pos_at[i], f_pos,
                             "spanwise positions must be strictly increasing: %g follows %g",
                             s->pos[i], s->pos[i - 1]);
   return YS_OK;
@@ -432,9 +440,10 @@ static int airfoil_polar(wr *R, const yaml_node_t *list, const stations *st, siz
         chosen = c;
     }
     if (chosen == NULL)
-      return ys__yaml_error(&R->r, YS_ERR_NOT_FOUND, pols, "airfoils.polars.configuration",
-                            "airfoil '%s' has no polar set '%s', which the blade names", name,
-                            st->config[k]);
+      return ys__yaml_error(&R->r, YS_ERR_NOT_FOUND, st->at[k],
+                            "components.blade.outer_shape.airfoils.configuration",
+                            "airfoil '%s' has no polar set '%s' (its polars are on line %ld)", name,
+                            st->config[k], ys__yaml_line(pols));
     set = child(R, chosen, "re_sets");
     if ((rc = ys__yaml_list(&R->r, set ? set : chosen, "airfoils.polars.re_sets",
                             "of polars by Reynolds number")) != YS_OK)
@@ -582,14 +591,14 @@ static int read_blade(wr *R, const yaml_node_t *root)
   const char *f_st = v2 ? "components.blade.outer_shape.airfoils.spanwise_position"
                         : "components.blade.outer_shape_bem.airfoil_position.grid";
   if (fabs(st.pos[0]) > GRID_EPS || fabs(st.pos[st.n - 1] - 1.0) > GRID_EPS) {
-    rc = ys__yaml_error(&R->r, YS_ERR_RANGE, st.at[0], f_st,
+    rc = ys__yaml_error(&R->r, YS_ERR_RANGE, st.pos_at[st.pos[0] > GRID_EPS ? 0 : st.n - 1], f_st,
                         "the airfoils run from %g to %g; they must run from 0 (root) to 1 (tip)",
                         st.pos[0], st.pos[st.n - 1]);
     goto done;
   }
   for (size_t i = 1; i < st.n; i++)
     if (!(st.pos[i] > st.pos[i - 1])) {
-      rc = ys__yaml_error(&R->r, YS_ERR_RANGE, st.at[i], f_st,
+      rc = ys__yaml_error(&R->r, YS_ERR_RANGE, st.pos_at[i], f_st,
                           "must be strictly increasing: %g follows %g", st.pos[i], st.pos[i - 1]);
       goto done;
     }
@@ -625,22 +634,26 @@ static int read_blade(wr *R, const yaml_node_t *root)
     w->chord[i] = interp(&chord, u[i]);
     w->twist[i] = interp(&twist, u[i]);
     if (i > 0 && !(w->span[i] > w->span[i - 1])) {
-      rc = ys__yaml_error(&R->r, YS_ERR_RANGE, shape, "components.blade.reference_axis.z.values",
-                          "the blade's z must increase from root to tip: %g m at %g follows %g m",
-                          w->span[i], u[i], w->span[i - 1]);
+      rc = ys_diag_set(R->r.d, YS_ERR_RANGE, R->r.path, z.values_line,
+                       v2 ? "components.blade.reference_axis.z.values"
+                          : "components.blade.outer_shape_bem.reference_axis.z.values",
+                       "the blade's z must increase from root to tip: %g m at %g follows %g m",
+                       w->span[i], u[i], w->span[i - 1]);
       goto done;
     }
     if (!(w->chord[i] > 0.0)) {
       char f[220];
       snprintf(f, sizeof(f), "%schord.values", fb);
-      rc = ys__yaml_error(&R->r, YS_ERR_RANGE, shape, f, "chord %g m at %g is not positive",
-                          w->chord[i], u[i]);
+      rc = ys_diag_set(R->r.d, YS_ERR_RANGE, R->r.path, chord.values_line, f,
+                       "chord %g m at %g is not positive", w->chord[i], u[i]);
       goto done;
     }
   }
   if (!(w->span[0] >= 0.0)) {
-    rc = ys__yaml_error(&R->r, YS_ERR_RANGE, shape, "components.blade.reference_axis.z.values",
-                        "the blade root is at z = %g m; it must be 0 or more", w->span[0]);
+    rc = ys_diag_set(R->r.d, YS_ERR_RANGE, R->r.path, z.values_line,
+                     v2 ? "components.blade.reference_axis.z.values"
+                        : "components.blade.outer_shape_bem.reference_axis.z.values",
+                     "the blade root is at z = %g m; it must be 0 or more", w->span[0]);
     goto done;
   }
 

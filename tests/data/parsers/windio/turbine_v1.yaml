@@ -7,7 +7,7 @@ name: Turbine-windIO-v1
 assembly:
     turbine_class: I
     number_of_blades: 3
-    hub_height: 61.8486167
+    hub_height: 61.848622970990633
     rotor_diameter: 80.0
     rated_power: 1.5e+6
 components:

@@ -8,7 +8,7 @@ windIO_version: '2.0'
 name: Turbine-windIO-v2
 assembly:
     number_of_blades: 3
-    hub_height: 61.8486167
+    hub_height: 61.848622970990633
     rotor_diameter: 80.0
     rated_power: 1.5e+6
     cut_out_wind_speed: 25.0
