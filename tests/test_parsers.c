@@ -837,6 +837,38 @@ static void windio_malformed(void **state)
   }
 }
 
+/* A node between two stations of different airfoils gets their blend:
+ * here a chord node at z = 25 m between Thick (last at 20 m) and Thin
+ * (first at 30 m). The model blends two nodes' polars linearly in r and
+ * interpolates chord and twist linearly, so the rotor is the deck's, whose
+ * nodes at 22 and 32 m are those stations: the same C_p. */
+static void windio_blend_between_airfoils(void **state)
+{
+  const scratch *s = *state;
+  edit_copy(s, WINDIO_V1, "blend.yaml",
+            "grid: [0.0, 0.10526315789473684, 0.2631578947368421, 0.5263157894736842, "
+            "0.7894736842105263, 1.0]\n                values: [2.5, 3.0, 2.8, 2.0, 1.4, 1.0]",
+            "grid: [0.0, 0.10526315789473684, 0.2631578947368421, 0.5263157894736842, "
+            "0.6578947368421053, 0.7894736842105263, 1.0]\n                values: [2.5, 3.0, "
+            "2.8, 2.0, 1.7, 1.4, 1.0]");
+  ys_turbine a = {0}, b = {0};
+  ys_diag d;
+  ys_diag_clear(&d);
+  assert_int_equal(ys_turbine_load(FST, &a, &d), YS_OK);
+  load_ok(in(s, "blend.yaml"), &b);
+  assert_int_equal(b.n_nodes, 7);
+  assert_int_equal(b.n_polars, 4);
+  ys_assert_near(b.node_r[4], 27.0, 1e-12);
+  const ys_polar *p = &b.polars[b.node_polar[4]];
+  double cl, cd;
+  ys_polar_eval(p, 0.0, &cl, &cd);
+  ys_assert_near(cl, 0.5 * 0.3 + 0.5 * 0.4, 1e-12);
+  ys_assert_near(cd, 0.5 * 0.015 + 0.5 * 0.0065, 1e-12);
+  same_cp(&a, &b, "blend");
+  ys_turbine_free(&a);
+  ys_turbine_free(&b);
+}
+
 /* discon: or servodyn: naming a file with none of their keys (the shape of
  * /etc/passwd): refused, naming the file and the YAML line. */
 static void controller_file_not_a_controller(void **state)
@@ -1042,6 +1074,7 @@ static const struct CMUnitTest tests[] = {
     cmocka_unit_test(windio_v2_is_the_deck),
     SCRATCH(windio_key_with_overrides),
     SCRATCH(windio_malformed),
+    SCRATCH(windio_blend_between_airfoils),
     SCRATCH(fst_key_with_overrides),
     SCRATCH(fst_default_unresolved),
     SCRATCH(fst_missing_file),
