@@ -76,17 +76,18 @@ double ys__bench_element(const ys_turbine *t, ys_rotor *r, const ys_model *m, do
   ys_loads l;
   double sink = 0.0;
   int reps = 0;
-  /* The first call builds the rotor's solution tables: not timed. */
-  ys_rotor_loads_sector(r, field, skew, u, om0, t->pitch, &m->bem, m->skew, w, &l);
+  /* The first call builds the rotor's solution tables: not timed. A call
+   * that fails makes the figure NAN. */
+  int rc = ys_rotor_loads_sector(r, field, skew, u, om0, t->pitch, &m->bem, m->skew, w, &l);
   size_t n0;
   const size_t e0 = ys_sector_work_evaluations(w), b0 = ys_sector_work_bracketed(w, &n0);
   const double t0 = ys__now();
   double t1 = t0;
-  while (t1 - t0 < 1.0) {
-    for (int k = 0; k < 10; k++) {
-      ys_rotor_loads_sector(r, field, skew, u, om0 * (1.0 + 1e-3 * k), t->pitch, &m->bem, m->skew,
-                            w, &l);
-      sink += l.torque;
+  while (rc == YS_OK && t1 - t0 < 1.0) {
+    for (int k = 0; k < 10 && rc == YS_OK; k++) {
+      rc = ys_rotor_loads_sector(r, field, skew, u, om0 * (1.0 + 1e-3 * k), t->pitch, &m->bem,
+                                 m->skew, w, &l);
+      sink += rc == YS_OK ? l.torque : 0.0;
     }
     reps += 10;
     t1 = ys__now();
@@ -98,6 +99,10 @@ double ys__bench_element(const ys_turbine *t, ys_rotor *r, const ys_model *m, do
   *bracketed = n1 > n0 ? (double)(b1 - b0) / (double)(n1 - n0) : NAN;
   ys_sector_work_destroy(w);
   free(field);
+  if (rc != YS_OK) {
+    *evals = *bracketed = NAN;
+    return NAN;
+  }
   if (sink == 0.0)
     printf("(sink)\n");
   return (t1 - t0) / ((double)reps * n_el) * 1e9;

@@ -64,7 +64,12 @@ static void kf_against_brent(const ys_rotor *rotor, size_t j, ys__bem_cfg *bcfg,
       continue;
     bcfg->km = g->km[k];
     ys__bem_sol sol;
-    if (ys__bem_element(rotor, sj, bcfg, NULL, g->vx[k], g->vy[k], NAN, 0.0, bs, &sol) != YS_OK)
+    const int rc = ys__bem_element(rotor, sj, bcfg, NULL, g->vx[k], g->vy[k], NAN, 0.0, bs, &sol);
+    if (rc == YS_ERR_NO_ROOT && !todo[k])
+      fail_msg("%s station %zu, V_x %g, V_y %g, s2 %g: the kernel found phi %.15g where no "
+               "bracket holds a root",
+               mom, j, g->vx[k], g->vy[k], g->s2[k], phi[k]);
+    if (rc != YS_OK)
       continue;
     /* the share solved counts the tip-speed ratios a running rotor sees,
      * 2 to 15 */
@@ -202,6 +207,90 @@ static void kfamily_kernels_nrel(void **s)
 {
   (void)s;
   check_kfamily(T_NREL, YS_MOMENTUM_UNIFIED);
+}
+
+/* The band where a station's momentum roots give way to propeller-brake
+ * roots (Glauert's closure, high tip-speed ratio, skews next to zero, whose
+ * skew node s2 = 0 still holds a momentum root while s2 = 1/128 holds a
+ * brake root): every kernel's root is the bracketing solver's, in the same
+ * bracket, on a sweep of V_y across the band at skews 1e-4 .. 4e-4. */
+static void kfamily_brake_band_nrel(void **s)
+{
+  (void)s;
+  fixture f;
+  fixture_init_model(&f, T_NREL, 0, 0, M_DEFAULT);
+  const int mom = YS_MOMENTUM_GLAUERT;
+  const ys__kcfg cfg = {.drag = 1, .tangential = 1, .tip_loss = 1, .hub_loss = 1, .momentum = mom};
+  const double pitch = ys_rotor_pitch(f.rotor);
+  const ys__kfamily *fams = ys__rotor_families_get(f.rotor, pitch, &cfg);
+  assert_non_null(fams);
+  const ys__umm_table *umm = ys__kclosure_table(mom);
+  ys__bem_cfg bcfg = {.pitch = pitch,
+                      .drag = 1,
+                      .tip_loss = 1,
+                      .hub_loss = 1,
+                      .tangential = 1,
+                      .momentum = mom,
+                      .umm = umm};
+  ys__bem_scratch bs;
+  assert_int_equal(ys__bem_scratch_init(&bs), YS_OK);
+  const size_t j = 36 < ys_rotor_n_radial(f.rotor) ? 36 : ys_rotor_n_radial(f.rotor) - 1;
+  ys__kstation ks;
+  ys__station_kernel(&f.rotor->st[j], pitch, &ks);
+  static const char *const names[] = {"generic", "avx2", "avx512"};
+  kf_tally tl = {0};
+  size_t brake = 0;
+  for (int sweep = 0; sweep < 40; sweep++) {
+    kf_ring g;
+    for (int k = 0; k < KF_NT; k++) {
+      g.vx[k] = 9.53;
+      g.vy[k] = 236.0 + 0.5 * (double)sweep + 0.3 * (double)k / KF_NT;
+      g.s2[k] = 1e-4 + 3e-4 * (double)k / (KF_NT - 1);
+      ys__kmom_prep(g.s2[k], &g.km[k]);
+    }
+    double phi[3][KF_NT], a[3][KF_NT], ap[3][KF_NT];
+    int32_t todo[3][KF_NT], it[3][KF_NT];
+    ys__kring_state st[KF_NT];
+    int first = -1;
+    for (int v = 0; v < 3; v++) {
+      if (!ys_kernel_available(names[v]))
+        continue;
+      const ys__kring ring = {.st = &ks,
+                              .fam = &fams[j],
+                              .km = g.km,
+                              .s2 = g.s2,
+                              .umm = umm,
+                              .cfg = &cfg,
+                              .tol = YS__KTOL,
+                              .nt = KF_NT,
+                              .vx = g.vx,
+                              .vy = g.vy,
+                              .phi = phi[v],
+                              .a = a[v],
+                              .ap = ap[v],
+                              .todo = todo[v],
+                              .iters = it[v],
+                              .state = st};
+      ys__kernel_by_name(names[v])->ring_solve(&ring);
+      if (first < 0) {
+        first = v;
+        continue;
+      }
+      assert_memory_equal(phi[v], phi[first], sizeof(phi[0]));
+      assert_memory_equal(todo[v], todo[first], sizeof(todo[0]));
+    }
+    kf_against_brent(f.rotor, j, &bcfg, &bs, &g, phi[first], a[first], todo[first], it[first], &tl);
+    for (int k = 0; k < KF_NT; k++)
+      brake += !todo[first][k] && phi[first][k] < 0.0;
+  }
+  print_message("glauert band, NREL 5 MW station %zu: %zu propeller-brake roots of %zu by the "
+                "kernel (%zu by Brent), worst |dphi| %.1e\n",
+                j, tl.solved_brake, (size_t)(40 * KF_NT), tl.n_brake, tl.worst);
+  /* the sweep crosses the band: both kinds of root occur */
+  assert_true(tl.n_brake > 0 && tl.n_brake < (size_t)(40 * KF_NT));
+  (void)brake;
+  ys__bem_scratch_free(&bs);
+  fixture_fini(&f);
 }
 
 /* A family's skew nodes are made, and their nodes built, on first use: in
@@ -379,9 +468,8 @@ static void momentum_disk(void **s)
 }
 
 static const struct CMUnitTest tests[] = {
-    cmocka_unit_test(kfamily_kernels_builtin),
-    cmocka_unit_test(kfamily_kernels_nrel),
-    cmocka_unit_test(kfamily_order),
+    cmocka_unit_test(kfamily_kernels_builtin), cmocka_unit_test(kfamily_kernels_nrel),
+    cmocka_unit_test(kfamily_brake_band_nrel), cmocka_unit_test(kfamily_order),
     cmocka_unit_test(momentum_disk),
 };
 

@@ -139,7 +139,7 @@ static void KB(phase1)(const ys__kring *r, const ys__kstation *st_in, const ys__
   const double eps = K_PHI_EPS, half = 0.5 * KM_PI;
   KB(kblock) b;
   double vx[KW], vy[KW], gs[KW], gd[KW], u0[KW];
-  int64_t ok[KW], zero[KW], good[KW];
+  int64_t ok[KW], zero[KW], good[KW], mixed[KW];
   const double *restrict rvx = r->vx, *restrict rvy = r->vy;
   _Pragma("GCC unroll 1") for (int l = 0; l < KW; l++)
   {
@@ -173,6 +173,7 @@ static void KB(phase1)(const ys__kring *r, const ys__kstation *st_in, const ys__
       const size_t e = k0 + ((size_t)l < nl ? (size_t)l : nl - 1);
       gs[l] = rg[e];
       gd[l] = rgd[e];
+      mixed[l] = 0;
     }
   } else if (r->fam) {
     /* A skewed closure: the two skew nodes around each lane's skew, each
@@ -207,6 +208,9 @@ static void KB(phase1)(const ys__kring *r, const ys__kstation *st_in, const ys__
       const double g00 = (1.0 + 2.0 * xi) * ox * ox, g10 = xi * ox * ox,
                    g01 = xi * xi * (3.0 - 2.0 * xi), g11 = xi * xi * (xi - 1.0);
       gs[l] = g00 * v0 + g10 * s0 + g01 * v1 + g11 * s1;
+      /* nodes on both sides of zero: momentum and propeller-brake roots */
+      mixed[l] = ((p00 < 0.0) | (p01 < 0.0) | (p10 < 0.0) | (p11 < 0.0)) &
+                 ((p00 > 0.0) | (p01 > 0.0) | (p10 > 0.0) | (p11 > 0.0));
       /* d phi/du: the u-slopes of the two nodes, blended as the values */
       const double dgu = g00 * u_0 + g01 * u_1;
       const double rh = b.rho[l];
@@ -226,36 +230,45 @@ static void KB(phase1)(const ys__kring *r, const ys__kstation *st_in, const ys__
       const double omt = 1.0 - t;
       gs[l] = (1.0 + 2.0 * t) * omt * omt * p0 + t * omt * omt * d0 + t * t * (3.0 - 2.0 * t) * p1 +
               t * t * (t - 1.0) * d1;
+      mixed[l] = ((p0 < 0.0) & (p1 > 0.0)) | ((p0 > 0.0) & (p1 < 0.0));
       /* d phi/d rho = (d phi/du) / (1 + rho^2) */
       const double rh = b.rho[l];
       gd[l] = (omt * d0 + t * d1) * inv_du / (1.0 + rh * rh);
     }
   }
-  /* A negative guess where V_y > 0: the propeller brake (-pi/4, -eps),
-   * Ning's bracket after the momentum region, taken only where the
-   * momentum region holds no root by the bracketing solver's test (the
-   * residual's signs at its ends, with the element's own closure); where it
-   * holds one, the element is left to that solver. */
-  int64_t brake[KW], any_brake = 0;
+  /* A negative guess where V_y > 0, or table nodes on both sides of zero:
+   * the propeller brake (-pi/4, -eps) may hold the root, Ning's bracket
+   * after the momentum region. Such a lane takes the bracketing solver's own
+   * tests (the residual's signs at the ends of both brackets, with the
+   * element's own closure): with a sign change in the momentum region, or
+   * none in the brake, it is left to that solver; else it is solved in the
+   * brake (a guess that is not negative there leaves it to that solver
+   * too). */
+  int64_t cand[KW], any_cand = 0;
   _Pragma("GCC unroll 1") for (int l = 0; l < KW; l++)
   {
-    brake[l] = good[l] & (b.sg[l] > 0.0) & (gs[l] < 0.0);
-    b.lo[l] = brake[l] ? -0.25 * KM_PI : b.lo[l];
-    b.hi[l] = brake[l] ? -eps : b.hi[l];
-    any_brake |= brake[l];
+    cand[l] = good[l] & (b.sg[l] > 0.0) & ((gs[l] < 0.0) | mixed[l]);
+    any_cand |= cand[l];
   }
-  if (any_brake)
+  if (any_cand)
     for (int l = 0; l < KW; l++) {
       ys__kmom km = {0};
       if (mom != YS_MOMENTUM_NORMAL)
         KB(kmom_get)(&b, l, &km);
-      double c1e, c2e, c1h, c2h, ae, ape;
-      ys__kresid_m(st, drag, tang, tip, hub, mom, &km, r->umm, eps, &c1e, &c2e, &ae, &ape);
-      ys__kresid_m(st, drag, tang, tip, hub, mom, &km, r->umm, half, &c1h, &c2h, &ae, &ape);
-      const double re = c1e - b.rho[l] * c2e, rh = c1h - b.rho[l] * c2h;
-      const int64_t fin = (re - re == 0.0) & (rh - rh == 0.0);
-      const int64_t momentum = fin & ((re < 0.0) != (rh < 0.0));
-      good[l] = brake[l] & momentum ? 0 : good[l];
+      const double ends[4] = {eps, half, -0.25 * KM_PI, -eps};
+      double re[4];
+      for (int q = 0; q < 4; q++) {
+        double c1e, c2e, ae, ape;
+        ys__kresid_m(st, drag, tang, tip, hub, mom, &km, r->umm, ends[q], &c1e, &c2e, &ae, &ape);
+        re[q] = c1e - b.rho[l] * c2e;
+      }
+      const int64_t fin_m = (re[0] - re[0] == 0.0) & (re[1] - re[1] == 0.0);
+      const int64_t fin_b = (re[2] - re[2] == 0.0) & (re[3] - re[3] == 0.0);
+      const int64_t momentum = fin_m & ((re[0] < 0.0) != (re[1] < 0.0));
+      const int64_t in_brake = (momentum ^ 1) & fin_b & ((re[2] < 0.0) != (re[3] < 0.0));
+      good[l] = cand[l] & (in_brake ^ 1) ? 0 : good[l];
+      b.lo[l] = cand[l] & in_brake ? -0.25 * KM_PI : b.lo[l];
+      b.hi[l] = cand[l] & in_brake ? -eps : b.hi[l];
     }
   _Pragma("GCC unroll 1") for (int l = 0; l < KW; l++)
   {

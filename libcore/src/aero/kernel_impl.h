@@ -311,12 +311,12 @@ static void KFN(ring_check_family)(const ys__kring *r)
 #endif
 
 /* The root of every element of a ring: in the momentum region (0, pi/2)
- * where V_y > 0, in the reversed-flow region (pi/2, pi) where V_y < 0 (Ning's
- * first bracket there). Phase one takes every element through one
- * iteration from its guess (most are done then); phase two gathers the
- * rest and iterates them to the tolerance. Elements without a guess in the
- * region, or that do not converge in K_MAX_ITER iterations, are left to the
- * bracketing solver (todo = 1). */
+ * where V_y > 0 (or in the propeller brake (-pi/4, -eps) where the momentum
+ * region holds none, as the bracketing solver decides), in the reversed-flow
+ * region (pi/2, pi) where V_y < 0 (Ning's first bracket there). Phase one takes every element
+ * through one iteration from its guess (most are done then); phase two gathers the rest and
+ * iterates them to the tolerance. Elements without a guess in the region, or that do not converge
+ * in K_MAX_ITER iterations, are left to the bracketing solver (todo = 1). */
 static void KFN(ring_solve)(const ys__kring *r)
 {
   const ys__kstation *st = r->st;
