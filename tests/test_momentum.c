@@ -96,6 +96,66 @@ static void kf_against_brent(const ys_rotor *rotor, size_t j, ys__bem_cfg *bcfg,
   }
 }
 
+/* A rotor's family tables for one skewed closure, with the bracketing
+ * solver's configuration of the same physics. */
+typedef struct kf_setup {
+  fixture f;
+  ys__kcfg cfg;
+  double pitch;
+  const ys__kfamily *fams;
+  ys__bem_cfg bcfg;
+  ys__bem_scratch bs;
+} kf_setup;
+
+static void kf_setup_init(kf_setup *k, which_turbine wt, int mom)
+{
+  fixture_init_model(&k->f, wt, 0, 0, M_DEFAULT);
+  k->cfg = (ys__kcfg){.drag = 1, .tangential = 1, .tip_loss = 1, .hub_loss = 1, .momentum = mom};
+  k->pitch = ys_rotor_pitch(k->f.rotor);
+  k->fams = ys__rotor_families_get(k->f.rotor, k->pitch, &k->cfg);
+  assert_non_null(k->fams);
+  k->bcfg = (ys__bem_cfg){.pitch = k->pitch,
+                          .drag = 1,
+                          .tip_loss = 1,
+                          .hub_loss = 1,
+                          .tangential = 1,
+                          .momentum = mom,
+                          .umm = ys__kclosure_table(mom)};
+  assert_int_equal(ys__bem_scratch_init(&k->bs), YS_OK);
+}
+
+static void kf_setup_fini(kf_setup *k)
+{
+  ys__bem_scratch_free(&k->bs);
+  fixture_fini(&k->f);
+}
+
+/* Ring g of station j (kernel constants ks) solved by kernel kop, with the
+ * ring's bounds kept in bd (or none). */
+static void kf_solve(const kf_setup *k, size_t j, const ys__kstation *ks, const ys__kernel_ops *kop,
+                     const kf_ring *g, ys__kbounds *bd, double *phi, double *a, double *ap,
+                     int32_t *todo, int32_t *it, ys__kring_state *st)
+{
+  const ys__kring ring = {.st = ks,
+                          .fam = &k->fams[j],
+                          .km = g->km,
+                          .s2 = g->s2,
+                          .umm = k->bcfg.umm,
+                          .bounds = bd,
+                          .cfg = &k->cfg,
+                          .tol = YS__KTOL,
+                          .nt = KF_NT,
+                          .vx = g->vx,
+                          .vy = g->vy,
+                          .phi = phi,
+                          .a = a,
+                          .ap = ap,
+                          .todo = todo,
+                          .iters = it,
+                          .state = st};
+  kop->ring_solve(&ring);
+}
+
 /* The skewed closures' families of root tables (one table per skew node,
  * docs/model.md 5.1): for every skewed closure, random rings of random skews
  * (V_x/V_y over both flow regions, s2 in [0, 0.6]) on every station give
@@ -107,30 +167,16 @@ static void kf_against_brent(const ys_rotor *rotor, size_t j, ys__bem_cfg *bcfg,
  *    kept across calls as without. */
 static void check_kfamily(which_turbine wt, int mom)
 {
-  fixture f;
-  fixture_init_model(&f, wt, 0, 0, M_DEFAULT);
-  const ys__kcfg cfg = {.drag = 1, .tangential = 1, .tip_loss = 1, .hub_loss = 1, .momentum = mom};
-  const double pitch = ys_rotor_pitch(f.rotor);
-  const ys__kfamily *fams = ys__rotor_families_get(f.rotor, pitch, &cfg);
-  assert_non_null(fams);
-  const ys__umm_table *umm = ys__kclosure_table(mom);
-  ys__bem_cfg bcfg = {.pitch = pitch,
-                      .drag = 1,
-                      .tip_loss = 1,
-                      .hub_loss = 1,
-                      .tangential = 1,
-                      .momentum = mom,
-                      .umm = umm};
-  ys__bem_scratch bs;
-  assert_int_equal(ys__bem_scratch_init(&bs), YS_OK);
+  kf_setup K;
+  kf_setup_init(&K, wt, mom);
   static const char *const names[] = {"generic", "avx2", "avx512"};
   unsigned seed = 2718u + 17u * (unsigned)mom;
   size_t compared = 0;
   kf_tally tl = {0};
-  for (size_t j = 0; j < ys_rotor_n_radial(f.rotor); j += 3) {
-    const ys__station *sj = &f.rotor->st[j];
+  for (size_t j = 0; j < ys_rotor_n_radial(K.f.rotor); j += 3) {
+    const ys__station *sj = &K.f.rotor->st[j];
     ys__kstation ks;
-    ys__station_kernel(sj, pitch, &ks);
+    ys__station_kernel(sj, K.pitch, &ks);
     ys__kbounds bd = {0};
     for (int call = 0; call < 4; call++) {
       kf_ring g;
@@ -142,24 +188,7 @@ static void check_kfamily(which_turbine wt, int mom)
         const ys__kernel_ops *kop = ys__kernel_by_name(names[v]);
         if (!kop || !ys_kernel_available(names[v]))
           continue;
-        const ys__kring ring = {.st = &ks,
-                                .fam = &fams[j],
-                                .km = g.km,
-                                .s2 = g.s2,
-                                .umm = umm,
-                                .bounds = v == 0 ? &bd : NULL,
-                                .cfg = &cfg,
-                                .tol = YS__KTOL,
-                                .nt = KF_NT,
-                                .vx = g.vx,
-                                .vy = g.vy,
-                                .phi = phi[v],
-                                .a = a[v],
-                                .ap = ap[v],
-                                .todo = todo[v],
-                                .iters = it[v],
-                                .state = st};
-        kop->ring_solve(&ring);
+        kf_solve(&K, j, &ks, kop, &g, v == 0 ? &bd : NULL, phi[v], a[v], ap[v], todo[v], it[v], st);
         if (v == 0)
           continue;
         /* another kernel, and without the kept bounds: the same bits */
@@ -170,7 +199,7 @@ static void check_kfamily(which_turbine wt, int mom)
         assert_memory_equal(it[v], it[0], sizeof(it[0]));
         compared++;
       }
-      kf_against_brent(f.rotor, j, &bcfg, &bs, &g, phi[0], a[0], todo[0], it[0], &tl);
+      kf_against_brent(K.f.rotor, j, &K.bcfg, &K.bs, &g, phi[0], a[0], todo[0], it[0], &tl);
     }
   }
   print_message("%s: the kernel solved %zu of %zu elements at tip-speed ratios 2-15 (the rest by "
@@ -191,8 +220,7 @@ static void check_kfamily(which_turbine wt, int mom)
     assert_true(tl.n_brake >= 20);
     assert_true((double)tl.solved_brake >= 0.9 * (double)tl.n_brake);
   }
-  ys__bem_scratch_free(&bs);
-  fixture_fini(&f);
+  kf_setup_fini(&K);
 }
 
 static void kfamily_kernels_builtin(void **s)
@@ -217,29 +245,14 @@ static void kfamily_kernels_nrel(void **s)
 static void kfamily_brake_band_nrel(void **s)
 {
   (void)s;
-  fixture f;
-  fixture_init_model(&f, T_NREL, 0, 0, M_DEFAULT);
-  const int mom = YS_MOMENTUM_GLAUERT;
-  const ys__kcfg cfg = {.drag = 1, .tangential = 1, .tip_loss = 1, .hub_loss = 1, .momentum = mom};
-  const double pitch = ys_rotor_pitch(f.rotor);
-  const ys__kfamily *fams = ys__rotor_families_get(f.rotor, pitch, &cfg);
-  assert_non_null(fams);
-  const ys__umm_table *umm = ys__kclosure_table(mom);
-  ys__bem_cfg bcfg = {.pitch = pitch,
-                      .drag = 1,
-                      .tip_loss = 1,
-                      .hub_loss = 1,
-                      .tangential = 1,
-                      .momentum = mom,
-                      .umm = umm};
-  ys__bem_scratch bs;
-  assert_int_equal(ys__bem_scratch_init(&bs), YS_OK);
-  const size_t j = 36 < ys_rotor_n_radial(f.rotor) ? 36 : ys_rotor_n_radial(f.rotor) - 1;
+  kf_setup K;
+  kf_setup_init(&K, T_NREL, YS_MOMENTUM_GLAUERT);
+  const size_t n_r = ys_rotor_n_radial(K.f.rotor);
+  const size_t j = 36 < n_r ? 36 : n_r - 1;
   ys__kstation ks;
-  ys__station_kernel(&f.rotor->st[j], pitch, &ks);
+  ys__station_kernel(&K.f.rotor->st[j], K.pitch, &ks);
   static const char *const names[] = {"generic", "avx2", "avx512"};
   kf_tally tl = {0};
-  size_t brake = 0;
   for (int sweep = 0; sweep < 40; sweep++) {
     kf_ring g;
     for (int k = 0; k < KF_NT; k++) {
@@ -255,23 +268,8 @@ static void kfamily_brake_band_nrel(void **s)
     for (int v = 0; v < 3; v++) {
       if (!ys_kernel_available(names[v]))
         continue;
-      const ys__kring ring = {.st = &ks,
-                              .fam = &fams[j],
-                              .km = g.km,
-                              .s2 = g.s2,
-                              .umm = umm,
-                              .cfg = &cfg,
-                              .tol = YS__KTOL,
-                              .nt = KF_NT,
-                              .vx = g.vx,
-                              .vy = g.vy,
-                              .phi = phi[v],
-                              .a = a[v],
-                              .ap = ap[v],
-                              .todo = todo[v],
-                              .iters = it[v],
-                              .state = st};
-      ys__kernel_by_name(names[v])->ring_solve(&ring);
+      kf_solve(&K, j, &ks, ys__kernel_by_name(names[v]), &g, NULL, phi[v], a[v], ap[v], todo[v],
+               it[v], st);
       if (first < 0) {
         first = v;
         continue;
@@ -279,18 +277,15 @@ static void kfamily_brake_band_nrel(void **s)
       assert_memory_equal(phi[v], phi[first], sizeof(phi[0]));
       assert_memory_equal(todo[v], todo[first], sizeof(todo[0]));
     }
-    kf_against_brent(f.rotor, j, &bcfg, &bs, &g, phi[first], a[first], todo[first], it[first], &tl);
-    for (int k = 0; k < KF_NT; k++)
-      brake += !todo[first][k] && phi[first][k] < 0.0;
+    kf_against_brent(K.f.rotor, j, &K.bcfg, &K.bs, &g, phi[first], a[first], todo[first], it[first],
+                     &tl);
   }
   print_message("glauert band, NREL 5 MW station %zu: %zu propeller-brake roots of %zu by the "
                 "kernel (%zu by Brent), worst |dphi| %.1e\n",
                 j, tl.solved_brake, (size_t)(40 * KF_NT), tl.n_brake, tl.worst);
   /* the sweep crosses the band: both kinds of root occur */
   assert_true(tl.n_brake > 0 && tl.n_brake < (size_t)(40 * KF_NT));
-  (void)brake;
-  ys__bem_scratch_free(&bs);
-  fixture_fini(&f);
+  kf_setup_fini(&K);
 }
 
 /* A family's skew nodes are made, and their nodes built, on first use: in
