@@ -71,12 +71,17 @@ wait_for_line c.log "item .* from short-lived" 20
 wait_line_ms c.log "worker short-lived lost" $((EXPIRY + 20))
 LOST_MS=$((SEEN_MS - END_S * 1000))
 expect_line c.log "worker short-lived lost .*; [1-9][0-9]* items? reassigned"
-BEFORE=$(count_lines c.log "item .* from short-lived")
+# Results are counted where the coordinator takes them in (the journal
+# group's receipt line): a result received before the loss is journaled
+# and acknowledged when its group commits, which may log after the loss.
+RECEIPT="item [0-9]+ from short-lived: accepted into the open journal group"
+BEFORE=$(count_lines c.log "$RECEIPT")
+[ "$BEFORE" -ge 1 ] || fail "no result of the short-lived worker was taken in before it was lost"
 wait_exit $C 90
 [ "$EXIT_CODE" -eq 0 ] || fail "the coordinator exited $EXIT_CODE"
 grep -E "short-lived (lost|rejoined)|reassigned" c.log
 grep -q "worker short-lived rejoined" c.log && fail "the worker with the expired certificate rejoined"
-AFTER=$(count_lines c.log "item .* from short-lived")
+AFTER=$(count_lines c.log "$RECEIPT")
 [ "$AFTER" -eq "$BEFORE" ] || fail "results of the expired worker were accepted after it was lost"
 same_table local.nc t.nc
 wait_exit $SB 20
