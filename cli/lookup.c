@@ -23,6 +23,7 @@
 #include "ys__cli.h"
 #include "ys__opt.h"
 #include "ys__participant.h"
+#include "ys__point_out.h"
 
 enum { EXIT_INPUT = 1, EXIT_USAGE = 2, EXIT_FAILED = 3 };
 enum { FMT_TEXT, FMT_CSV, FMT_JSON };
@@ -402,6 +403,11 @@ static void print_head(const lookup_run *x)
            "N m/(rad/s)^2, ServoDyn VS_Rgn2K %.6g N m/rpm^2 (generator side)%s\n",
            info->k0, x->gearbox, kd, ks,
            isnan(x->gearbox) ? "; give --job or summarize the table for the gearbox ratio" : "");
+    if (info->n_sources == 0)
+      printf("# turbine sources: none recorded (the built-in turbine, or a table from before "
+             "they were kept)\n");
+    for (size_t i = 0; i < info->n_sources; i++)
+      printf("# turbine source: %s  %s\n", info->sources[i].sha256, info->sources[i].path);
     if (x->sum == NULL)
       printf("# no summaries in this table (yawsweep summarize TABLE --job JOB adds them)\n");
   } else if (o->format == FMT_JSON) {
@@ -421,7 +427,13 @@ static void print_head(const lookup_run *x)
     jnum(ys_angle_deg(info->tilt));
     printf(", \"cone_deg\": ");
     jnum(ys_angle_deg(info->cone));
-    printf("}, \"lookups\": [");
+    printf(", \"sources\": [");
+    for (size_t i = 0; i < info->n_sources; i++) {
+      printf("%s{\"path\": ", i ? ", " : "");
+      ys__pt_json_str(stdout, info->sources[i].path);
+      printf(", \"sha256\": \"%s\"}", info->sources[i].sha256);
+    }
+    printf("]}, \"lookups\": [");
   }
 }
 

@@ -185,7 +185,9 @@ int ys_cli_turbine(int argc, char **argv)
       {"pitch_rotor_speed_rpm", "pitch loop speed", "rpm", t.pitch_speed * RPM_PER_RAD_S, NULL},
       {"pitch_deg", "fine pitch", "deg", ys_angle_deg(t.pitch), NULL},
       {"max_pitch_deg", "max pitch", "deg", ys_angle_deg(t.max_pitch), NULL},
-      {"generator_efficiency", "generator efficiency", "-", t.gen_efficiency, NULL},
+      {"generator_efficiency", "generator efficiency", "-",
+       t.gen_efficiency > 0.0 ? t.gen_efficiency : 1.0,
+       t.gen_efficiency > 0.0 ? NULL : "not given: the controller takes 1"},
       {"constant_power", "constant power", "0/1", (double)t.const_power, NULL},
       {"cut_out_wind_speed", "cut-out wind speed", "m/s", t.cut_out, NULL},
       {"peak_shaving", "peak-shaving points", "-", (double)t.ps_n, NULL},
@@ -206,7 +208,13 @@ int ys_cli_turbine(int argc, char **argv)
       printf("%s\"%s\": ", nf++ ? ", " : "", FILE_KEYS[i]);
       ys__pt_json_str(stdout, f);
     }
-    printf("}, \"values\": [");
+    printf("}, \"sources\": [");
+    for (size_t i = 0; i < t.n_sources; i++) {
+      printf("%s{\"path\": ", i ? ", " : "");
+      ys__pt_json_str(stdout, t.sources[i].path);
+      printf(", \"sha256\": \"%s\"}", t.sources[i].sha256);
+    }
+    printf("], \"values\": [");
     for (size_t i = 0; i < n_rows; i++) {
       printf("%s\n  {\"key\": ", i ? "," : "");
       ys__pt_json_str(stdout, rows[i].key ? rows[i].key : "");
@@ -234,6 +242,11 @@ int ys_cli_turbine(int argc, char **argv)
       const char *f = ys_turbine_origin(&from, FILE_KEYS[i]);
       if (f != NULL)
         printf("  %-10s %s\n", FILE_KEYS[i], f);
+    }
+    if (t.n_sources > 0) {
+      printf("files read, with their SHA-256 (sha256sum -c checks them):\n");
+      for (size_t i = 0; i < t.n_sources; i++)
+        printf("  %s  %s\n", t.sources[i].sha256, t.sources[i].path);
     }
     printf("%-22s %12s %-14s %s\n", "quantity", "value", "unit", "from");
     for (size_t i = 0; i < n_rows; i++) {

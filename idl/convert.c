@@ -74,6 +74,14 @@ int ys__job_to_sample(const ys_job *job, const char *coordinator_id, const ys__c
   YS__SEQ_REF(st->node_polar, np, t->n_nodes);
   YS__SEQ_REF(st->polars, pol, t->n_polars);
   st->hash = ys_turbine_hash(t);
+  if (t->n_sources > 0) {
+    yawsweep_SourceFile *sf = ys__sources_to_sample(t->sources, t->n_sources);
+    if (sf == NULL) {
+      ys__job_sample_release(s);
+      return YS_ERR_NOMEM;
+    }
+    YS__SEQ_REF(st->sources, sf, t->n_sources);
+  }
 
   const ys_model *m = &job->model;
   s->model.induction = (int32_t)m->induction;
@@ -111,8 +119,49 @@ void ys__job_sample_release(yawsweep_Job *s)
 {
   free(s->turbine.node_polar._buffer);
   free(s->turbine.polars._buffer);
+  free(s->turbine.sources._buffer);
   s->turbine.node_polar._buffer = NULL;
   s->turbine.polars._buffer = NULL;
+  s->turbine.sources._buffer = NULL;
+}
+
+yawsweep_SourceFile *ys__sources_to_sample(const ys_source *v, size_t n)
+{
+  yawsweep_SourceFile *sf = calloc(n ? n : 1, sizeof(*sf));
+  if (sf == NULL)
+    return NULL;
+  for (size_t i = 0; i < n; i++) {
+    ys__strlcpy(sf[i].path, v[i].path, sizeof(sf[i].path));
+    ys__strlcpy(sf[i].sha256, v[i].sha256, sizeof(sf[i].sha256));
+  }
+  return sf;
+}
+
+int ys__sources_from_sample(const dds_sequence_yawsweep_SourceFile *s, ys_source **out, size_t *n,
+                            const char *where, const char *field, ys_diag *d)
+{
+  *out = NULL;
+  *n = 0;
+  if (s->_length == 0)
+    return YS_OK;
+  if (s->_length > YS_SOURCES_MAX || s->_buffer == NULL)
+    return ys_diag_set(d, YS_ERR_RANGE, where, 0, field, "%u files, at most %d",
+                       (unsigned)s->_length, YS_SOURCES_MAX);
+  ys_source *v = calloc(s->_length, sizeof(*v));
+  if (v == NULL)
+    return YS_ERR_NOMEM;
+  for (uint32_t i = 0; i < s->_length; i++) {
+    ys__strlcpy(v[i].path, s->_buffer[i].path, sizeof(v[i].path));
+    ys__strlcpy(v[i].sha256, s->_buffer[i].sha256, sizeof(v[i].sha256));
+    const int rc = ys_source_check(&v[i], i, where, field, d);
+    if (rc != YS_OK) {
+      free(v);
+      return rc;
+    }
+  }
+  *out = v;
+  *n = s->_length;
+  return YS_OK;
 }
 
 static int copy_doubles(double **dst, const dds_sequence_double *src)
@@ -198,6 +247,9 @@ static int turbine_from_sample(const yawsweep_TurbineSpec *st, ys_turbine *t, ys
     memcpy(p->cl, sp->cl._buffer, p->n * sizeof(double));
     memcpy(p->cd, sp->cd._buffer, p->n * sizeof(double));
   }
+  if ((rc = ys__sources_from_sample(&st->sources, &t->sources, &t->n_sources, "<job>",
+                                    "turbine.sources", d)) != YS_OK)
+    return nomem(rc, d);
   if ((rc = ys_turbine_check(t, "<job turbine>", d)) != YS_OK)
     return rc;
   if (ys_turbine_hash(t) != st->hash) {

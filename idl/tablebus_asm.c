@@ -465,6 +465,18 @@ static int header_ok(ys__asm *a, atab *e, const yawsweep_Table *h, size_t n[YS_N
     report(a, e, h->job_id, h->content_hash, "header: %s", msg);
     return 0;
   }
+  /* The turbine's source files: text a person reads, so checked as such. */
+  for (uint32_t i = 0; i < h->turbine_sources._length; i++) {
+    ys_source src;
+    ys_diag sd;
+    ys_diag_clear(&sd);
+    ys__strlcpy(src.path, h->turbine_sources._buffer[i].path, sizeof(src.path));
+    ys__strlcpy(src.sha256, h->turbine_sources._buffer[i].sha256, sizeof(src.sha256));
+    if (ys_source_check(&src, i, "", "turbine_sources", &sd) != YS_OK) {
+      report(a, e, h->job_id, h->content_hash, "header: %s: %s", sd.field, sd.msg);
+      return 0;
+    }
+  }
   uint32_t may_lack = 0;
   for (size_t k = 0; k < YS__CELL_N_FIELDS; k++)
     if (ys__cell_optional(&ys__cell_fields[k]))
@@ -546,6 +558,13 @@ static int header_take(atab *e, const yawsweep_Table *h, const size_t n[YS_N_AXE
   t->gearbox_ratio = h->gearbox_ratio;
   t->tilt = h->tilt;
   t->cone = h->cone;
+  free(t->sources);
+  t->sources = NULL;
+  t->n_sources = 0;
+  /* header_ok() checked them: only memory can fail here. */
+  if (ys__sources_from_sample(&h->turbine_sources, &t->sources, &t->n_sources, h->job_id,
+                              "turbine_sources", NULL) != YS_OK)
+    return 0;
   const dds_sequence_double *const axs[YS_N_AXES] = {YS_AXIS_MAP(AXIS_SEQ)};
   const double *ax[YS_N_AXES];
   for (int k = 0; k < YS_N_AXES; k++)

@@ -124,12 +124,25 @@ int ys__table_plan_make(const ys_table *t, const ys_summary *s, uint32_t chunk_r
   }
   p->values_hash = h;
   p->content_hash = s != NULL ? ys__tb_hash_summary(h, s) : h;
+  if (t->n_sources > YS_SOURCES_MAX) {
+    ys__table_plan_free(p);
+    return ys_diag_set(d, YS_ERR_RANGE, t->job_name, 0, "turbine_sources", "%zu files, at most %d",
+                       t->n_sources, YS_SOURCES_MAX);
+  }
+  if (t->n_sources > 0) {
+    if ((p->sources = ys__sources_to_sample(t->sources, t->n_sources)) == NULL) {
+      ys__table_plan_free(p);
+      return ys_diag_set(d, YS_ERR_NOMEM, t->job_name, 0, "table", "out of memory");
+    }
+    p->n_sources = (uint32_t)t->n_sources;
+  }
   return YS_OK;
 }
 
 void ys__table_plan_free(ys__table_plan *p)
 {
   free(p->hash_out);
+  free(p->sources);
   memset(p, 0, sizeof(*p));
 }
 

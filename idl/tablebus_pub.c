@@ -73,6 +73,7 @@ void ys__table_header_fill(const ys_table *t, const ys_summary *s, const ys__tab
   h->gearbox_ratio = t->gearbox_ratio;
   h->tilt = t->tilt;
   h->cone = t->cone;
+  YS__SEQ_REF(h->turbine_sources, p->sources, p->n_sources);
 #define AXIS_SEQ(name, angle, key, csv, units, lo, lo_in, hi, hi_in, ln, cm)                       \
   YS__SEQ_REF(h->name, t->name, t->n_##name);
   YS_AXIS_MAP(AXIS_SEQ)

@@ -200,6 +200,13 @@ int ys__job_to_sample(const ys_job *job, const char *coordinator_id, const ys__c
                       yawsweep_Job *s /* out */);
 void ys__job_sample_release(yawsweep_Job *s);
 
+/* A turbine's source files as the samples carry them: a calloc'd copy
+ * (NULL when out of memory), and back, checked (ys_source_check; `where`
+ * and `field` name the sample's member). */
+yawsweep_SourceFile *ys__sources_to_sample(const ys_source *v, size_t n);
+int ys__sources_from_sample(const dds_sequence_yawsweep_SourceFile *s, ys_source **out, size_t *n,
+                            const char *where, const char *field, ys_diag *d);
+
 /* Rebuilds a job from a received sample (deep copy) and checks it: protocol,
  * turbine, model, axes, the cut (*cut gets it; NULL if not needed) and its
  * item count, and that ys_job_hash of the rebuilt job equals the sample's

@@ -49,10 +49,12 @@
 typedef struct ys__table_plan {
   uint64_t points, pairs;
   uint32_t chunk_records, n_chunks;
-  uint64_t prefix_hash;  /* after the job hash, the axes and gain_relative */
-  uint64_t *hash_out;    /* per chunk: the state after its last record */
-  uint64_t values_hash;  /* after the last record: hash_out[n_chunks - 1] */
-  uint64_t content_hash; /* values_hash continued over the summaries, if any */
+  uint64_t prefix_hash;         /* after the job hash, the axes and gain_relative */
+  uint64_t *hash_out;           /* per chunk: the state after its last record */
+  uint64_t values_hash;         /* after the last record: hash_out[n_chunks - 1] */
+  uint64_t content_hash;        /* values_hash continued over the summaries, if any */
+  yawsweep_SourceFile *sources; /* the table's source files as the header carries them */
+  uint32_t n_sources;
 } ys__table_plan;
 
 /* Cuts table `t` (with summaries `s`, NULL if none) into chunks of

@@ -31,6 +31,7 @@ add_library(yawsweep_core_objects OBJECT
   src/model/turbine.c
   src/model/builtin.c
   src/io/openfast_text.c
+  src/io/sources.c
   src/io/openfast.c
   src/io/turbine_load.c
   src/io/turbine_yaml.c
@@ -107,7 +108,7 @@ target_include_directories(yawsweep_core_objects
 target_compile_definitions(yawsweep_core_objects PRIVATE
   YS_VERSION_STRING="${PROJECT_VERSION}")
 target_link_libraries(yawsweep_core_objects
-  PRIVATE NLopt::nlopt PkgConfig::YAML PkgConfig::GSL PkgConfig::NETCDF)
+  PRIVATE NLopt::nlopt PkgConfig::YAML PkgConfig::GSL PkgConfig::NETCDF PkgConfig::CRYPTO)
 set_target_properties(yawsweep_core_objects PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
 foreach(kind STATIC SHARED)
@@ -122,7 +123,8 @@ foreach(kind STATIC SHARED)
     $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
   target_link_libraries(${t}
     PUBLIC m Threads::Threads
-    PRIVATE NLopt::nlopt PkgConfig::YAML PkgConfig::GSL PkgConfig::NETCDF ${CSV_LIBRARY})
+    PRIVATE NLopt::nlopt PkgConfig::YAML PkgConfig::GSL PkgConfig::NETCDF PkgConfig::CRYPTO
+            ${CSV_LIBRARY})
   set_target_properties(${t} PROPERTIES OUTPUT_NAME yawsweep)
 endforeach()
 add_library(yawsweep::core ALIAS yawsweep_core)
@@ -163,7 +165,7 @@ install(DIRECTORY include/yawsweep DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}
 install(EXPORT yawsweepTargets NAMESPACE yawsweep:: DESTINATION ${YS_CMAKE_DIR})
 install(EXPORT yawsweepStaticTargets NAMESPACE yawsweep:: DESTINATION ${YS_CMAKE_DIR})
 # yawsweep::core_static needs libcore's own dependencies where the consumer
-# links (NLopt, libyaml, GSL and NetCDF under the imported names this build
+# links (NLopt, libyaml, GSL, NetCDF and OpenSSL's libcrypto under the imported names this build
 # used, and libcsv by path): it is defined only when they are found.
 set(YS_PACKAGE_INIT "@PACKAGE_INIT@") # left for configure_package_config_file
 file(CONFIGURE OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/yawsweepConfig.cmake.in @ONLY CONTENT [=[
@@ -178,7 +180,7 @@ if(NOT TARGET yawsweep::core_static)
   find_package(NLopt QUIET)
   find_package(PkgConfig QUIET)
   if(NLopt_FOUND AND PKG_CONFIG_FOUND)
-    foreach(_ys_dep YAML:yaml-0.1 GSL:gsl NETCDF:netcdf)
+    foreach(_ys_dep YAML:yaml-0.1 GSL:gsl NETCDF:netcdf CRYPTO:libcrypto)
       string(REPLACE ":" ";" _ys_dep "${_ys_dep}")
       list(GET _ys_dep 0 _ys_prefix)
       list(GET _ys_dep 1 _ys_module)
@@ -186,7 +188,8 @@ if(NOT TARGET yawsweep::core_static)
         pkg_check_modules(${_ys_prefix} QUIET IMPORTED_TARGET ${_ys_module})
       endif()
     endforeach()
-    if(TARGET PkgConfig::YAML AND TARGET PkgConfig::GSL AND TARGET PkgConfig::NETCDF)
+    if(TARGET PkgConfig::YAML AND TARGET PkgConfig::GSL AND TARGET PkgConfig::NETCDF AND
+       TARGET PkgConfig::CRYPTO)
       include("${CMAKE_CURRENT_LIST_DIR}/yawsweepStaticTargets.cmake")
     endif()
   endif()
@@ -217,7 +220,7 @@ includedir=${prefix}/@CMAKE_INSTALL_INCLUDEDIR@
 Name: yawsweep
 Description: Power of a yawed wind turbine under sheared and veered inflow (libcore)
 Version: @PROJECT_VERSION@
-Requires.private: nlopt yaml-0.1 gsl netcdf
+Requires.private: nlopt yaml-0.1 gsl netcdf libcrypto
 Libs: -L${libdir} -lyawsweep
 Libs.private: -lcsv -lm -pthread
 Cflags: -I${includedir}

@@ -117,9 +117,14 @@ typedef struct ys_lut_info {
   double rated_power;                /* W, rotor power at rated */
   double gearbox_ratio;              /* - */
   double tilt, cone;                 /* rad */
-  size_t n_failed;                   /* cells that failed or were not computed */
-  size_t n_flagged;                  /* solved cells with envelope flags */
-  uint64_t generation;               /* set by ys_lut_slot_publish (0 before) */
+  /* The files the turbine was read from, with their SHA-256, in the order
+   * read (none for the built-in turbine or an older table). The array
+   * belongs to the lookup table and lives as long as it. */
+  size_t n_sources;
+  const ys_source *sources;
+  size_t n_failed;     /* cells that failed or were not computed */
+  size_t n_flagged;    /* solved cells with envelope flags */
+  uint64_t generation; /* set by ys_lut_slot_publish (0 before) */
 } ys_lut_info;
 
 /* Builds a lookup table from a table (copies what it needs; `t` may be freed

@@ -69,6 +69,11 @@ typedef struct ys_table {
   double gearbox_ratio;  /* - */
   double tilt;           /* rad, shaft tilt */
   double cone;           /* rad, precone */
+  /* The files the turbine was read from with their SHA-256 (ys_turbine's
+   * sources; none for the built-in turbine or a table from before they
+   * were kept). Owned. */
+  size_t n_sources;
+  ys_source *sources;
 } ys_table;
 
 static inline size_t ys_table_pairs(const ys_table *t)
@@ -94,6 +99,9 @@ static inline size_t ys_table_index(const ys_table *t, size_t is, size_t iv, siz
 int ys_table_init(ys_table *t, const ys_job *job);
 /* Frees the arrays and zeroes the struct; NULL allowed. */
 void ys_table_free(ys_table *t);
+/* Replaces the table's list of source files with a copy of src[0..n).
+ * @retval YS_OK, YS_ERR_NOMEM, YS_ERR_INVAL (NULL, more than YS_SOURCES_MAX) */
+int ys_table_set_sources(ys_table *t, const ys_source *src, size_t n);
 size_t ys_table_points(const ys_table *t);
 
 /* Stores pair p as ys_sweep_pair() (yawsweep/sweep.h) made it: n_yaw * n_gain

@@ -13,6 +13,26 @@
 extern "C" {
 #endif
 
+/* A file a turbine was read from: the path as the loader opened it (an
+ * OpenFAST deck's files joined to the folder of the file naming them) and
+ * the SHA-256 of the bytes it read, 64 lowercase hex digits, as sha256sum
+ * prints it. */
+#define YS_SOURCE_PATH_LEN 512
+typedef struct ys_source {
+  char path[YS_SOURCE_PATH_LEN];
+  char sha256[65];
+} ys_source;
+/* At most this many files for one turbine (an OpenFAST deck with one
+ * airfoil file per station is below 100). */
+#define YS_SOURCES_MAX 1024
+
+/* Checks one source: a path of 1 to YS_SOURCE_PATH_LEN - 1 bytes with no
+ * control character, and 64 lowercase hex digits. `where` names the input,
+ * `field` the list it is in.
+ * @retval YS_OK, YS_ERR_INVAL (d names the entry and what is wrong) */
+int ys_source_check(const ys_source *s, size_t index, const char *where, const char *field,
+                    ys_diag *d);
+
 /* A turbine as the model needs it. Plain value struct owning its arrays;
  * release with ys_turbine_free(). SI units, angles in radians.
  *
@@ -79,6 +99,12 @@ typedef struct ys_turbine {
   size_t *node_polar; /* index into polars */
   size_t n_polars;
   ys_polar *polars;
+  /* The files it was read from, in the order the loader read them (the
+   * file named first), each once; 0 and NULL for the built-in turbine.
+   * Owned. Not part of ys_turbine_hash(): the same numbers from files
+   * elsewhere are the same turbine. */
+  size_t n_sources;
+  ys_source *sources;
 } ys_turbine;
 
 /* The steady-state controller the model runs (docs/model.md, "The

@@ -13,6 +13,7 @@
 #include "yawsweep/angle.h"
 #include "ys__openfast.h"
 #include "ys__openfast_text.h"
+#include "ys__sources.h"
 
 /* Far above any OpenFAST deck (the largest, ElastoDyn, is ~30 kB) and far
  * below what a path mistakenly naming a data file could make us allocate. */
@@ -122,6 +123,11 @@ int ys__lines_read(const char *path, const ys__ref *ref, ys__lines *out, ys_diag
     goto fail_read;
   }
   fclose(f);
+  /* A turbine's loader records the file with the hash of these bytes. */
+  if ((rc = ys__sources_note(path, buf, n, d)) != YS_OK) {
+    free(buf);
+    return rc;
+  }
   return lines_split(buf, n, path, out, d);
 
 fail_read:

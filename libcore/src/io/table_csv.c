@@ -1,12 +1,14 @@
 /* table_csv.c: the table's CSV export, one row a point, angles in degrees;
  * written under a temporary name and renamed into place. */
 #include <errno.h>
+#include <inttypes.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 #include <unistd.h>
 
+#include "yawsweep/angle.h"
 #include "yawsweep/table.h"
 #include "ys__axis.h"
 #include "ys__cell.h"
@@ -45,6 +47,20 @@ int ys_table_write_csv(const ys_table *t, const char *path, ys_diag *d)
     rc = ys_diag_set(d, YS_ERR_IO, path, 0, "", "cannot create %s: %s", tmp, strerror(errno));
     goto fail_alloc;
   }
+  /* The table's description as '#' lines before the header row (pandas:
+   * read_csv(comment='#')): what made it, the turbine, and the files the
+   * turbine was read from as sha256sum prints them. */
+  fprintf(f,
+          "# yawsweep table: job %s (job_hash %016" PRIx64 "), turbine %s (turbine_hash %016" PRIx64
+          "), yawsweep %s\n",
+          t->job_name, t->job_hash, t->turbine_name, t->turbine_hash, ys_version());
+  fprintf(f,
+          "# turbine: rotor_diameter_m %.17g, hub_height_m %.17g, rated_power_W %.17g, "
+          "gearbox_ratio %.17g, tilt_deg %.17g, cone_deg %.17g, k0_Nms2 %.17g\n",
+          t->rotor_diameter, t->hub_height, t->rated_power, t->gearbox_ratio, ys_angle_deg(t->tilt),
+          ys_angle_deg(t->cone), t->k0);
+  for (size_t i = 0; i < t->n_sources; i++)
+    fprintf(f, "# turbine_source: %s  %s\n", t->sources[i].sha256, t->sources[i].path);
   /* The axes' columns in YS_AXIS_MAP's order, then the cell's: YS_CELL_MAP's
    * with csv set, in its order; the status's name and the model follow
    * them. */

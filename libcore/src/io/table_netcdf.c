@@ -344,6 +344,16 @@ static int put_globals(int ncid, const ys_table *t, size_t n, const char *path, 
     if (isfinite(turbine[k].v))
       NC_RET(nc_put_att_double(ncid, G, turbine[k].name, NC_DOUBLE, 1, &turbine[k].v),
              turbine[k].name);
+  /* The files the turbine was read from, as sha256sum prints them (left
+   * out for the built-in turbine). */
+  if (t->n_sources > 0) {
+    char *m = ys__sources_format(t->sources, t->n_sources);
+    if (m == NULL)
+      return YS_ERR_NOMEM;
+    const int e = put_text(ncid, G, "turbine_sources", m);
+    free(m);
+    NC_RET(e, "turbine_sources");
+  }
   snprintf(text, sizeof(text), "radial=%zu azimuth=%zu", t->n_radial, t->n_azimuth);
   NC_RET(put_text(ncid, G, "resolution", text), "resolution");
   const int res[2] = {(int)t->n_radial, (int)t->n_azimuth};
@@ -517,6 +527,35 @@ static int get_hex(int ncid, const char *path, const char *name, uint64_t *out, 
     }                                                                                              \
   } while (0)
 
+/* The turbine's source files (turbine_sources; none when absent). */
+static int get_sources(int ncid, ys_table *t, const char *path, ys_diag *d)
+{
+  static const char nm[] = "turbine_sources";
+  nc_type type;
+  size_t len;
+  if (nc_inq_att(ncid, NC_GLOBAL, nm, &type, &len) != NC_NOERR)
+    return YS_OK;
+  if (type != NC_CHAR || len > (size_t)YS_SOURCES_MAX * (YS_SOURCE_PATH_LEN + 67))
+    return ys_diag_set(d, YS_ERR_PARSE, path, 0, nm,
+                       "global attribute '%s' is not text or longer than a list of %d files", nm,
+                       YS_SOURCES_MAX);
+  char *buf = malloc(len + 1);
+  if (buf == NULL)
+    return YS_ERR_NOMEM;
+  int rc = YS_OK;
+  if (nc_get_att_text(ncid, NC_GLOBAL, nm, buf) != NC_NOERR) {
+    rc = ys_diag_set(d, YS_ERR_PARSE, path, 0, nm, "global attribute '%s' cannot be read", nm);
+  } else {
+    buf[len] = '\0';
+    if (strlen(buf) != len)
+      rc = ys_diag_set(d, YS_ERR_PARSE, path, 0, nm, "holds a NUL byte");
+    else
+      rc = ys__sources_parse(buf, &t->sources, &t->n_sources, path, nm, d);
+  }
+  free(buf);
+  return rc;
+}
+
 /* The global attributes a table is known by (job, turbine, hashes), and the
  * descriptive rest when present. */
 static int get_globals(int ncid, ys_table *t, const char *path, ys_diag *d)
@@ -585,7 +624,7 @@ static int get_globals(int ncid, ys_table *t, const char *path, ys_diag *d)
     if (turbine[k].angle)
       *turbine[k].dst = ys_angle_rad(*turbine[k].dst);
   }
-  return YS_OK;
+  return get_sources(ncid, t, path, d);
 }
 
 /* The dimensions: every axis, except that a table of the layout before

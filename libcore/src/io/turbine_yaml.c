@@ -16,6 +16,7 @@
 #include "yawsweep/angle.h"
 #include "yawsweep/turbine.h"
 #include "ys__openfast.h"
+#include "ys__sources.h"
 #include "ys__turbine_yaml.h"
 #include "ys__yaml.h"
 
@@ -872,8 +873,14 @@ int ys__turbine_load_yaml_traced(const char *path, int direct_fst, ys_turbine *o
                        sizeof(out->source) - 1);
   yaml_document_t doc;
   int rc;
-  if (!direct_fst && (rc = ys__yaml_load(path, "turbine", &doc, d)) != YS_OK)
+  /* Every file read from here on is one of the turbine's sources. */
+  ys__sources src;
+  ys__sources_begin(&src);
+  if (!direct_fst && (rc = ys__yaml_load(path, "turbine", &doc, d)) != YS_OK) {
+    ys__sources_end(&src);
+    ys__sources_free(&src);
     return rc;
+  }
   loader L;
   memset(&L, 0, sizeof(L));
   L.path = path;
@@ -883,6 +890,13 @@ int ys__turbine_load_yaml_traced(const char *path, int direct_fst, ys_turbine *o
   L.r = (ys__yaml_reader){path, L.doc, d};
   L.direct_windio = !direct_fst && ys__windio_is_direct(&doc, key_name, K_COUNT);
   rc = load(&L, out);
+  ys__sources_end(&src);
+  if (rc == YS_OK) {
+    out->sources = src.v;
+    out->n_sources = src.n;
+    src.v = NULL;
+  }
+  ys__sources_free(&src);
   if (rc == YS_OK && from != NULL)
     trace(&L, from);
   loader_free(&L);

@@ -6,10 +6,14 @@
 #include <errno.h>
 #include <math.h>
 #include <stdarg.h>
+#include <stdint.h>
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 #include <strings.h>
+#include <sys/stat.h>
 
+#include "ys__sources.h"
 #include "ys__yaml.h"
 
 int ys__yaml_precheck(FILE *f, const char *path, ys_diag *d)
@@ -77,7 +81,25 @@ int ys__yaml_load(const char *path, const char *what, yaml_document_t *doc, ys_d
     rc = ys_diag_set(d, YS_ERR_NOMEM, path, 0, "", "out of memory parsing YAML");
     goto fail_precheck;
   }
-  yaml_parser_set_input_file(&parser, f);
+  /* The bytes libyaml parses are the bytes hashed for a turbine's list of
+   * sources: the file is read whole (precheck bounded its size). */
+  struct stat st;
+  size_t size = YS__YAML_MAX_BYTES;
+  if (fstat(fileno(f), &st) == 0 && S_ISREG(st.st_mode) && (uintmax_t)st.st_size < size)
+    size = (size_t)st.st_size;
+  unsigned char *buf = malloc(size + 1);
+  if (buf == NULL) {
+    rc = YS_ERR_NOMEM;
+    goto fail_buf;
+  }
+  const size_t n = fread(buf, 1, size + 1, f);
+  if (ferror(f) || n > size) {
+    rc = ys_diag_set(d, YS_ERR_IO, path, 0, "", "read error (or the file grew while read)");
+    goto fail_read;
+  }
+  if ((rc = ys__sources_note(path, buf, n, d)) != YS_OK)
+    goto fail_read;
+  yaml_parser_set_input_string(&parser, buf, n);
   if (!yaml_parser_load(&parser, doc)) {
     rc = syntax_error(&parser, path, d);
     goto fail_load;
@@ -101,6 +123,7 @@ int ys__yaml_load(const char *path, const char *what, yaml_document_t *doc, ys_d
     goto fail_doc;
   }
   yaml_parser_delete(&parser);
+  free(buf);
   fclose(f);
   return YS_OK;
 
@@ -108,6 +131,9 @@ fail_doc:
   yaml_document_delete(doc);
   memset(doc, 0, sizeof(*doc));
 fail_load:
+fail_read:
+  free(buf);
+fail_buf:
   yaml_parser_delete(&parser);
 fail_precheck:
   fclose(f);

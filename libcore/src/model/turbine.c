@@ -1,6 +1,7 @@
 /* turbine.c: turbine storage, validation and hashing, and the dispatch
  * between the built-in turbine and a YAML file. */
 #include <math.h>
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -49,6 +50,7 @@ void ys_turbine_free(ys_turbine *t)
     for (size_t i = 0; i < t->n_polars; i++)
       ys_polar_free(&t->polars[i]);
   free(t->polars);
+  free(t->sources);
   memset(t, 0, sizeof(*t));
 }
 
@@ -59,9 +61,19 @@ int ys_turbine_copy(ys_turbine *dst, const ys_turbine *src)
   dst->node_polar = NULL;
   dst->polars = NULL;
   dst->n_nodes = dst->n_polars = 0;
+  dst->sources = NULL;
+  dst->n_sources = 0;
   int rc = ys_turbine_alloc(dst, src->n_nodes, src->n_polars);
   if (rc != YS_OK)
     return rc;
+  if (src->n_sources > 0) {
+    if ((dst->sources = malloc(src->n_sources * sizeof(ys_source))) == NULL) {
+      ys_turbine_free(dst);
+      return YS_ERR_NOMEM;
+    }
+    memcpy(dst->sources, src->sources, src->n_sources * sizeof(ys_source));
+    dst->n_sources = src->n_sources;
+  }
   memcpy(dst->node_r, src->node_r, src->n_nodes * sizeof(double));
   memcpy(dst->node_chord, src->node_chord, src->n_nodes * sizeof(double));
   memcpy(dst->node_twist, src->node_twist, src->n_nodes * sizeof(double));
@@ -72,6 +84,28 @@ int ys_turbine_copy(ys_turbine *dst, const ys_turbine *src)
       return rc;
     }
   }
+  return YS_OK;
+}
+
+int ys_source_check(const ys_source *s, size_t index, const char *where, const char *field,
+                    ys_diag *d)
+{
+  char f[64];
+  const size_t n = strnlen(s->path, sizeof(s->path));
+  snprintf(f, sizeof(f), "%s[%zu].path", field, index);
+  if (n == 0 || n == sizeof(s->path))
+    return ys_diag_set(d, YS_ERR_INVAL, where, 0, f, "needs 1 to %zu bytes", sizeof(s->path) - 1);
+  for (size_t i = 0; i < n; i++)
+    if ((unsigned char)s->path[i] < 0x20 || s->path[i] == 0x7f)
+      return ys_diag_set(d, YS_ERR_INVAL, where, 0, f, "holds a control character at byte %zu", i);
+  snprintf(f, sizeof(f), "%s[%zu].sha256", field, index);
+  for (size_t i = 0; i < 64; i++) {
+    const char c = s->sha256[i];
+    if (!((c >= '0' && c <= '9') || (c >= 'a' && c <= 'f')))
+      return ys_diag_set(d, YS_ERR_INVAL, where, 0, f, "needs 64 lowercase hex digits");
+  }
+  if (s->sha256[64] != '\0')
+    return ys_diag_set(d, YS_ERR_INVAL, where, 0, f, "needs 64 lowercase hex digits");
   return YS_OK;
 }
 
@@ -216,6 +250,12 @@ int ys_turbine_check(const ys_turbine *t, const char *where, ys_diag *d)
     return rc;
   for (size_t i = 0; i < t->n_polars; i++)
     if ((rc = ys_polar_check(&t->polars[i], where, d)) != YS_OK)
+      return rc;
+  if (t->n_sources > YS_SOURCES_MAX || (t->n_sources > 0 && t->sources == NULL))
+    return ys_diag_set(d, YS_ERR_RANGE, where, 0, "sources", "%zu files, at most %d", t->n_sources,
+                       YS_SOURCES_MAX);
+  for (size_t i = 0; i < t->n_sources; i++)
+    if ((rc = ys_source_check(&t->sources[i], i, where, "sources", d)) != YS_OK)
       return rc;
   return YS_OK;
 }

@@ -92,6 +92,7 @@ void ys_lut_destroy(ys_lut *lut)
   for (int a = 0; a < A; a++)
     free(lut->axis[a]);
   free(lut->cells);
+  free((void *)lut->info.sources);
   if (lut->have_summary)
     ys_summary_free(&lut->summary);
   free(lut);
@@ -230,6 +231,16 @@ int ys_lut_build_finish(ys_lut *l, const ys_table *meta, ys_diag *d)
   in->gearbox_ratio = meta->gearbox_ratio;
   in->tilt = meta->tilt;
   in->cone = meta->cone;
+  if (meta->n_sources > 0) {
+    if (meta->n_sources > YS_SOURCES_MAX || meta->sources == NULL)
+      return YS_ERR_INVAL;
+    ys_source *v = malloc(meta->n_sources * sizeof(*v));
+    if (v == NULL)
+      return YS_ERR_NOMEM;
+    memcpy(v, meta->sources, meta->n_sources * sizeof(*v));
+    in->sources = v;
+    in->n_sources = meta->n_sources;
+  }
   l->finished = 1;
   return YS_OK;
 }

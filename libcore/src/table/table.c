@@ -27,6 +27,7 @@ void ys_table_free(ys_table *t)
   free(t->cells);
   free(t->filled);
   free(t->ref);
+  free(t->sources);
   memset(t, 0, sizeof(*t));
 }
 
@@ -122,6 +123,26 @@ int ys_table_init(ys_table *t, const ys_job *job)
   t->gearbox_ratio = tu->gearbox_ratio > 0.0 ? tu->gearbox_ratio : NAN;
   t->tilt = tu->tilt;
   t->cone = tu->precone;
+  if ((rc = ys_table_set_sources(t, tu->sources, tu->n_sources)) != YS_OK) {
+    ys_table_free(t);
+    return rc;
+  }
+  return YS_OK;
+}
+
+int ys_table_set_sources(ys_table *t, const ys_source *src, size_t n)
+{
+  if (t == NULL || (n > 0 && src == NULL) || n > YS_SOURCES_MAX)
+    return YS_ERR_INVAL;
+  ys_source *v = NULL;
+  if (n > 0) {
+    if ((v = malloc(n * sizeof(*v))) == NULL)
+      return YS_ERR_NOMEM;
+    memcpy(v, src, n * sizeof(*v));
+  }
+  free(t->sources);
+  t->sources = v;
+  t->n_sources = n;
   return YS_OK;
 }
 
@@ -157,4 +178,64 @@ size_t ys_table_filled_count(const ys_table *t)
   for (size_t i = 0; i < n; i++)
     k += t->filled[i] != 0;
   return k;
+}
+
+char *ys__sources_format(const ys_source *v, size_t n)
+{
+  size_t len = 1;
+  for (size_t i = 0; i < n; i++)
+    len += 64 + 2 + strlen(v[i].path) + 1;
+  char *s = malloc(len), *p = s;
+  if (s == NULL)
+    return NULL;
+  *p = '\0';
+  for (size_t i = 0; i < n; i++)
+    p += sprintf(p, "%s  %s\n", v[i].sha256, v[i].path);
+  return s;
+}
+
+int ys__sources_parse(const char *text, ys_source **out, size_t *n_out, const char *where,
+                      const char *field, ys_diag *d)
+{
+  *out = NULL;
+  *n_out = 0;
+  size_t n = 0;
+  for (const char *p = text; *p; p++)
+    n += *p == '\n' || p[1] == '\0';
+  if (n == 0)
+    return YS_OK;
+  if (n > YS_SOURCES_MAX)
+    return ys_diag_set(d, YS_ERR_PARSE, where, 0, field, "%zu lines, at most %d", n,
+                       YS_SOURCES_MAX);
+  ys_source *v = calloc(n, sizeof(*v));
+  if (v == NULL)
+    return YS_ERR_NOMEM;
+  const char *p = text;
+  for (size_t i = 0; i < n; i++) {
+    const char *e = strchr(p, '\n');
+    const size_t len = e ? (size_t)(e - p) : strlen(p);
+    char f[64];
+    snprintf(f, sizeof(f), "%s line %zu", field, i + 1);
+    if (len < 67 || p[64] != ' ' || p[65] != ' ' || len - 66 >= sizeof(v[i].path)) {
+      free(v);
+      return ys_diag_set(d, YS_ERR_PARSE, where, 0, f,
+                         "needs '<64 hex digits of SHA-256>  <path>' with a path of at most "
+                         "%zu bytes",
+                         sizeof(v[i].path) - 1);
+    }
+    memcpy(v[i].sha256, p, 64);
+    v[i].sha256[64] = '\0';
+    memcpy(v[i].path, p + 66, len - 66);
+    v[i].path[len - 66] = '\0';
+    int rc = ys_source_check(&v[i], i, where, field, d);
+    if (rc != YS_OK) {
+      free(v);
+      return ys_diag_set(d, YS_ERR_PARSE, where, 0, f,
+                         "needs '<64 lowercase hex digits>  <path without control characters>'");
+    }
+    p = e ? e + 1 : p + len;
+  }
+  *out = v;
+  *n_out = n;
+  return YS_OK;
 }
