@@ -612,6 +612,87 @@ static void fst_missing_file(void **state)
 /* tests/data/parsers/windio: the turbine of the .fst deck above written as
  * a windIO ontology, v1 (turbine_v1.yaml) and v2 (turbine_v2.yaml, with
  * with_density.yaml giving the deck's density, which v2 leaves out). */
+/* sha256sum's digest of a file: an implementation other than the one
+ * under test (OpenSSL's). */
+static void sha256sum_of(const char *path, char hex[65])
+{
+  char cmd[1200];
+  snprintf(cmd, sizeof(cmd), "sha256sum '%s'", path);
+  FILE *p = popen(cmd, "r");
+  assert_non_null(p);
+  assert_int_equal(fscanf(p, "%64s", hex), 1);
+  assert_int_equal(pclose(p), 0);
+}
+
+/* The files a turbine is read from, each once in the order read, with
+ * the SHA-256 of its bytes: the deck's nine (the .fst first), the same
+ * files named by a turbine YAML (the YAML first), none for the built-in;
+ * they survive a copy and not a second load. */
+static void turbine_sources_recorded(void **state)
+{
+  (void)state;
+  ys_turbine a = {0}, b = {0}, c = {0};
+  ys_diag d;
+  ys_diag_clear(&d);
+  if (ys_turbine_load(FST, &a, &d) != YS_OK)
+    show("fst", &d), fail();
+  static const char *const deck[] = {
+      "/Turbine.fst",          "/Turbine_ElastoDyn.dat",         "/../Shared/AeroDyn.dat",
+      "/../Shared/Airfoils/Cylinder.dat", "/../Shared/Airfoils/Thick.dat",
+      "/../Shared/Airfoils/Thin.dat",     "/../Shared/blade.dat",
+      "/Turbine_ServoDyn.dat",            "/ServoData/DISCON.IN"};
+  const size_t n_deck = sizeof(deck) / sizeof(deck[0]);
+  assert_int_equal(a.n_sources, n_deck);
+  for (size_t i = 0; i < n_deck; i++) {
+    char want[600], hex[65];
+    snprintf(want, sizeof(want), "%s%s", FST_DIR, deck[i]);
+    assert_string_equal(a.sources[i].path, want);
+    sha256sum_of(a.sources[i].path, hex);
+    assert_string_equal(a.sources[i].sha256, hex);
+    assert_int_equal(ys_source_check(&a.sources[i], i, "t", "sources", &d), YS_OK);
+  }
+  /* The YAML naming the deck's files: the YAML, then the same files but
+   * the .fst and ServoDyn (it names the DISCON itself). */
+  load_ok(FST_YAML, &b);
+  assert_string_equal(b.sources[0].path, FST_YAML);
+  assert_true(b.n_sources == n_deck - 1);
+  for (size_t i = 1; i < b.n_sources; i++) {
+    int found = 0;
+    for (size_t k = 0; k < a.n_sources; k++)
+      found += strcmp(b.sources[i].path, a.sources[k].path) == 0 &&
+               strcmp(b.sources[i].sha256, a.sources[k].sha256) == 0;
+    if (found != 1)
+      fail_msg("%s is not among the deck's sources once", b.sources[i].path);
+  }
+  /* A deep copy, and a turbine loaded after another starts afresh. */
+  assert_int_equal(ys_turbine_copy(&c, &a), YS_OK);
+  assert_true(c.sources != a.sources);
+  ys_turbine_free(&a);
+  assert_int_equal(c.n_sources, n_deck);
+  assert_string_equal(c.sources[8].path, FST_DIR "/ServoData/DISCON.IN");
+  ys_turbine_free(&b);
+  load_ok(FIXTURES "/windio/turbine_v1.yaml", &b);
+  assert_int_equal(b.n_sources, 1);
+  assert_string_equal(b.sources[0].path, FIXTURES "/windio/turbine_v1.yaml");
+  ys_turbine_free(&b);
+  assert_int_equal(ys_turbine_load("builtin", &b, &d), YS_OK);
+  assert_int_equal(b.n_sources, 0);
+  assert_null(b.sources);
+  /* The check refuses what a table could not hold. */
+  ys_source bad = c.sources[0];
+  bad.sha256[10] = 'A';
+  assert_int_equal(ys_source_check(&bad, 3, "t", "sources", &d), YS_ERR_INVAL);
+  assert_string_equal(d.field, "sources[3].sha256");
+  bad = c.sources[0];
+  bad.path[2] = '\t';
+  assert_int_equal(ys_source_check(&bad, 0, "t", "sources", &d), YS_ERR_INVAL);
+  assert_string_equal(d.field, "sources[0].path");
+  bad.path[0] = '\0';
+  assert_int_equal(ys_source_check(&bad, 0, "t", "sources", &d), YS_ERR_INVAL);
+  ys_turbine_free(&b);
+  ys_turbine_free(&c);
+}
+
 #define WINDIO_DIR   FIXTURES "/windio"
 #define WINDIO_V1    WINDIO_DIR "/turbine_v1.yaml"
 #define WINDIO_V2    WINDIO_DIR "/turbine_v2.yaml"
@@ -1069,6 +1150,7 @@ static const struct CMUnitTest tests[] = {
     DECK(servodyn_vscontrl1),
     DECK(servodyn_with_inline_gain),
     cmocka_unit_test(fst_deck_is_its_yaml),
+    cmocka_unit_test(turbine_sources_recorded),
     cmocka_unit_test(controller_file_not_a_controller),
     cmocka_unit_test(windio_v1_is_the_deck),
     cmocka_unit_test(windio_v2_is_the_deck),

@@ -16,6 +16,7 @@
 #include <netcdf.h>
 
 #include "yawsweep/job.h"
+#include "yawsweep/lut.h"
 #include "yawsweep/summary.h"
 #include "yawsweep/sweep.h"
 #include "yawsweep/table.h"
@@ -325,6 +326,70 @@ static void netcdf_read_missing(void **state)
   ys_job_free(&job);
 }
 
+/* Two sources, as a loader records them. */
+static void put_sources(ys_table *t)
+{
+  ys_source v[2];
+  memset(v, 0, sizeof(v));
+  snprintf(v[0].path, sizeof(v[0].path), "deck/t.fst");
+  snprintf(v[1].path, sizeof(v[1].path), "deck/Airfoils/thin airfoil.dat");
+  for (int i = 0; i < 64; i++) {
+    v[0].sha256[i] = "0123456789abcdef"[(i * 7) % 16];
+    v[1].sha256[i] = "0123456789abcdef"[(i * 5 + 3) % 16];
+  }
+  assert_int_equal(ys_table_set_sources(t, v, 2), YS_OK);
+}
+
+/* The turbine's source files survive the file as they were; an
+ * attribute that is not such a list is an error naming it; a table
+ * without one (the built-in turbine, an older table) has none. */
+static void netcdf_sources(void **state)
+{
+  (void)state;
+  ys_job job = small_job();
+  ys_table t, r;
+  table_local(&t, &job);
+  ys_diag d;
+  assert_int_equal(ys_table_write_netcdf(&t, "t.nc", &d), YS_OK);
+  assert_int_equal(ys_table_read_netcdf("t.nc", &r, &d), YS_OK);
+  assert_int_equal(r.n_sources, 0);
+  ys_table_free(&r);
+  put_sources(&t);
+  assert_int_equal(ys_table_write_netcdf(&t, "t.nc", &d), YS_OK);
+  assert_int_equal(ys_table_read_netcdf("t.nc", &r, &d), YS_OK);
+  assert_int_equal(r.n_sources, 2);
+  assert_memory_equal(r.sources, t.sources, 2 * sizeof(ys_source));
+  ys_lut *lut = NULL;
+  assert_int_equal(ys_lut_from_table(&r, &lut, &d), YS_OK);
+  ys_table_free(&r);
+  const ys_lut_info *li = ys_lut_get_info(lut);
+  assert_int_equal(li->n_sources, 2);
+  assert_string_equal(li->sources[1].path, "deck/Airfoils/thin airfoil.dat");
+  ys_lut_destroy(lut);
+  static const char *const bad[] = {
+      "0123  deck/t.fst\n",
+      "0123456789abcdef0123456789abcdef0123456789abcdef0123456789abcdef deck/t.fst\n",
+      "0123456789abcdef0123456789abcdef0123456789abcdef0123456789abcdef  \n",
+      "0123456789abcdef0123456789abcdef0123456789abcdef0123456789abcdef  a\n\n",
+      "0123456789ABCDEF0123456789abcdef0123456789abcdef0123456789abcdef  a\n"};
+  for (size_t k = 0; k < sizeof(bad) / sizeof(bad[0]); k++) {
+    int ncid;
+    assert_int_equal(nc_open("t.nc", NC_WRITE, &ncid), NC_NOERR);
+    assert_int_equal(nc_redef(ncid), NC_NOERR);
+    assert_int_equal(
+        nc_put_att_text(ncid, NC_GLOBAL, "turbine_sources", strlen(bad[k]), bad[k]), NC_NOERR);
+    assert_int_equal(nc_close(ncid), NC_NOERR);
+    ys_diag_clear(&d);
+    assert_int_equal(ys_table_read_netcdf("t.nc", &r, &d), YS_ERR_PARSE);
+    char buf[1400];
+    printf("    -> %s\n", ys_diag_format(&d, buf, sizeof(buf)));
+    assert_non_null(strstr(d.field, "turbine_sources line "));
+    assert_null(r.cells);
+  }
+  ys_table_free(&t);
+  ys_job_free(&job);
+}
+
 /* The status of row `row` of the CSV (table order: row i is cell i). */
 static int c_status_of(const ys_table *t, size_t row)
 {
@@ -338,10 +403,25 @@ static void csv_header_rows(void **state)
   ys_table t;
   table_local(&t, &job);
   ys_diag d;
+  put_sources(&t);
   assert_int_equal(ys_table_write_csv(&t, "t.csv", &d), YS_OK);
   FILE *f = fopen("t.csv", "r");
   assert_non_null(f);
   char line[1024];
+  /* What made it and the turbine, as '#' lines before the header row. */
+  assert_non_null(fgets(line, sizeof(line), f));
+  assert_int_equal(strncmp(line, "# yawsweep table: job small (job_hash ", 38), 0);
+  assert_non_null(fgets(line, sizeof(line), f));
+  char want[1024];
+  snprintf(want, sizeof(want), "# turbine: rotor_diameter_m %.17g, hub_height_m %.17g,",
+           t.rotor_diameter, t.hub_height);
+  assert_int_equal(strncmp(line, want, strlen(want)), 0);
+  for (int i = 0; i < 2; i++) {
+    assert_non_null(fgets(line, sizeof(line), f));
+    snprintf(want, sizeof(want), "# turbine_source: %s  %s\n", t.sources[i].sha256,
+             t.sources[i].path);
+    assert_string_equal(line, want);
+  }
   assert_non_null(fgets(line, sizeof(line), f));
   assert_string_equal(line, "shear,veer_deg,wind_speed,yaw_deg,gain,power_ratio,rotor_speed_ratio,"
                             "torque_ratio,thrust_ratio,omega,power,pitch,region,electrical_power,"
@@ -679,7 +759,7 @@ int main(int argc, char **argv)
 #define T(f) cmocka_unit_test_setup_teardown(f, setup_dir, teardown_dir)
   const struct CMUnitTest tests[] = {
       T(netcdf_roundtrip),     T(netcdf_absolute_gain),    T(netcdf_ncdump),
-      T(netcdf_atomic_write),  T(netcdf_read_missing),     T(csv_header_rows),
+      T(netcdf_atomic_write),  T(netcdf_read_missing),     T(netcdf_sources),      T(csv_header_rows),
       T(determinism_order),    T(k1_power_is_speed_cubed), T(sweep_reference_failure),
       T(wind_speed_each_pair), T(four_axis_fixture),       T(cell_list),
   };

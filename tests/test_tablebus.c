@@ -37,6 +37,18 @@ static void make_job(size_t ns, size_t nv, size_t nw, size_t ny, size_t ng, ys_j
     char buf[1400];
     fail_msg("job: %s", ys_diag_format(&d, buf, sizeof(buf)));
   }
+  /* As if read from files: two sources, which travel with the job and
+   * the table. */
+  assert_int_equal(job->turbine.n_sources, 0);
+  job->turbine.sources = calloc(2, sizeof(ys_source));
+  assert_non_null(job->turbine.sources);
+  job->turbine.n_sources = 2;
+  snprintf(job->turbine.sources[0].path, YS_SOURCE_PATH_LEN, "decks/t.fst");
+  snprintf(job->turbine.sources[1].path, YS_SOURCE_PATH_LEN, "decks/airfoils/a b.dat");
+  for (int i = 0; i < 64; i++) {
+    job->turbine.sources[0].sha256[i] = "0123456789abcdef"[i % 16];
+    job->turbine.sources[1].sha256[i] = "fedcba9876543210"[i % 16];
+  }
 }
 
 /* A table with made-up but plausible values, some failed and some flagged
@@ -206,6 +218,9 @@ static void assert_same_table(const ys_table *a, const ys_table *b)
                         b->gearbox_ratio,  b->tilt,       b->cone};
   assert_memory_equal(ta, tb, sizeof(ta));
   assert_true(isfinite(ta[0]) && ta[0] > 0.0);
+  assert_int_equal(a->n_sources, b->n_sources);
+  assert_true(a->n_sources == 2);
+  assert_memory_equal(a->sources, b->sources, a->n_sources * sizeof(ys_source));
 }
 
 static void assert_same_summary(const ys_summary *a, const ys_summary *b)
@@ -276,6 +291,10 @@ static void roundtrip_any_order(void **state)
      * table, with the summaries. */
     assert_non_null(h.table.lut);
     assert_non_null(ys_lut_get_summary(h.table.lut));
+    const ys_lut_info *li = ys_lut_get_info(h.table.lut);
+    assert_int_equal(li->n_sources, 2);
+    assert_string_equal(li->sources[1].path, "decks/airfoils/a b.dat");
+    assert_string_equal(li->sources[1].sha256, t.sources[1].sha256);
     for (int q = 0; q < 50; q++) {
       ys_lut_result r1, r2;
       const double x[5] = {-0.2 + 0.004 * q, 0.3 * DEG * q, (-30 + 1.1 * q) * DEG, 0.9 + 0.002 * q,
@@ -367,6 +386,15 @@ static void garble_summary_value(wire *w)
   w->header.summary.gain_opt._buffer = summary_copy;
 }
 
+static void garble_source_hash(wire *w)
+{
+  w->header.turbine_sources._buffer[1].sha256[7] = 'E';
+}
+static void garble_source_path(wire *w)
+{
+  w->header.turbine_sources._buffer[0].path[3] = '\n';
+}
+
 /* A chunk of another table in place of ours: valid on its own (its own
  * hash_in and hash_out), but it does not continue the chain. */
 static ys_table other_table;
@@ -390,6 +418,10 @@ static const bad_case BAD[] = {
     {"summary length", garble_summary, "header: summary.gain_opt: 20 values, the axes make 21"},
     {"summary value", garble_summary_value, "header: content_hash"},
     {"foreign chunk", foreign_chunk, "chunk 3: hash_in"},
+    {"source hash", garble_source_hash,
+     "header: turbine_sources[1].sha256: needs 64 lowercase hex digits"},
+    {"source path", garble_source_path,
+     "header: turbine_sources[0].path: holds a control character at byte 3"},
 };
 
 /* Each bad sample alone among good ones: refused with a message naming the
@@ -537,13 +569,23 @@ static void job_sample_wind_speed(void **state)
   assert_int_equal(cut.n_pairs, 12);
   yawsweep_Job s;
   assert_int_equal(ys__job_to_sample(&job, "c", &cut, &s), YS_OK);
-  assert_int_equal(s.protocol, 9);
+  assert_int_equal(s.protocol, yawsweep_PROTOCOL_VERSION);
+  assert_int_equal(yawsweep_PROTOCOL_VERSION, 10);
   assert_int_equal(s.wind_speed._length, 3);
   assert_int_equal(ys__job_from_sample(&s, &back, &cut2, &d), YS_OK);
   assert_true(ys_job_hash(&back) == ys_job_hash(&job));
   assert_true(back.model.u_hub == 8.0 && back.wind_speed.v[2] == 11.0);
   assert_memory_equal(&cut, &cut2, sizeof(cut));
+  /* The turbine's sources travel with the job, checked on arrival. */
+  assert_int_equal(back.turbine.n_sources, 2);
+  assert_memory_equal(back.turbine.sources, job.turbine.sources, 2 * sizeof(ys_source));
   ys_job_free(&back);
+  s.turbine.sources._buffer[1].sha256[63] = 'g';
+  ys_diag_clear(&d);
+  assert_int_equal(ys__job_from_sample(&s, &back, NULL, &d), YS_ERR_INVAL);
+  printf("    -> %s: %s\n", d.field, d.msg);
+  assert_string_equal(d.field, "turbine.sources[1].sha256");
+  s.turbine.sources._buffer[1].sha256[63] = job.turbine.sources[1].sha256[63];
   /* Bad axes: outside (0, 100], not finite, empty, not increasing, and a
    * value the coordinator's hash does not cover. */
   double bad[3];

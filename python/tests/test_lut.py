@@ -5,8 +5,11 @@ never-computed, NaN-with-ok and flagged cells, at random points, on grid
 nodes next to those cells, outside the grid and with --clamp: every value
 within 1e-12 (in practice the same bits), every `where`, `flags` and status
 word the same."""
+import hashlib
+import json
 import os
 import shutil
+import subprocess
 
 import netCDF4
 import numpy as np
@@ -16,7 +19,7 @@ import yawsweep
 from yawsweep.lut import (CLAMPED_WIND_SPEED, FAILED, FLAGGED, OUTSIDE, QUERY_AXES,
                           describe_where)
 
-from conftest import SOURCE, lookup_cli
+from conftest import SOURCE, lookup_cli, make_table
 
 RATIOS = ("power_ratio", "rotor_speed_ratio", "torque_ratio", "thrust_ratio")
 TOL = 1e-12
@@ -247,3 +250,36 @@ def test_turbine_attributes(small_table):
     assert t["rated_power"] > 1e6 and t["gearbox_ratio"] > 0
     assert t["tilt_deg"] == 0.0 and t["cone_deg"] == 0.0
     assert ds.yawsweep.lut.turbine == t
+
+
+def test_turbine_sources(exe, work):
+    """The files the turbine was read from, as `yawsweep turbine` lists
+    them (the project's OpenFAST deck fixture: nine files, the .fst first);
+    none for the built-in turbine; an attribute that is not such a list is
+    an error naming it."""
+    deck = os.path.join(SOURCE, "tests", "data", "parsers", "fst", "Turbine", "Turbine.fst")
+    job = os.path.join(work, "sources.yaml")
+    with open(job, "w") as f:
+        f.write(f"name: sources\nturbine: {deck}\nmodel: {{preset: paper, resolution: "
+                "{radial: 12, azimuth: 8}}\ngrid:\n  shear: [0.0, 0.2]\n  veer_deg: [0]\n"
+                "  yaw_deg: [-10, 0, 10]\n  gain: [1.0]\n")
+    ds = yawsweep.open_table(make_table(job, os.path.join(work, "sources.nc"), exe))
+    got = ds.yawsweep.sources
+    assert len(got) == 9 and got[0][1] == deck
+    for digest, path in got:
+        with open(path, "rb") as f:
+            assert hashlib.sha256(f.read()).hexdigest() == digest, path
+    listed = subprocess.run([exe, "turbine", deck, "--format", "json"], check=True,
+                            capture_output=True, text=True).stdout
+    assert [(s["sha256"], s["path"]) for s in json.loads(listed)["sources"]] == got
+    bad = ds.copy()
+    bad.attrs["turbine_sources"] = got[0][0] + " " + got[0][1] + "\n"
+    with pytest.raises(yawsweep.TableError, match="turbine_sources line 1"):
+        yawsweep.table.sources(bad)
+    bad.attrs["turbine_sources"] = got[0][0].upper() + "  x\n"
+    with pytest.raises(yawsweep.TableError, match="turbine_sources line 1"):
+        yawsweep.table.sources(bad)
+
+
+def test_builtin_turbine_has_no_sources(small_table):
+    assert yawsweep.open_table(small_table).yawsweep.sources == []

@@ -42,7 +42,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .table import (AXES, RATIOS, flag_bits, gain_relative, nominal_gain, status_codes,
+from .table import (AXES, RATIOS, flag_bits, gain_relative, nominal_gain, sources, status_codes,
                     turbine)
 
 # libcore's degree-to-radian factor (yawsweep/angle.h YS_RAD_PER_DEG: the
@@ -152,6 +152,7 @@ class Lut:
         self.job_name = str(ds.attrs.get("job_name", ""))
         self.source = ds.encoding.get("source", "<table>")
         self.turbine = turbine(ds)
+        self.sources = sources(ds)
         self._ok = self.codes["ok"]
         self._range = self.codes["value_out_of_range"]
         self._nonfinite = self.codes["value_not_finite"]
@@ -320,7 +321,8 @@ def _register_accessor():
     class YawsweepAccessor:
         """``ds.yawsweep.lookup(shear, veer, yaw, gain=None, clamp=False,
         wind_speed=None)`` on a table from open_table(); ``ds.yawsweep.lut``
-        the prepared Lut, ``ds.yawsweep.turbine`` the turbine it carries."""
+        the prepared Lut, ``ds.yawsweep.turbine`` the turbine it carries,
+        ``ds.yawsweep.sources`` the files it was read from, [(sha256, path)]."""
 
         def __init__(self, ds):
             self._ds = ds
@@ -335,6 +337,10 @@ def _register_accessor():
         @property
         def turbine(self) -> dict:
             return self.lut.turbine
+
+        @property
+        def sources(self) -> list:
+            return self.lut.sources
 
         def lookup(self, shear, veer, yaw, gain=None, clamp=False,
                    wind_speed=None) -> LookupResult:

@@ -157,6 +157,29 @@ def turbine(ds) -> dict:
     return out
 
 
+def sources(ds) -> list:
+    """The files the table's turbine was read from, [(sha256, path), ...] in
+    the order the loader read them, from the attribute turbine_sources
+    (sha256sum's format: `sha256sum -c` checks the files against it); [] for
+    the built-in turbine or a table from before they were kept. Raises
+    TableError naming the attribute and line when it is not such a list."""
+    text = ds.attrs.get("turbine_sources")
+    if text is None:
+        return []
+    where = ds.encoding.get("source", "<table>")
+    out = []
+    for i, line in enumerate(str(text).split("\n")):
+        if line == "" and i == len(str(text).split("\n")) - 1:
+            break
+        digest, sep, path = line.partition("  ")
+        if (not sep or len(digest) != 64 or any(c not in "0123456789abcdef" for c in digest)
+                or not path or any(ord(c) < 32 or ord(c) == 127 for c in path)):
+            raise TableError(f"{where}: turbine_sources line {i + 1}: needs '<64 lowercase hex "
+                             "digits of SHA-256>  <path>'")
+        out.append((digest, path))
+    return out
+
+
 def _with_wind_axis(ds, path):
     """A table of the layout before the wind-speed axis as one of one wind
     speed (its u_hub); a table that has the axis as it is."""
