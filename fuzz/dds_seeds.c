@@ -194,6 +194,20 @@ static void seeds_job(ys__cjob *j)
     exit(1);
   }
   put("fuzz_dds_job", "lead", &yawsweep_Job_desc, &js);
+  /* The same job as read from files: its turbine's sources travel too. */
+  yawsweep_SourceFile src[2];
+  memset(src, 0, sizeof(src));
+  ys__strlcpy(src[0].path, "deck/Turbine.fst", sizeof(src[0].path));
+  ys__strlcpy(src[1].path, "deck/Airfoils/Thin.dat", sizeof(src[1].path));
+  for (int i = 0; i < 64; i++) {
+    src[0].sha256[i] = "0123456789abcdef"[i % 16];
+    src[1].sha256[i] = "fedcba9876543210"[i % 16];
+  }
+  js.turbine.sources._buffer = src;
+  js.turbine.sources._length = js.turbine.sources._maximum = 2;
+  put("fuzz_dds_job", "lead-sources", &yawsweep_Job_desc, &js);
+  js.turbine.sources._buffer = NULL;
+  js.turbine.sources._length = js.turbine.sources._maximum = 0;
   ys__job_sample_release(&js);
 }
 
@@ -241,6 +255,14 @@ static void seeds_tables(ys__cjob *j)
     t.pairs = j->n_pairs;
     t.chunk_records = 65536;
     t.n_chunks = 1;
+    yawsweep_SourceFile src;
+    memset(&src, 0, sizeof(src));
+    ys__strlcpy(src.path, "deck/Turbine.fst", sizeof(src.path));
+    memset(src.sha256, 'a', 64);
+    if (k == 0) {
+      t.turbine_sources._buffer = &src;
+      t.turbine_sources._length = t.turbine_sources._maximum = 1;
+    }
     put("fuzz_dds_table", k == 0 ? "done-elsewhere" : "other-job", &yawsweep_Table_desc, &t);
   }
 }

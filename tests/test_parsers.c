@@ -636,11 +636,15 @@ static void turbine_sources_recorded(void **state)
   ys_diag_clear(&d);
   if (ys_turbine_load(FST, &a, &d) != YS_OK)
     show("fst", &d), fail();
-  static const char *const deck[] = {
-      "/Turbine.fst",          "/Turbine_ElastoDyn.dat",         "/../Shared/AeroDyn.dat",
-      "/../Shared/Airfoils/Cylinder.dat", "/../Shared/Airfoils/Thick.dat",
-      "/../Shared/Airfoils/Thin.dat",     "/../Shared/blade.dat",
-      "/Turbine_ServoDyn.dat",            "/ServoData/DISCON.IN"};
+  static const char *const deck[] = {"/Turbine.fst",
+                                     "/Turbine_ElastoDyn.dat",
+                                     "/../Shared/AeroDyn.dat",
+                                     "/../Shared/Airfoils/Cylinder.dat",
+                                     "/../Shared/Airfoils/Thick.dat",
+                                     "/../Shared/Airfoils/Thin.dat",
+                                     "/../Shared/blade.dat",
+                                     "/Turbine_ServoDyn.dat",
+                                     "/ServoData/DISCON.IN"};
   const size_t n_deck = sizeof(deck) / sizeof(deck[0]);
   assert_int_equal(a.n_sources, n_deck);
   for (size_t i = 0; i < n_deck; i++) {

@@ -376,8 +376,8 @@ static void netcdf_sources(void **state)
     int ncid;
     assert_int_equal(nc_open("t.nc", NC_WRITE, &ncid), NC_NOERR);
     assert_int_equal(nc_redef(ncid), NC_NOERR);
-    assert_int_equal(
-        nc_put_att_text(ncid, NC_GLOBAL, "turbine_sources", strlen(bad[k]), bad[k]), NC_NOERR);
+    assert_int_equal(nc_put_att_text(ncid, NC_GLOBAL, "turbine_sources", strlen(bad[k]), bad[k]),
+                     NC_NOERR);
     assert_int_equal(nc_close(ncid), NC_NOERR);
     ys_diag_clear(&d);
     assert_int_equal(ys_table_read_netcdf("t.nc", &r, &d), YS_ERR_PARSE);
@@ -758,10 +758,19 @@ int main(int argc, char **argv)
 {
 #define T(f) cmocka_unit_test_setup_teardown(f, setup_dir, teardown_dir)
   const struct CMUnitTest tests[] = {
-      T(netcdf_roundtrip),     T(netcdf_absolute_gain),    T(netcdf_ncdump),
-      T(netcdf_atomic_write),  T(netcdf_read_missing),     T(netcdf_sources),      T(csv_header_rows),
-      T(determinism_order),    T(k1_power_is_speed_cubed), T(sweep_reference_failure),
-      T(wind_speed_each_pair), T(four_axis_fixture),       T(cell_list),
+      T(netcdf_roundtrip),
+      T(netcdf_absolute_gain),
+      T(netcdf_ncdump),
+      T(netcdf_atomic_write),
+      T(netcdf_read_missing),
+      T(netcdf_sources),
+      T(csv_header_rows),
+      T(determinism_order),
+      T(k1_power_is_speed_cubed),
+      T(sweep_reference_failure),
+      T(wind_speed_each_pair),
+      T(four_axis_fixture),
+      T(cell_list),
   };
 #undef T
   return ys_test_main(tests, sizeof(tests) / sizeof(tests[0]), argc, argv);
