@@ -142,22 +142,22 @@ int ys_cli_turbine(int argc, char **argv)
   char opt_from[160];
   snprintf(opt_from, sizeof(opt_from), "the %s model's optimum (momentum theory)",
            ys_model_name(&m));
-  /* A windIO blade axis gives prebend and sweep: shown as read, never as
-   * modelled. */
+  /* The blade's curvature at the tip, where the file gave it: modelled
+   * with the full geometry (docs/model.md, "Rotor geometry"). */
   char pre_buf[sizeof(from.row[0].from) + 64], sweep_buf[sizeof(pre_buf)];
   const char *pre_from = NULL, *sweep_from = NULL;
   if (ys_turbine_origin(&from, "prebend")) {
-    snprintf(pre_buf, sizeof(pre_buf),
-             "%s (read, not modelled: the model's blade axis is straight)",
+    snprintf(pre_buf, sizeof(pre_buf), "%s (at the tip; --geometry full models it)",
              ys_turbine_origin(&from, "prebend"));
     pre_from = pre_buf;
   }
   if (ys_turbine_origin(&from, "sweep")) {
-    snprintf(sweep_buf, sizeof(sweep_buf),
-             "%s (read, not modelled: the model's blade axis is straight)",
+    snprintf(sweep_buf, sizeof(sweep_buf), "%s (at the tip; --geometry full models it)",
              ys_turbine_origin(&from, "sweep"));
     sweep_from = sweep_buf;
   }
+  const double pre_tip = t.node_prebend ? t.node_prebend[t.n_nodes - 1] : 0.0;
+  const double sweep_tip = t.node_sweep ? t.node_sweep[t.n_nodes - 1] : 0.0;
   const row rows[] = {
       {"blades", "blades B", "-", (double)t.n_blades, NULL},
       {"tip_radius", "tip radius R", "m", t.r_tip, NULL},
@@ -166,10 +166,9 @@ int ys_cli_turbine(int argc, char **argv)
       {"air_density", "air density", "kg/m^3", t.rho, NULL},
       {"tilt_deg", "shaft tilt", "deg", ys_angle_deg(t.tilt), NULL},
       {"precone_deg", "precone", "deg", ys_angle_deg(t.precone), NULL},
-      {NULL, "prebend (tip)", "m", pre_from ? t.prebend : NAN,
-       pre_from ? pre_from : "not read (the model's blade axis is straight)"},
-      {NULL, "sweep (tip)", "m", sweep_from ? t.sweep : NAN,
-       sweep_from ? sweep_from : "not read (the model's blade axis is straight)"},
+      {NULL, "prebend (tip)", "m", pre_tip, pre_from ? pre_from : "not given: a straight blade"},
+      {NULL, "sweep (tip)", "m", sweep_tip,
+       sweep_from ? sweep_from : "not given: a straight blade"},
       {"gearbox_ratio", "gearbox ratio N", "-", t.gearbox_ratio, NULL},
       {NULL, "K_0 (low-speed shaft)", "N m/(rad/s)^2", t.k0, k0_from},
       {"tsr_opt", "TSR* (design)", "-", tsr_given ? tsr_file : t.tsr_opt,

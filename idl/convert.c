@@ -56,6 +56,10 @@ int ys__job_to_sample(const ys_job *job, const char *coordinator_id, const ys__c
   YS__SEQ_REF(st->node_r, t->node_r, t->n_nodes);
   YS__SEQ_REF(st->node_chord, t->node_chord, t->n_nodes);
   YS__SEQ_REF(st->node_twist, t->node_twist, t->n_nodes);
+  if (ys_turbine_curved(t)) {
+    YS__SEQ_REF(st->node_prebend, t->node_prebend, t->n_nodes);
+    YS__SEQ_REF(st->node_sweep, t->node_sweep, t->n_nodes);
+  }
   uint32_t *np = calloc(t->n_nodes ? t->n_nodes : 1, sizeof(*np));
   yawsweep_Polar *pol = calloc(t->n_polars ? t->n_polars : 1, sizeof(*pol));
   if (np == NULL || pol == NULL) {
@@ -231,6 +235,16 @@ static int turbine_from_sample(const yawsweep_TurbineSpec *st, ys_turbine *t, ys
     t->ps_pitch[i] = st->ps_pitch._buffer[i];
   }
   ys__strlcpy(t->k0_source, st->k0_source, sizeof(t->k0_source));
+  const uint32_t ncrv = st->node_prebend._length, nswp = st->node_sweep._length;
+  if ((ncrv != 0 || nswp != 0) && (ncrv != t->n_nodes || nswp != t->n_nodes))
+    return ys_diag_set(d, YS_ERR_RANGE, "<job>", 0, "turbine.node_prebend",
+                       "%u prebend and %u sweep offsets for %zu blade nodes (none, or one of each "
+                       "a node)",
+                       (unsigned)ncrv, (unsigned)nswp, t->n_nodes);
+  for (size_t i = 0; i < t->n_nodes && ncrv != 0; i++) {
+    t->node_prebend[i] = st->node_prebend._buffer[i];
+    t->node_sweep[i] = st->node_sweep._buffer[i];
+  }
   for (size_t i = 0; i < t->n_nodes; i++) {
     t->node_r[i] = st->node_r._buffer[i];
     t->node_chord[i] = st->node_chord._buffer[i];

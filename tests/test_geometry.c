@@ -181,6 +181,174 @@ static void cone_scales(void **s)
   fixture_fini(&ff);
 }
 
+/* The built-in turbine scaled by f in the radius (hub, tip and nodes;
+ * the chords and twists stay with their nodes), given a prebend of
+ * slope m (x = m r at every node) and a sweep y0, and the tilt and cone
+ * (ElastoDyn's signs), resolved for model wm. */
+static void curved_fixture(fixture *f, which_model wm, double scale, double slope, double y0,
+                           double tilt_deg, double cone_deg, ys_geometry_kind geo)
+{
+  memset(f, 0, sizeof(*f));
+  load_turbine(T_BUILTIN, &f->t);
+  f->t.r_tip *= scale;
+  f->t.r_hub *= scale;
+  for (size_t i = 0; i < f->t.n_nodes; i++) {
+    f->t.node_r[i] *= scale;
+    f->t.node_prebend[i] = slope * f->t.node_r[i];
+    f->t.node_sweep[i] = y0;
+  }
+  f->t.tilt = tilt_deg * DEG;
+  f->t.precone = cone_deg * DEG;
+  ys_model_default(&f->m);
+  set_model(&f->m, wm);
+  f->m.n_radial = NR;
+  f->m.n_azimuth = NA;
+  f->m.geometry = geo;
+  f->m.controller = YS_CONTROLLER_REGION2;
+  ys_diag d, note;
+  if (ys_turbine_check(&f->t, "curved", &d) != YS_OK)
+    fail_msg("curved turbine: %s: %s", d.field, d.msg);
+  assert_int_equal(ys_turbine_resolve(&f->t, &f->m, &d, &note), YS_OK);
+  assert_int_equal(ys_rotor_create(&f->t, NR, NA, &f->rotor), YS_OK);
+}
+
+/* A straight blade coned upwind by k is, element for element, a blade on
+ * a flat hub whose axis leans by k: stations at r cos(k) (the radii
+ * scaled by cos(k)) with the prebend x = -tan(k) r. Same place (x_a, z_a)
+ * = (-r sin k, r cos k), same local cone, ds = dr' / cos(k) = dr, same
+ * distance from the shaft and swept radius. With constant induction (the
+ * paper's model: nothing else depends on r) the loads at a fixed rotor
+ * speed are the same to rounding, with tilt, shear and yaw. And the
+ * prebend is felt: against the straight, unconed rotor of the same radii. */
+static void prebend_is_a_cone(void **s)
+{
+  (void)s;
+  const double k = 6.0 * DEG;
+  fixture fc, fb, fs;
+  geo_fixture(&fc, M_PAPER, -5.0, -6.0, YS_GEOMETRY_FULL);
+  curved_fixture(&fb, M_PAPER, cos(k), -tan(k), 0.0, -5.0, 0.0, YS_GEOMETRY_FULL);
+  curved_fixture(&fs, M_PAPER, cos(k), 0.0, 0.0, -5.0, 0.0, YS_GEOMETRY_FULL);
+  assert_int_equal(ys_turbine_curved(&fb.t), 1);
+  /* no veer: the profile gives it over the rotor's diameter, and the two
+   * rotors' tip radii differ */
+  ys_case *cc = open_case(&fc, 0.2, 0.0), *cb = open_case(&fb, 0.2, 0.0),
+          *cs = open_case(&fs, 0.2, 0.0);
+  for (double yaw = -20.0; yaw <= 20.0; yaw += 20.0)
+    for (double omega = 0.7; omega <= 1.3; omega += 0.3) {
+      ys_state a, b, c;
+      assert_int_equal(ys_case_eval(cc, yaw * DEG, omega, &a), YS_OK);
+      assert_int_equal(ys_case_eval(cb, yaw * DEG, omega, &b), YS_OK);
+      assert_int_equal(ys_case_eval(cs, yaw * DEG, omega, &c), YS_OK);
+      ys_assert_near(b.torque, a.torque, 1e-12 * fabs(a.torque));
+      ys_assert_near(b.thrust, a.thrust, 1e-12 * fabs(a.thrust));
+      ys_assert_near(b.cp, a.cp, 1e-12 * fabs(a.cp));
+      if (!(fabs(b.torque - c.torque) > 3e-4 * fabs(c.torque)))
+        fail_msg("yaw %g, omega %g: prebent torque %.9g, straight %.9g", yaw, omega, b.torque,
+                 c.torque);
+    }
+  ys_case_destroy(cc);
+  ys_case_destroy(cb);
+  ys_case_destroy(cs);
+  fixture_fini(&fc);
+  fixture_fini(&fb);
+  fixture_fini(&fs);
+}
+
+/* Offsets without slope on a flat hub and shaft, in uniform inflow: the
+ * elements move (downwind by x0, across by y0) but lean no more, sweep no
+ * wind and feel the same wind: every model gives the straight blade's
+ * state to rounding. Under geometry flat a curved blade is the flat
+ * model's bits. */
+static void offsets_without_slope(void **s)
+{
+  (void)s;
+  static const which_model models[] = {M_DEFAULT, M_PAPER};
+  for (size_t im = 0; im < sizeof(models) / sizeof(models[0]); im++) {
+    fixture fo, fs, ff;
+    curved_fixture(&fo, models[im], 1.0, 0.0, 0.0, 0.0, 0.0, YS_GEOMETRY_FULL);
+    for (size_t i = 0; i < fo.t.n_nodes; i++)
+      fo.t.node_prebend[i] = -2.0;
+    fixture_fini(&fo);
+    memset(&fo, 0, sizeof(fo));
+    curved_fixture(&fo, models[im], 1.0, 0.0, 1.5, 0.0, 0.0, YS_GEOMETRY_FULL);
+    curved_fixture(&fs, models[im], 1.0, 0.0, 0.0, 0.0, 0.0, YS_GEOMETRY_FULL);
+    curved_fixture(&ff, models[im], 1.0, -0.05, 1.5, -6.0, -4.0, YS_GEOMETRY_FLAT);
+    assert_int_equal(ys_turbine_curved(&fo.t), 1);
+    ys_case *co = open_case(&fo, 0.0, 0.0), *cs = open_case(&fs, 0.0, 0.0);
+    for (double yaw = 0.0; yaw <= 30.0; yaw += 15.0) {
+      const ys_point a = point(co, yaw, fo.t.k0), b = point(cs, yaw, fs.t.k0);
+      ys_assert_near(a.power_ratio, b.power_ratio, 1e-10);
+      ys_assert_near(a.yawed.power, b.yawed.power, 1e-10 * b.yawed.power);
+      ys_assert_near(a.yawed.thrust, b.yawed.thrust, 1e-10 * b.yawed.thrust);
+    }
+    ys_case_destroy(co);
+    ys_case_destroy(cs);
+    /* flat: the curved, tilted, coned rotor is the straight one's bits */
+    ys_case *cf = open_case(&ff, 0.2, 10.0), *c0 = open_case(&fs, 0.2, 10.0);
+    for (double yaw = -30.0; yaw <= 30.0; yaw += 30.0) {
+      const ys_point a = point(cf, yaw, 1.1 * ff.t.k0), b = point(c0, yaw, 1.1 * fs.t.k0);
+      assert_memory_equal(&a.yawed, &b.yawed, sizeof(ys_state));
+      assert_memory_equal(&a.aligned, &b.aligned, sizeof(ys_state));
+    }
+    ys_case_destroy(cf);
+    ys_case_destroy(c0);
+    fixture_fini(&fo);
+    fixture_fini(&fs);
+    fixture_fini(&ff);
+  }
+}
+
+/* A sweep y on a coned rotor turns the rotation's wind into the blade's
+ * normal, -Omega y sin(k) (CCBlade's Vrot_x), beside the wind's U cos(k):
+ * in uniform inflow without yaw, a blade swept by y0 at wind U is the
+ * straight blade at U' = U - Omega y0 tan(k), element for element, under
+ * constant induction; the heights it moves to do not matter there. */
+static void sweep_is_a_slower_wind(void **s)
+{
+  (void)s;
+  const double k = 5.0 * DEG, y0 = 2.0, omega = 1.1;
+  /* the BEM's too: each element solves its own V_x and V_y */
+  static const which_model models[] = {M_PAPER, M_DEFAULT};
+  for (size_t im = 0; im < 2; im++) {
+    fixture fw, fs;
+    curved_fixture(&fw, models[im], 1.0, 0.0, y0, 0.0, -5.0, YS_GEOMETRY_FULL);
+    curved_fixture(&fs, models[im], 1.0, 0.0, 0.0, 0.0, -5.0, YS_GEOMETRY_FULL);
+    fs.m.u_hub = fw.m.u_hub - omega * y0 * tan(k);
+    ys_case *cw = open_case(&fw, 0.0, 0.0), *cs = open_case(&fs, 0.0, 0.0);
+    ys_state a, b;
+    assert_int_equal(ys_case_eval(cw, 0.0, omega, &a), YS_OK);
+    assert_int_equal(ys_case_eval(cs, 0.0, omega, &b), YS_OK);
+    ys_assert_near(a.torque, b.torque, 1e-9 * fabs(b.torque));
+    ys_assert_near(a.thrust, b.thrust, 1e-9 * fabs(b.thrust));
+    ys_case_destroy(cw);
+    ys_case_destroy(cs);
+    fixture_fini(&fw);
+    fixture_fini(&fs);
+  }
+}
+
+/* C_p is of the swept area pi z_a(R)^2: a cone k and a tip prebend x_R
+ * make the tip R cos(k) + x_R sin(k) from the shaft (CCBlade's rotor
+ * radius), here with k = 4 deg upwind and the tip 3.5 m upwind. */
+static void swept_radius_with_prebend(void **s)
+{
+  (void)s;
+  fixture f;
+  curved_fixture(&f, M_PAPER, 1.0, 0.0, 0.0, 0.0, -4.0, YS_GEOMETRY_FULL);
+  const double xr = -3.5;
+  for (size_t i = 0; i < f.t.n_nodes; i++)
+    f.t.node_prebend[i] = xr * pow(f.t.node_r[i] / f.t.r_tip, 2.0);
+  ys_rotor_destroy(f.rotor);
+  assert_int_equal(ys_rotor_create(&f.t, NR, NA, &f.rotor), YS_OK);
+  ys_case *c = open_case(&f, 0.0, 0.0);
+  ys_state a;
+  assert_int_equal(ys_case_eval(c, 0.0, 1.0, &a), YS_OK);
+  const double k = 4.0 * DEG, r = f.t.r_tip * cos(k) + xr * sin(k), u = f.m.u_hub;
+  ys_assert_near(a.cp, a.power / (0.5 * f.t.rho * M_PI * r * r * u * u * u), 1e-12 * a.cp);
+  ys_case_destroy(c);
+  fixture_fini(&f);
+}
+
 /* Bad geometry: a tilt or cone outside (-90, 90) deg is refused naming it. */
 static void geometry_checked(void **s)
 {
@@ -197,6 +365,19 @@ static void geometry_checked(void **s)
   t.precone = -91.0 * DEG;
   assert_int_equal(ys_turbine_check(&t, "builtin", &d), YS_ERR_RANGE);
   assert_string_equal(d.field, "precone_deg");
+  t.precone = 0.0;
+  /* A curved blade: offsets finite, within R / 4, at most 45 deg off. */
+  t.node_prebend[3] = NAN;
+  assert_int_equal(ys_turbine_check(&t, "builtin", &d), YS_ERR_NONFINITE);
+  assert_string_equal(d.field, "blade.prebend");
+  t.node_prebend[3] = 0.3 * t.r_tip;
+  assert_int_equal(ys_turbine_check(&t, "builtin", &d), YS_ERR_RANGE);
+  assert_string_equal(d.field, "blade.prebend");
+  t.node_prebend[3] = 0.0;
+  t.node_sweep[5] = 1.01 * (t.node_r[5] - t.node_r[4]);
+  assert_int_equal(ys_turbine_check(&t, "builtin", &d), YS_ERR_RANGE);
+  assert_string_equal(d.field, "blade.sweep");
+  printf("    -> %s: %s\n", d.field, d.msg);
   ys_turbine_free(&t);
   ys_model m;
   ys_model_default(&m);
@@ -211,7 +392,9 @@ static void geometry_checked(void **s)
 static const struct CMUnitTest tests[] = {
     cmocka_unit_test(flat_is_flat),           cmocka_unit_test(tilted_symmetric_in_yaw),
     cmocka_unit_test(tilt_is_a_turned_shaft), cmocka_unit_test(cone_scales),
-    cmocka_unit_test(geometry_checked),
+    cmocka_unit_test(geometry_checked),       cmocka_unit_test(prebend_is_a_cone),
+    cmocka_unit_test(offsets_without_slope),  cmocka_unit_test(swept_radius_with_prebend),
+    cmocka_unit_test(sweep_is_a_slower_wind),
 };
 
 YS_TEST_MAIN(tests)

@@ -774,8 +774,8 @@ static void windio_v1_is_the_deck(void **state)
   /* No torque gain in windIO v1: K_0 from the rotor's optimum, said so. */
   assert_int_equal(b.k0_from_tsr, 1);
   assert_non_null(strstr(b.k0_source, "turbine_v1.yaml:94"));
-  /* Read but not modelled: prebend and sweep, with where they came from. */
-  assert_true(b.prebend == 0.0 && b.sweep == 0.0);
+  /* Prebend and sweep (none here), with where they came from. */
+  assert_int_equal(ys_turbine_curved(&b), 0);
   const char *o = ys_turbine_origin(&from, "prebend");
   assert_non_null(o);
   assert_non_null(strstr(o, "components.blade.outer_shape_bem.reference_axis.x"));
@@ -805,7 +805,7 @@ static void windio_v2_is_the_deck(void **state)
   /* region2_k, generator N m per rotor rpm^2, is the deck's VS_Rgn2K. */
   assert_int_equal(b.k0_from_tsr, 0);
   assert_rel(b.k0, a.k0, 1e-12);
-  assert_true(b.prebend == -0.5);
+  assert_int_equal(ys_turbine_curved(&b), 0);
   assert_true(b.cut_out == 25.0 && b.const_power == 1);
   same_cp(&a, &b, "v2");
   /* Without a density anywhere: sea-level air, and the origin says so. */

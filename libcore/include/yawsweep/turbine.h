@@ -55,11 +55,6 @@ typedef struct ys_turbine {
   double precone;       /* rad, read but not used by the model (the paper's
                            model has no cone or tilt) */
   double tilt;          /* rad, read but not used */
-  double prebend;       /* m, the blade axis' out-of-plane offset at the tip
-                           (windIO reference_axis.x; 0 when not read); read,
-                           not modelled: the model's blade axis is straight */
-  double sweep;         /* m, in-plane offset at the tip (reference_axis.y);
-                           read, not modelled */
   /* Operating envelope, 0 where unknown (then the flags that need it are
    * never raised). Low-speed shaft, aerodynamic side. */
   double rated_power; /* W: rotor power at rated (generator input), > 0 */
@@ -97,6 +92,15 @@ typedef struct ys_turbine {
   double *node_chord; /* m, > 0 */
   double *node_twist; /* rad, positive towards feather */
   size_t *node_polar; /* index into polars */
+  /* The blade's curvature (docs/model.md, "Rotor geometry"): the offsets of
+   * its aerodynamic centre from the straight pitch axis at each node, m,
+   * linear between nodes; 0 for a straight blade. node_prebend is out of
+   * the rotor plane, positive downwind (AeroDyn BlCrvAC, windIO
+   * reference_axis.x, CCBlade precurve); node_sweep in the plane, positive
+   * opposite the direction of rotation (BlSwpAC, reference_axis.y,
+   * presweep). Allocated with the nodes (zeros). */
+  double *node_prebend;
+  double *node_sweep;
   size_t n_polars;
   ys_polar *polars;
   /* The files it was read from, in the order the loader read them (the
@@ -149,6 +153,9 @@ void ys_turbine_free(ys_turbine *t);
 
 /* Deep copy. @retval YS_OK, YS_ERR_NOMEM */
 int ys_turbine_copy(ys_turbine *dst, const ys_turbine *src);
+
+/* 1 when the blade has prebend or sweep at some node. */
+int ys_turbine_curved(const ys_turbine *t);
 
 /* Checks every field: finite, B >= 1, 0 <= r_hub < r_tip, z_hub > r_tip,
  * rho > 0, k0 > 0, nodes strictly increasing inside [r_hub, r_tip], chord > 0,

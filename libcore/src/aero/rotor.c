@@ -142,6 +142,57 @@ static void blade_at(const ys_turbine *t, double r, ys__station *s)
   s->w = s->pa == s->pb ? 0.0 : w;
 }
 
+/* An offset of the blade's axis at r (linear between nodes, held beyond
+ * the end nodes) and its slope d/dr there (the segment's; 0 beyond the
+ * ends). */
+static void offset_at(const ys_turbine *t, const double *v, double r, double *x, double *slope)
+{
+  const size_t n = t->n_nodes;
+  if (r <= t->node_r[0] || r >= t->node_r[n - 1]) {
+    *x = r <= t->node_r[0] ? v[0] : v[n - 1];
+    *slope = 0.0;
+    return;
+  }
+  size_t i = 0;
+  while (i + 2 < n && t->node_r[i + 1] <= r)
+    i++;
+  const double h = t->node_r[i + 1] - t->node_r[i];
+  *slope = (v[i + 1] - v[i]) / h;
+  *x = v[i] + (r - t->node_r[i]) * *slope;
+}
+
+/* A curved blade's stations on the full geometry (CCBlade's
+ * definecurvature, with the project's cone sign): the element at r with
+ * prebend x and sweep y sits at x_a = -r sin(c) + x cos(c) along the shaft,
+ * z_a = r cos(c) + x sin(c) from it and y_a = y across; its axis leans by
+ * the local cone c - atan(dx/dr), and dr becomes ds = dr sqrt(1 + x'^2 +
+ * y'^2) along it. */
+static int curve_stations(const ys_turbine *t, ys_rotor *rt)
+{
+  if ((rt->gst = calloc(rt->n_radial, sizeof(*rt->gst))) == NULL)
+    return YS_ERR_NOMEM;
+  const double cc = cos(rt->cone_up), sc = sin(rt->cone_up);
+  for (size_t j = 0; j < rt->n_radial; j++) {
+    const double r = rt->st[j].r;
+    double x, xs, y, ys;
+    offset_at(t, t->node_prebend, r, &x, &xs);
+    offset_at(t, t->node_sweep, r, &y, &ys);
+    ys__gstation *g = &rt->gst[j];
+    const double q = sqrt(1.0 + xs * xs);
+    g->cos_k = (cc + xs * sc) / q;
+    g->sin_k = (sc - xs * cc) / q;
+    g->za = r * cc + x * sc;
+    g->xa = -r * sc + x * cc;
+    g->ya = y;
+    g->kds = sqrt(1.0 + xs * xs + ys * ys);
+    g->vxr = -y * g->sin_k;
+  }
+  double x, xs;
+  offset_at(t, t->node_prebend, t->r_tip, &x, &xs);
+  rt->r_swept_curved = t->r_tip * cc + x * sc;
+  return YS_OK;
+}
+
 /* Stations at the given radii with the given integration weights (m). */
 static int rotor_new(const ys_turbine *t, size_t n_radial, size_t n_azimuth, const double *r,
                      const double *weight, ys_rotor **out)
@@ -201,6 +252,8 @@ static int rotor_new(const ys_turbine *t, size_t n_radial, size_t n_azimuth, con
                          pb->cl, pb->cd, pb->n, s->w) != YS_OK)
       goto err_alloc;
   }
+  if (ys_turbine_curved(t) && curve_stations(t, rt) != YS_OK)
+    goto err_alloc;
   /* theta = 0 with the blade pointing up (docs/model.md), equal spacing: the
    * trapezoid rule of a periodic integrand. */
   for (size_t k = 0; k < n_azimuth; k++) {
@@ -311,6 +364,7 @@ void ys_rotor_destroy(ys_rotor *rt)
     for (size_t j = 0; j < rt->n_radial; j++)
       ys__kpolar_free(&rt->st[j].kp);
   free(rt->st);
+  free(rt->gst);
   free(rt->radii);
   free(rt->cos_th);
   free(rt->sin_th);
@@ -345,9 +399,10 @@ void ys__rotor_geom(const ys_rotor *rt, int full, ys__geom *g)
 {
   memset(g, 0, sizeof(*g));
   g->cos_t = g->cos_k = 1.0;
-  g->on = full && (rt->tilt_up != 0.0 || rt->cone_up != 0.0);
+  g->on = full && (rt->tilt_up != 0.0 || rt->cone_up != 0.0 || rt->gst != NULL);
   if (!g->on)
     return;
+  g->st = rt->gst;
   g->cos_t = cos(rt->tilt_up);
   g->sin_t = sin(rt->tilt_up);
   g->cos_k = cos(rt->cone_up);
@@ -358,7 +413,7 @@ double ys__rotor_swept_area(const ys_rotor *rt, const ys__geom *g)
 {
   if (g == NULL || !g->on)
     return ys_rotor_area(rt);
-  const double r = rt->r_tip * g->cos_k;
+  const double r = g->st ? rt->r_swept_curved : rt->r_tip * g->cos_k;
   return M_PI * r * r;
 }
 
@@ -402,9 +457,14 @@ void ys__rotor_samples(const ys_rotor *rt, const ys_profile *p, const ys__geom *
        * shaft: r (cos(cone) e_r - sin(cone) x_s), whose height above the
        * apex is r (cos(cone) cos(theta) cos(tilt) + sin(cone) sin(tilt)). */
       const double r = rt->st[j].r;
+      const ys__gstation *c = geo && g->st ? &g->st[j] : NULL;
+      /* a curved blade's element: (y_a sin(theta) + z_a cos(theta)) cos(tilt)
+       * - x_a sin(tilt) above the apex (CCBlade's heightFromHub) */
       const double z =
-          geo ? rt->z_hub + r * (g->cos_k * rt->cos_th[k] * g->cos_t + g->sin_k * g->sin_t)
-              : rt->z_hub + r * rt->cos_th[k];
+          c ? rt->z_hub + (c->ya * rt->sin_th[k] + c->za * rt->cos_th[k]) * g->cos_t -
+                  c->xa * g->sin_t
+          : geo ? rt->z_hub + r * (g->cos_k * rt->cos_th[k] * g->cos_t + g->sin_k * g->sin_t)
+                : rt->z_hub + r * rt->cos_th[k];
       ys_profile_eval(p, rt->z_hub, rt->r_tip, z, &s[j * nt + k], &dalpha[j * nt + k]);
     }
 }
@@ -446,6 +506,7 @@ static int field_ring_geom(const ys_rotor *rt, const ys__geom *g, size_t j, cons
   const size_t nr = rt->n_radial, nt = rt->n_azimuth;
   double *ax = field + j * nt, *tg = field + nr * nt + j * nt;
   const double tilt = rt->tilt_up;
+  const double cos_k = g->st ? g->st[j].cos_k : g->cos_k, sin_k = g->st ? g->st[j].sin_k : g->sin_k;
   for (size_t k = 0; k < nt; k++) {
     const double gz = yaw + dalpha[k];
     const double a = gz * rt->sin_th[k] + tilt * rt->cos_th[k];
@@ -453,7 +514,7 @@ static int field_ring_geom(const ys_rotor *rt, const ys__geom *g, size_t j, cons
     double s1, c1, s2, c2;
     km_sincos(a, &s1, &c1);
     km_sincos(b, &s2, &c2);
-    const double vax = s[k] * (g->cos_k * c1 * c2 + g->sin_k * s1);
+    const double vax = s[k] * (cos_k * c1 * c2 + sin_k * s1);
     const double vtg = s[k] * c1 * s2;
     if (!isfinite(vax) || !isfinite(vtg))
       return YS_ERR_NONFINITE;
@@ -515,12 +576,23 @@ int ys__rotor_loads_g(const ys_rotor *rt, const ys__geom *g, const double *field
      * C_D cos(phi)] with W sin(phi) = U_ax and W cos(phi) = U_t, so no
      * trigonometry is needed beyond phi itself. */
     /* the element's distance from the shaft */
-    const double rs = geo ? s->r * g->cos_k : s->r;
+    const ys__gstation *c = geo && g->st ? &g->st[j] : NULL;
+    const double rs = c ? c->za : geo ? s->r * g->cos_k : s->r;
+    /* A swept element's normal wind from the rotation, -Omega y_a
+     * sin(cone) (CCBlade's Vrot_x), joins the wind's before the induction
+     * acts on both. */
+    double axw[YS_MAX_N_AZIMUTH];
+    const double *axj = ax + j * nt;
+    if (c && c->vxr != 0.0) {
+      for (size_t k = 0; k < nt; k++)
+        axw[k] = axj[k] + omega * c->vxr / u_hub;
+      axj = axw;
+    }
     const ys__kfrozen f = {.st = &ks,
                            .nt = nt,
                            .u = u_hub * (1.0 - a[j]),
                            .vrot = omega * rs * (ap ? 1.0 + ap[j] : 1.0),
-                           .ax = ax + j * nt,
+                           .ax = axj,
                            .tg = tg + j * nt,
                            .t = t,
                            .x = x};
@@ -530,8 +602,13 @@ int ys__rotor_loads_g(const ys_rotor *rt, const ys__geom *g, const double *field
       sum_t += t[k];
       sum_x += x[k];
     }
-    torque += s->kload * rs * sum_t;
-    thrust += geo ? s->kload * g->cos_k * sum_x : s->kload * sum_x;
+    if (c) {
+      torque += s->kload * c->kds * rs * sum_t;
+      thrust += s->kload * c->kds * c->cos_k * sum_x;
+    } else {
+      torque += s->kload * rs * sum_t;
+      thrust += geo ? s->kload * g->cos_k * sum_x : s->kload * sum_x;
+    }
     sum_a += s->r * s->dr * a[j];
     sum_w += s->r * s->dr;
   }

@@ -143,6 +143,8 @@ static int field_ring_geom(const ys_rotor *rt, const ys__geom *g, size_t j, cons
 {
   const size_t nr = rt->n_radial, nt = rt->n_azimuth;
   double *vx = field + j * nt, *vy = field + nr * nt + j * nt, *s2 = field + 2 * nr * nt + j * nt;
+  /* a curved blade's station leans by its own cone */
+  const double cos_k = g->st ? g->st[j].cos_k : g->cos_k, sin_k = g->st ? g->st[j].sin_k : g->sin_k;
   for (size_t k = 0; k < nt; k++) {
     const double gz = yaw + dalpha[k];
     double sg, cg;
@@ -150,7 +152,7 @@ static int field_ring_geom(const ys_rotor *rt, const ys__geom *g, size_t j, cons
     const double wx = u[k] * cg * g->cos_t, wy = u[k] * sg, wz = u[k] * cg * g->sin_t;
     const double wr = rt->sin_th[k] * wy + rt->cos_th[k] * wz;
     const double wt = rt->cos_th[k] * wy - rt->sin_th[k] * wz;
-    const double wn = g->cos_k * wx + g->sin_k * wr, wb = g->cos_k * wr - g->sin_k * wx;
+    const double wn = cos_k * wx + sin_k * wr, wb = cos_k * wr - sin_k * wx;
     if (!isfinite(wn) || !isfinite(wt) || !isfinite(wb))
       return YS_ERR_NONFINITE;
     vx[k] = wn;
@@ -351,11 +353,16 @@ int ys__rotor_loads_sector_g(const ys_rotor *rt, const ys__geom *g, const double
     ys__station_kernel(s, pitch, &ks);
     const size_t e0 = j * nt;
     /* the element's distance from the shaft */
-    const double rs = geo ? s->r * g->cos_k : s->r;
+    const ys__gstation *c = geo && g->st ? &g->st[j] : NULL;
+    const double rs = c ? c->za : geo ? s->r * g->cos_k : s->r;
     for (size_t k = 0; k < nt; k++) {
       w->vx[k] = u_hub * fx[e0 + k];
       w->vy[k] = omega * rs - u_hub * fy[e0 + k];
     }
+    /* A swept element's normal wind from the rotation (CCBlade's Vrot_x). */
+    if (c && c->vxr != 0.0)
+      for (size_t k = 0; k < nt; k++)
+        w->vx[k] += omega * c->vxr;
     double *phi = w->phi + e0, *a = w->a + e0, *ap = w->ap + e0;
     if (tabs || fams) {
       const ys__kring ring = {.st = &ks,
@@ -405,8 +412,14 @@ int ys__rotor_loads_sector_g(const ys_rotor *rt, const ys__geom *g, const double
       sum_t += w->t[k];
       sum_x += w->x[k];
     }
-    torque += s->kload * rs * sum_t;
-    thrust += geo ? s->kload * g->cos_k * sum_x : s->kload * sum_x;
+    if (c) {
+      /* along the curved axis, ds = kds dr; the thrust along the shaft */
+      torque += s->kload * c->kds * rs * sum_t;
+      thrust += s->kload * c->kds * c->cos_k * sum_x;
+    } else {
+      torque += s->kload * rs * sum_t;
+      thrust += geo ? s->kload * g->cos_k * sum_x : s->kload * sum_x;
+    }
     double ring_a = 0.0;
     for (size_t k = 0; k < nt; k++)
       ring_a += a[k];

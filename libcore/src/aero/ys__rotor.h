@@ -26,6 +26,21 @@ typedef struct ys__station {
   ys__kpolar kp;   /* the blended polar, as the kernels read it */
 } ys__station;
 
+/* A curved blade's station on the full geometry (docs/model.md, "Rotor
+ * geometry"; CCBlade's definecurvature): the element's place in the rotor's
+ * frame and the local cone of its axis. For a straight blade: cos_k and
+ * sin_k of the precone, za = r cos(cone), xa = -r sin(cone), ya = 0, kds 1. */
+typedef struct ys__gstation {
+  double cos_k, sin_k; /* of the local cone, tips upwind: the precone less the
+                          slope of the prebend, atan(dx/dr) */
+  double za;           /* m, from the shaft along the rotor's radial axis (CCBlade z_az) */
+  double xa;           /* m, along the shaft, downwind (x_az) */
+  double ya;           /* m, in the rotor plane, against the rotation (y_az: the sweep) */
+  double kds;          /* ds/dr, the curved axis' length per unit r */
+  double vxr;          /* -ya sin(cone): the rotation's wind along the element's
+                          normal, per unit Omega (CCBlade's Vrot_x) */
+} ys__gstation;
+
 /* The sector BEM's solution tables of every station for one pitch and one
  * set of momentum options, built on first use and kept by the rotor. */
 typedef struct ys__rotor_tables {
@@ -55,6 +70,11 @@ struct ys_rotor {
   double ps_wind[YS_PS_MAX], ps_pitch[YS_PS_MAX];
   size_t n_radial, n_azimuth;
   ys__station *st;
+  /* A curved blade (prebend or sweep): each station's place on the full
+   * geometry (NULL for a straight blade), and the swept radius there, the
+   * tip's distance from the shaft. */
+  ys__gstation *gst;
+  double r_swept_curved;
   double *radii;  /* copy of st[].r for ys_rotor_radii() */
   double *cos_th; /* cos(theta_k), n_azimuth */
   double *sin_th; /* sin(theta_k) */
@@ -72,15 +92,19 @@ void ys__station_kernel(const ys__station *s, double pitch, ys__kstation *out);
 
 /* The rotor's geometry as a case applies it (docs/model.md, "Rotor
  * geometry"): `on` when the model asks for the full geometry and the rotor
- * has a tilt or a cone; otherwise every function below takes the flat
+ * has a tilt, a cone or a curved blade; otherwise every function below takes the flat
  * rotor's path, whose bits are the flat model's. */
 typedef struct ys__geom {
   int on;
   double cos_t, sin_t; /* of the tilt, upwind end up */
   double cos_k, sin_k; /* of the cone, tips upwind */
+  /* A curved blade's stations (the rotor's gst; NULL for a straight
+   * blade, whose stations all take cos_k and sin_k above). */
+  const ys__gstation *st;
 } ys__geom;
 void ys__rotor_geom(const ys_rotor *rt, int full, ys__geom *g);
-/* The swept area: pi (R cos(cone))^2 with the geometry, pi R^2 without. */
+/* The swept area: pi (R cos(cone))^2 with the geometry (a curved blade:
+ * pi z_a(R)^2, the tip's distance from the shaft), pi R^2 without. */
 double ys__rotor_swept_area(const ys_rotor *rt, const ys__geom *g);
 
 /* The solution tables for the pitch and options: built on the first call

@@ -145,6 +145,8 @@ void ys__blade_free(ys__blade *b)
   free(b->chord);
   free(b->twist);
   free(b->afid);
+  free(b->crv);
+  free(b->swp);
   memset(b, 0, sizeof(*b));
 }
 
@@ -161,7 +163,9 @@ int ys__blade_parse(const ys__lines *l, const char *path, size_t n_af, ys__blade
   out->chord = calloc((size_t)n, sizeof(double));
   out->twist = calloc((size_t)n, sizeof(double));
   out->afid = calloc((size_t)n, sizeof(size_t));
-  if (!out->span || !out->chord || !out->twist || !out->afid) {
+  out->crv = calloc((size_t)n, sizeof(double));
+  out->swp = calloc((size_t)n, sizeof(double));
+  if (!out->span || !out->chord || !out->twist || !out->afid || !out->crv || !out->swp) {
     rc = YS_ERR_NOMEM;
     goto fail_table;
   }
@@ -230,6 +234,10 @@ int ys__blade_parse(const ys__lines *l, const char *path, size_t n_af, ys__blade
     out->chord[k] = row[B_CHORD];
     out->twist[k] = ys_angle_rad(row[B_TWIST]);
     out->afid[k] = (size_t)id - 1;
+    /* The curvature's offsets (BlCrvAng is not read: the model takes the
+     * local angle from the offsets' slope, docs/model.md). */
+    out->crv[k] = row[B_CRVAC];
+    out->swp[k] = row[B_SWPAC];
   }
   return YS_OK;
 

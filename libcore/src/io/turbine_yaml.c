@@ -799,15 +799,27 @@ static void trace(const loader *L, ys_turbine_origins *o)
     origin_text(&L->from[k], buf, sizeof(buf));
     trace_row(o, key_name[k], "%s", buf);
   }
-  /* What a windIO file gave that the model does not use. */
+  /* The blade's curvature, from the file that gave the blade: a windIO
+   * reference axis, the AeroDyn blade file's columns, or the YAML rows. */
   static const struct {
     int id;
-    const char *row;
-  } unused[] = {{W_PREBEND, "prebend"}, {W_SWEEP, "sweep"}, {W_PITCH_AXIS, "pitch_axis"}};
-  for (size_t i = 0; L->wi_path && i < sizeof(unused) / sizeof(unused[0]); i++) {
-    const ys__value *v = &L->wi.val[unused[i].id];
-    if (v->line)
-      trace_row(o, unused[i].row, "%s:%ld: %s", L->wi_path, v->line, L->wi.key[unused[i].id]);
+    const char *row, *ad_col;
+  } axis[] = {{W_PREBEND, "prebend", "BlCrvAC"},
+              {W_SWEEP, "sweep", "BlSwpAC"},
+              {W_PITCH_AXIS, "pitch_axis", NULL}};
+  const int blade_rows = L->key[K_BLADE].value != NULL;
+  const int blade_windio = !blade_rows && L->wi.n && !L->ad.blade.n;
+  for (size_t i = 0; i < sizeof(axis) / sizeof(axis[0]); i++) {
+    const ys__value *v = &L->wi.val[axis[i].id];
+    if (blade_rows && axis[i].ad_col) {
+      char buf[sizeof(o->row[0].from)];
+      origin_text(&L->from[K_BLADE], buf, sizeof(buf));
+      trace_row(o, axis[i].row, "%s (%s_m column)", buf, axis[i].row);
+    } else if (!blade_windio && L->ad.blade.n && axis[i].ad_col) {
+      trace_row(o, axis[i].row, "%s: %s", L->ad.blade_path, axis[i].ad_col);
+    } else if (L->wi_path && v->line) {
+      trace_row(o, axis[i].row, "%s:%ld: %s", L->wi_path, v->line, L->wi.key[axis[i].id]);
+    }
   }
 }
 
@@ -837,8 +849,6 @@ static int load(loader *L, ys_turbine *out)
   snprintf(t.source, sizeof(t.source), "%s", L->path);
   if ((rc = take_scalars(L, &t)) != YS_OK)
     return rc;
-  t.prebend = L->wi.val[W_PREBEND].v;
-  t.sweep = L->wi.val[W_SWEEP].v;
 
   ys_polar *pol;
   size_t n_pol;

@@ -241,12 +241,29 @@ static int inline_blade(const loader *L, ys_turbine *t)
   const yaml_node_t *list = L->key[K_BLADE].value;
   for (size_t k = 0; k < t->n_nodes; k++) {
     const yaml_node_t *row = ys__yaml_node(&L->r, list->data.sequence.items.start[k]);
-    if (row->type != YAML_SEQUENCE_NODE || ys__yaml_len(row) != 4)
-      return ys__yaml_error(
-          &L->r, YS_ERR_PARSE, row, "blade",
-          "row %zu is %s of %zu values; expected [r_m, chord_m, twist_deg, airfoil]", k + 1,
-          row->type == YAML_SEQUENCE_NODE ? "a list" : ys__yaml_kind(row),
-          row->type == YAML_SEQUENCE_NODE ? ys__yaml_len(row) : (size_t)1);
+    const size_t nv = row->type == YAML_SEQUENCE_NODE ? ys__yaml_len(row) : 0;
+    if (nv != 4 && nv != 6)
+      return ys__yaml_error(&L->r, YS_ERR_PARSE, row, "blade",
+                            "row %zu is %s of %zu values; expected [r_m, chord_m, twist_deg, "
+                            "airfoil] or [r_m, chord_m, twist_deg, airfoil, prebend_m, sweep_m]",
+                            k + 1, row->type == YAML_SEQUENCE_NODE ? "a list" : ys__yaml_kind(row),
+                            row->type == YAML_SEQUENCE_NODE ? nv : (size_t)1);
+    if (k > 0 && nv != ys__yaml_len(ys__yaml_node(&L->r, list->data.sequence.items.start[0])))
+      return ys__yaml_error(&L->r, YS_ERR_PARSE, row, "blade",
+                            "row %zu has %zu values, the first row %zu: every row gives the same",
+                            k + 1, nv,
+                            ys__yaml_len(ys__yaml_node(&L->r, list->data.sequence.items.start[0])));
+    if (nv == 6) {
+      static const char *const cf[2] = {"blade.prebend", "blade.sweep"};
+      for (int c = 0; c < 2; c++) {
+        double x;
+        if ((rc =
+                 ys__yaml_number(&L->r, ys__yaml_node(&L->r, row->data.sequence.items.start[4 + c]),
+                                 cf[c], &x)) != YS_OK)
+          return rc;
+        (c == 0 ? t->node_prebend : t->node_sweep)[k] = x;
+      }
+    }
     double v[3];
     for (int c = 0; c < 3; c++)
       if ((rc = ys__yaml_number(&L->r, ys__yaml_node(&L->r, row->data.sequence.items.start[c]),
@@ -311,6 +328,8 @@ int ys__ty_take_blade(loader *L, ys_turbine *t, ys_polar *pol, size_t n_pol)
       t->node_chord[k] = L->wi.chord[k];
       t->node_twist[k] = L->wi.twist[k];
       t->node_polar[k] = L->wi.polar[k];
+      t->node_prebend[k] = L->wi.prebend[k];
+      t->node_sweep[k] = L->wi.sweep[k];
     }
     L->from[K_BLADE] = (origin){L->wi_path, L->wi.blade_line,
                                 L->wi.version == 2 ? "components.blade.outer_shape"
@@ -323,6 +342,8 @@ int ys__ty_take_blade(loader *L, ys_turbine *t, ys_polar *pol, size_t n_pol)
     t->node_chord[k] = b->chord[k];
     t->node_twist[k] = b->twist[k];
     t->node_polar[k] = b->afid[k];
+    t->node_prebend[k] = b->crv[k];
+    t->node_sweep[k] = b->swp[k];
   }
   L->from[K_BLADE] = (origin){L->ad.blade_path, 0, "blade"};
   return YS_OK;

@@ -604,13 +604,15 @@ static int read_blade(wr *R, const yaml_node_t *root)
     }
 
   /* The nodes: the union of the grids. */
-  if ((u = malloc((chord.n + twist.n + st.n) * sizeof(double))) == NULL) {
+  if ((u = malloc((chord.n + twist.n + x.n + y.n + st.n) * sizeof(double))) == NULL) {
     rc = YS_ERR_NOMEM;
     goto done;
   }
   size_t nu = 0;
   add_grid(u, &nu, &chord);
   add_grid(u, &nu, &twist);
+  add_grid(u, &nu, &x);
+  add_grid(u, &nu, &y);
   for (size_t i = 0; i < st.n; i++)
     u[nu++] = st.pos[i];
   qsort(u, nu, sizeof(double), cmp_double);
@@ -622,9 +624,11 @@ static int read_blade(wr *R, const yaml_node_t *root)
   w->chord = calloc(n, sizeof(double));
   w->twist = calloc(n, sizeof(double));
   w->polar = calloc(n, sizeof(size_t));
+  w->prebend = calloc(n, sizeof(double));
+  w->sweep = calloc(n, sizeof(double));
   /* At most one polar a station and one blend a node. */
   w->af = calloc(st.n + n, sizeof(ys_polar));
-  if (!w->span || !w->chord || !w->twist || !w->polar || !w->af) {
+  if (!w->span || !w->chord || !w->twist || !w->polar || !w->prebend || !w->sweep || !w->af) {
     rc = YS_ERR_NOMEM;
     goto done;
   }
@@ -633,6 +637,8 @@ static int read_blade(wr *R, const yaml_node_t *root)
     w->span[i] = interp(&z, u[i]);
     w->chord[i] = interp(&chord, u[i]);
     w->twist[i] = interp(&twist, u[i]);
+    w->prebend[i] = x.n ? interp(&x, u[i]) : 0.0;
+    w->sweep[i] = y.n ? interp(&y, u[i]) : 0.0;
     if (i > 0 && !(w->span[i] > w->span[i - 1])) {
       rc = ys_diag_set(R->r.d, YS_ERR_RANGE, R->r.path, z.values_line,
                        v2 ? "components.blade.reference_axis.z.values"
@@ -763,6 +769,8 @@ void ys__windio_free(ys__windio *w)
   free(w->span);
   free(w->chord);
   free(w->twist);
+  free(w->prebend);
+  free(w->sweep);
   free(w->polar);
   for (size_t i = 0; w->af && i < w->n_af; i++)
     ys_polar_free(&w->af[i]);

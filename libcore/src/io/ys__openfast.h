@@ -89,6 +89,8 @@ typedef struct ys__blade {
   double *chord; /* m, > 0 */
   double *twist; /* rad */
   size_t *afid;  /* 0-based index into the airfoil list */
+  double *crv;   /* m, BlCrvAC: out of plane, positive downwind */
+  double *swp;   /* m, BlSwpAC: in plane, positive opposite the rotation */
 } ys__blade;
 
 /* Reads exactly NumBlNds rows after the two header lines; `n_af` is the

@@ -45,11 +45,12 @@ typedef struct ys__windio {
   int version; /* 1 or 2 */
   ys__value val[W_COUNT];
   const char *key[W_COUNT]; /* the windIO path of each value */
-  /* The blade at n nodes (the union of the chord, twist and airfoil
-   * grids): span along z from the blade root, m; chord, m; twist, rad;
+  /* The blade at n nodes (the union of the chord, twist, airfoil and
+   * reference-axis x and y grids): span along z from the blade root, m; chord, m; twist, rad;
    * polar, an index into af. */
   size_t n;
   double *span, *chord, *twist;
+  double *prebend, *sweep; /* m, reference_axis.x and .y (0 when not given) */
   size_t *polar;
   long blade_line; /* the line of the blade's outer shape */
   /* The polars the blade uses: one per airfoil named (the polar chosen by

@@ -21,14 +21,19 @@ int ys_turbine_alloc(ys_turbine *t, size_t n_nodes, size_t n_polars)
   t->node_chord = calloc(n_nodes, sizeof(double));
   t->node_twist = calloc(n_nodes, sizeof(double));
   t->node_polar = calloc(n_nodes, sizeof(size_t));
+  t->node_prebend = calloc(n_nodes, sizeof(double));
+  t->node_sweep = calloc(n_nodes, sizeof(double));
   t->polars = calloc(n_polars, sizeof(ys_polar));
-  if (!t->node_r || !t->node_chord || !t->node_twist || !t->node_polar || !t->polars) {
+  if (!t->node_r || !t->node_chord || !t->node_twist || !t->node_polar || !t->node_prebend ||
+      !t->node_sweep || !t->polars) {
     free(t->node_r);
     free(t->node_chord);
     free(t->node_twist);
     free(t->node_polar);
+    free(t->node_prebend);
+    free(t->node_sweep);
     free(t->polars);
-    t->node_r = t->node_chord = t->node_twist = NULL;
+    t->node_r = t->node_chord = t->node_twist = t->node_prebend = t->node_sweep = NULL;
     t->node_polar = NULL;
     t->polars = NULL;
     return YS_ERR_NOMEM;
@@ -46,6 +51,8 @@ void ys_turbine_free(ys_turbine *t)
   free(t->node_chord);
   free(t->node_twist);
   free(t->node_polar);
+  free(t->node_prebend);
+  free(t->node_sweep);
   if (t->polars)
     for (size_t i = 0; i < t->n_polars; i++)
       ys_polar_free(&t->polars[i]);
@@ -57,7 +64,7 @@ void ys_turbine_free(ys_turbine *t)
 int ys_turbine_copy(ys_turbine *dst, const ys_turbine *src)
 {
   *dst = *src;
-  dst->node_r = dst->node_chord = dst->node_twist = NULL;
+  dst->node_r = dst->node_chord = dst->node_twist = dst->node_prebend = dst->node_sweep = NULL;
   dst->node_polar = NULL;
   dst->polars = NULL;
   dst->n_nodes = dst->n_polars = 0;
@@ -78,6 +85,10 @@ int ys_turbine_copy(ys_turbine *dst, const ys_turbine *src)
   memcpy(dst->node_chord, src->node_chord, src->n_nodes * sizeof(double));
   memcpy(dst->node_twist, src->node_twist, src->n_nodes * sizeof(double));
   memcpy(dst->node_polar, src->node_polar, src->n_nodes * sizeof(size_t));
+  if (src->node_prebend)
+    memcpy(dst->node_prebend, src->node_prebend, src->n_nodes * sizeof(double));
+  if (src->node_sweep)
+    memcpy(dst->node_sweep, src->node_sweep, src->n_nodes * sizeof(double));
   for (size_t i = 0; i < src->n_polars; i++) {
     if ((rc = ys_polar_copy(&dst->polars[i], &src->polars[i])) != YS_OK) {
       ys_turbine_free(dst);
@@ -149,6 +160,29 @@ static int check_blade(const ys_turbine *t, const char *where, ys_diag *d)
       return ys_diag_set(d, YS_ERR_RANGE, where, 0, "blade.airfoil",
                          "blade node %zu names airfoil %zu of %zu", i + 1, t->node_polar[i] + 1,
                          t->n_polars);
+    /* The curvature: offsets within a quarter of the radius, and the axis
+     * at most 45 deg from the straight one between two nodes. */
+    const double off[2] = {t->node_prebend ? t->node_prebend[i] : 0.0,
+                           t->node_sweep ? t->node_sweep[i] : 0.0};
+    static const char *const off_field[2] = {"blade.prebend", "blade.sweep"};
+    for (int q = 0; q < 2; q++) {
+      if (!isfinite(off[q]))
+        return ys_diag_set(d, YS_ERR_NONFINITE, where, 0, off_field[q],
+                           "blade node %zu: the offset is not finite", i + 1);
+      if (!(fabs(off[q]) <= 0.25 * t->r_tip))
+        return ys_diag_set(d, YS_ERR_RANGE, where, 0, off_field[q],
+                           "blade node %zu: offset %g m is more than a quarter of the tip "
+                           "radius %g m",
+                           i + 1, off[q], t->r_tip);
+      if (i > 0) {
+        const double prev = q == 0 ? t->node_prebend[i - 1] : t->node_sweep[i - 1];
+        if (fabs(off[q] - prev) > r - t->node_r[i - 1])
+          return ys_diag_set(d, YS_ERR_RANGE, where, 0, off_field[q],
+                             "blade nodes %zu to %zu: the offset changes by %g m over %g m of "
+                             "span, more than 45 deg from the pitch axis",
+                             i, i + 1, off[q] - prev, r - t->node_r[i - 1]);
+      }
+    }
   }
   /* Blade data that stop well short of the tip would be held constant out to
    * R and give a wrong rotor without any error. */
@@ -311,6 +345,15 @@ double ys_controller_region3_torque(const ys_controller *c)
 }
 
 /* FNV-1a over the bytes of each value, in a fixed order. */
+int ys_turbine_curved(const ys_turbine *t)
+{
+  for (size_t i = 0; i < t->n_nodes; i++)
+    if ((t->node_prebend && t->node_prebend[i] != 0.0) ||
+        (t->node_sweep && t->node_sweep[i] != 0.0))
+      return 1;
+  return 0;
+}
+
 uint64_t ys_turbine_hash(const ys_turbine *t)
 {
   uint64_t h = YS__FNV_OFFSET;
@@ -333,6 +376,11 @@ uint64_t ys_turbine_hash(const ys_turbine *t)
     h = ys__fnv1a(h, &t->node_chord[i], sizeof(double));
     h = ys__fnv1a(h, &t->node_twist[i], sizeof(double));
     h = ys__fnv1a(h, &pi, sizeof(pi));
+  }
+  /* A curved blade's offsets (a straight one's hash is as before them). */
+  if (ys_turbine_curved(t)) {
+    h = ys__fnv1a(h, t->node_prebend, t->n_nodes * sizeof(double));
+    h = ys__fnv1a(h, t->node_sweep, t->n_nodes * sizeof(double));
   }
   for (size_t i = 0; i < t->n_polars; i++) {
     const ys_polar *p = &t->polars[i];

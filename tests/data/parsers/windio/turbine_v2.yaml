@@ -17,7 +17,7 @@ components:
         reference_axis:
             x:
                 grid: [0.0, 1.0]
-                values: [0.0, -0.5]
+                values: [0.0, 0.0]
             y:
                 grid: [0.0, 1.0]
                 values: [0.0, 0.0]
