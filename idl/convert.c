@@ -59,6 +59,8 @@ int ys__job_to_sample(const ys_job *job, const char *coordinator_id, const ys__c
   if (ys_turbine_curved(t)) {
     YS__SEQ_REF(st->node_prebend, t->node_prebend, t->n_nodes);
     YS__SEQ_REF(st->node_sweep, t->node_sweep, t->n_nodes);
+    if (t->node_crvang)
+      YS__SEQ_REF(st->node_crvang, t->node_crvang, t->n_nodes);
   }
   uint32_t *np = calloc(t->n_nodes ? t->n_nodes : 1, sizeof(*np));
   yawsweep_Polar *pol = calloc(t->n_polars ? t->n_polars : 1, sizeof(*pol));
@@ -244,6 +246,17 @@ static int turbine_from_sample(const yawsweep_TurbineSpec *st, ys_turbine *t, ys
   for (size_t i = 0; i < t->n_nodes && ncrv != 0; i++) {
     t->node_prebend[i] = st->node_prebend._buffer[i];
     t->node_sweep[i] = st->node_sweep._buffer[i];
+  }
+  const uint32_t nang = st->node_crvang._length;
+  if (nang != 0 && (nang != t->n_nodes || ncrv == 0))
+    return ys_diag_set(d, YS_ERR_RANGE, "<job>", 0, "turbine.node_crvang",
+                       "%u curvature angles for %zu blade nodes and %u offsets (none, or one a "
+                       "node with the offsets)",
+                       (unsigned)nang, t->n_nodes, (unsigned)ncrv);
+  if (nang != 0) {
+    if ((t->node_crvang = malloc(nang * sizeof(double))) == NULL)
+      return nomem(YS_ERR_NOMEM, d);
+    memcpy(t->node_crvang, st->node_crvang._buffer, nang * sizeof(double));
   }
   for (size_t i = 0; i < t->n_nodes; i++) {
     t->node_r[i] = st->node_r._buffer[i];

@@ -954,6 +954,96 @@ static void windio_blend_between_airfoils(void **state)
   ys_turbine_free(&b);
 }
 
+/* A curved blade from each kind of file: the AeroDyn blade file's BlCrvAC
+ * and BlSwpAC columns, a windIO reference axis' x and y (on the node grid),
+ * the YAML rows' fifth and sixth values; the deck and the windIO file of
+ * the same curved blade give the same C_p, which the curvature moves. */
+static void curved_blade_read(void **state)
+{
+  const scratch *s = *state;
+  /* the deck: x = -0.5 m z / 38 m out of plane, y = 0.1 m z / 38 m */
+  static const double span[6] = {0.0, 4.0, 10.0, 20.0, 30.0, 37.9999};
+  for (int k = 0; k < 6; k++) {
+    char v[32];
+    snprintf(v, sizeof(v), "%.17g", -0.5 * span[k] / 38.0);
+    set_token(in(s, BL), 7 + k, 2, v);
+    snprintf(v, sizeof(v), "%.17g", 0.1 * span[k] / 38.0);
+    set_token(in(s, BL), 7 + k, 3, v);
+    /* a consistent file: BlCrvAng is the prebend's slope */
+    snprintf(v, sizeof(v), "%.17g", atan(-0.5 / 38.0) * 180.0 / M_PI);
+    set_token(in(s, BL), 7 + k, 4, v);
+  }
+  ys_turbine a = {0}, b = {0}, c = {0}, straight = {0};
+  load_ok(in(s, "turbine.yaml"), &a);
+  assert_int_equal(ys_turbine_curved(&a), 1);
+  for (size_t k = 0; k < a.n_nodes; k++) {
+    ys_assert_near(a.node_prebend[k], -0.5 * span[k] / 38.0, 1e-15);
+    ys_assert_near(a.node_sweep[k], 0.1 * span[k] / 38.0, 1e-15);
+  }
+  /* windIO v1 with the same axis */
+  edit_copy(s, WINDIO_V1, "curved1.yaml",
+            "x:\n                    grid: [0.0, 1.0]\n                    values: [0.0, 0.0]",
+            "x:\n                    grid: [0.0, 1.0]\n                    values: [0.0, -0.5]");
+  edit_copy(s, in(s, "curved1.yaml"), "curved.yaml",
+            "y:\n                    grid: [0.0, 1.0]\n                    values: [0.0, 0.0]",
+            "y:\n                    grid: [0.0, 1.0]\n                    values: [0.0, 0.1]");
+  ys_turbine_origins from;
+  ys_diag d;
+  ys_diag_clear(&d);
+  if (ys_turbine_load_traced(in(s, "curved.yaml"), &b, &from, &d) != YS_OK)
+    show("curved windIO", &d), fail();
+  assert_int_equal(b.n_nodes, a.n_nodes);
+  for (size_t k = 0; k < b.n_nodes; k++) {
+    const double z = b.node_r[k] - b.r_hub;
+    ys_assert_near(b.node_prebend[k], -0.5 * z / 38.0, 1e-14);
+    ys_assert_near(b.node_sweep[k], 0.1 * z / 38.0, 1e-14);
+  }
+  assert_non_null(strstr(ys_turbine_origin(&from, "prebend"), "reference_axis.x"));
+  /* The same lean; the loads run along the straight span in AeroDyn's
+   * rule and along the curved axis in CCBlade's (windIO), which is
+   * sqrt(1 + x'^2 + y'^2) - 1 = 9.0e-5 longer here. */
+  assert_non_null(a.node_crvang);
+  assert_null(b.node_crvang);
+  ys_model m;
+  ys_model_default(&m);
+  double cp_a, cp_b;
+  assert_int_equal(ys_turbine_cp_at(&a, &m, 7.5, &cp_a), YS_OK);
+  assert_int_equal(ys_turbine_cp_at(&b, &m, 7.5, &cp_b), YS_OK);
+  print_message("curved: C_p at TSR 7.5: deck %.9f, windIO %.9f (%.2e)\n", cp_a, cp_b,
+                cp_b / cp_a - 1.0);
+  const double dl = sqrt(1.0 + pow(0.5 / 38.0, 2) + pow(0.1 / 38.0, 2)) - 1.0;
+  assert_true(cp_b > cp_a && cp_b / cp_a - 1.0 < 1.5 * dl && cp_b / cp_a - 1.0 > 0.5 * dl);
+  /* without the angle, the deck takes CCBlade's rule: the windIO file's C_p */
+  free(a.node_crvang);
+  a.node_crvang = NULL;
+  same_cp(&a, &b, "curved");
+  /* and the curvature is felt: against the straight deck */
+  assert_int_equal(ys_turbine_load(FST, &straight, &d), YS_OK);
+  double cp_c, cp_s;
+  assert_int_equal(ys_turbine_cp_at(&a, &m, 7.5, &cp_c), YS_OK);
+  assert_int_equal(ys_turbine_cp_at(&straight, &m, 7.5, &cp_s), YS_OK);
+  print_message("C_p at TSR 7.5: curved %.9f, straight %.9f (%.2e)\n", cp_c, cp_s,
+                cp_c / cp_s - 1.0);
+  assert_true(fabs(cp_c / cp_s - 1.0) > 1e-4);
+  /* YAML rows of six: r, chord, twist, airfoil, prebend, sweep */
+  copy_file(FIXTURES "/flat.dat", in(s, "flat.dat"));
+  copy_file(FIXTURES "/round.dat", in(s, "round.dat"));
+  edit_copy(s, FIXTURES "/inline.yaml", "rows6.yaml",
+            "  - [2.0, 2.5, 10.0, round]\n  - [20.0, 2.0, 5.0, 2]\n  - [40.0, 1.0, 0.0, \"flat\"]",
+            "  - [2.0, 2.5, 10.0, round, 0.0, 0.0]\n  - [20.0, 2.0, 5.0, 2, -0.4, 0.1]\n"
+            "  - [40.0, 1.0, 0.0, \"flat\", -1.2, 0.0]");
+  load_ok(in(s, "rows6.yaml"), &c);
+  assert_true(c.node_prebend[1] == -0.4 && c.node_prebend[2] == -1.2 && c.node_sweep[1] == 0.1);
+  ys_turbine_free(&c);
+  edit_copy(s, FIXTURES "/inline.yaml", "rows5.yaml", "  - [20.0, 2.0, 5.0, 2]",
+            "  - [20.0, 2.0, 5.0, 2, -0.4, 0.0]");
+  CHECK_DIAG(load(in(s, "rows5.yaml"), &c, &d), &d, YS_ERR_PARSE, in(s, "rows5.yaml"), 20, "blade");
+  assert_msg_has(&d, "every row gives the same");
+  ys_turbine_free(&a);
+  ys_turbine_free(&b);
+  ys_turbine_free(&straight);
+}
+
 /* discon: or servodyn: naming a file with none of their keys (the shape of
  * /etc/passwd): refused, naming the file and the YAML line. */
 static void controller_file_not_a_controller(void **state)
@@ -1161,6 +1251,7 @@ static const struct CMUnitTest tests[] = {
     SCRATCH(windio_key_with_overrides),
     SCRATCH(windio_malformed),
     SCRATCH(windio_blend_between_airfoils),
+    DECK(curved_blade_read),
     SCRATCH(fst_key_with_overrides),
     SCRATCH(fst_default_unresolved),
     SCRATCH(fst_missing_file),

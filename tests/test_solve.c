@@ -75,13 +75,20 @@ static void convergence_nrel(void **s)
  * within 0.01 of the 0.48 that published BEM codes give, for the
  * axisymmetric BEM and for the sector BEM (the same thing on an aligned,
  * uniform rotor). Evaluated as those codes do (loads at the blade nodes,
- * trapezoid with zero load at hub and tip); the converged midpoint value is
- * printed for the README. */
+ * trapezoid with zero load at hub and tip) and on their blade: the
+ * aerodynamic-centre offsets of the AeroDyn file (BlCrvAC, BlSwpAC, up to
+ * 0.57 m), which those codes leave out, are set to 0 here (the full
+ * geometry models them: they add 0.4-0.6 % to C_p, mostly the rotation's
+ * normal wind on the swept, coned elements); the converged midpoint value
+ * is printed for the README. */
 static void cp_bem_nrel(void **s)
 {
   (void)s;
   ys_turbine t;
   load_turbine(T_NREL, &t);
+  assert_int_equal(ys_turbine_curved(&t), 1);
+  for (size_t i = 0; i < t.n_nodes; i++)
+    t.node_prebend[i] = t.node_sweep[i] = t.node_crvang[i] = 0.0;
   const ys_induction_kind kinds[] = {YS_INDUCTION_BEM, YS_INDUCTION_SECTOR};
   for (size_t ik = 0; ik < 2; ik++) {
     ys_model m;

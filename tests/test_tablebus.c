@@ -567,6 +567,11 @@ static void job_sample_wind_speed(void **state)
   ys_diag_clear(&d);
   assert_int_equal(ys__cut_make(&job, 1, 0, &cut, &d), YS_OK);
   assert_int_equal(cut.n_pairs, 12);
+  /* a curved blade travels with its offsets */
+  for (size_t i = 0; i < job.turbine.n_nodes; i++) {
+    job.turbine.node_prebend[i] = -0.02 * job.turbine.node_r[i];
+    job.turbine.node_sweep[i] = 0.3;
+  }
   yawsweep_Job s;
   assert_int_equal(ys__job_to_sample(&job, "c", &cut, &s), YS_OK);
   assert_int_equal(s.protocol, yawsweep_PROTOCOL_VERSION);
@@ -579,6 +584,11 @@ static void job_sample_wind_speed(void **state)
   /* The turbine's sources travel with the job, checked on arrival. */
   assert_int_equal(back.turbine.n_sources, 2);
   assert_memory_equal(back.turbine.sources, job.turbine.sources, 2 * sizeof(ys_source));
+  assert_int_equal(ys_turbine_curved(&back.turbine), 1);
+  assert_memory_equal(back.turbine.node_prebend, job.turbine.node_prebend,
+                      job.turbine.n_nodes * sizeof(double));
+  assert_memory_equal(back.turbine.node_sweep, job.turbine.node_sweep,
+                      job.turbine.n_nodes * sizeof(double));
   ys_job_free(&back);
   s.turbine.sources._buffer[1].sha256[63] = 'g';
   ys_diag_clear(&d);

@@ -101,6 +101,13 @@ typedef struct ys_turbine {
    * presweep). Allocated with the nodes (zeros). */
   double *node_prebend;
   double *node_sweep;
+  /* The local curvature angle the file states at each node, rad, positive
+   * with the tip downwind (AeroDyn BlCrvAng): NULL for the rule of CCBlade
+   * (windIO, the YAML rows), where the element's lean follows the
+   * prebend's slope and the loads run along the curved axis; given, the
+   * lean is this angle and the loads run along the straight span, as
+   * AeroDyn has them. */
+  double *node_crvang;
   size_t n_polars;
   ys_polar *polars;
   /* The files it was read from, in the order the loader read them (the
@@ -154,7 +161,7 @@ void ys_turbine_free(ys_turbine *t);
 /* Deep copy. @retval YS_OK, YS_ERR_NOMEM */
 int ys_turbine_copy(ys_turbine *dst, const ys_turbine *src);
 
-/* 1 when the blade has prebend or sweep at some node. */
+/* 1 when the blade has prebend, sweep or a curvature angle at some node. */
 int ys_turbine_curved(const ys_turbine *t);
 
 /* Checks every field: finite, B >= 1, 0 <= r_hub < r_tip, z_hub > r_tip,

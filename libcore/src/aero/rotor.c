@@ -166,7 +166,8 @@ static void offset_at(const ys_turbine *t, const double *v, double r, double *x,
  * prebend x and sweep y sits at x_a = -r sin(c) + x cos(c) along the shaft,
  * z_a = r cos(c) + x sin(c) from it and y_a = y across; its axis leans by
  * the local cone c - atan(dx/dr), and dr becomes ds = dr sqrt(1 + x'^2 +
- * y'^2) along it. */
+ * y'^2) along it. An AeroDyn blade states its lean (BlCrvAng): then the
+ * local cone is c - BlCrvAng and the loads keep dr, as AeroDyn has them. */
 static int curve_stations(const ys_turbine *t, ys_rotor *rt)
 {
   if ((rt->gst = calloc(rt->n_radial, sizeof(*rt->gst))) == NULL)
@@ -178,13 +179,23 @@ static int curve_stations(const ys_turbine *t, ys_rotor *rt)
     offset_at(t, t->node_prebend, r, &x, &xs);
     offset_at(t, t->node_sweep, r, &y, &ys);
     ys__gstation *g = &rt->gst[j];
-    const double q = sqrt(1.0 + xs * xs);
-    g->cos_k = (cc + xs * sc) / q;
-    g->sin_k = (sc - xs * cc) / q;
     g->za = r * cc + x * sc;
     g->xa = -r * sc + x * cc;
     g->ya = y;
-    g->kds = sqrt(1.0 + xs * xs + ys * ys);
+    if (t->node_crvang) {
+      /* AeroDyn's rule: the file's curvature angle leans the element, and
+       * the loads run along the straight span */
+      double a, as;
+      offset_at(t, t->node_crvang, r, &a, &as);
+      g->cos_k = cos(rt->cone_up - a);
+      g->sin_k = sin(rt->cone_up - a);
+      g->kds = 1.0;
+    } else {
+      const double q = sqrt(1.0 + xs * xs);
+      g->cos_k = (cc + xs * sc) / q;
+      g->sin_k = (sc - xs * cc) / q;
+      g->kds = sqrt(1.0 + xs * xs + ys * ys);
+    }
     g->vxr = -y * g->sin_k;
   }
   double x, xs;

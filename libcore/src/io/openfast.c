@@ -147,6 +147,7 @@ void ys__blade_free(ys__blade *b)
   free(b->afid);
   free(b->crv);
   free(b->swp);
+  free(b->crvang);
   memset(b, 0, sizeof(*b));
 }
 
@@ -165,7 +166,9 @@ int ys__blade_parse(const ys__lines *l, const char *path, size_t n_af, ys__blade
   out->afid = calloc((size_t)n, sizeof(size_t));
   out->crv = calloc((size_t)n, sizeof(double));
   out->swp = calloc((size_t)n, sizeof(double));
-  if (!out->span || !out->chord || !out->twist || !out->afid || !out->crv || !out->swp) {
+  out->crvang = calloc((size_t)n, sizeof(double));
+  if (!out->span || !out->chord || !out->twist || !out->afid || !out->crv || !out->swp ||
+      !out->crvang) {
     rc = YS_ERR_NOMEM;
     goto fail_table;
   }
@@ -238,6 +241,7 @@ int ys__blade_parse(const ys__lines *l, const char *path, size_t n_af, ys__blade
      * local angle from the offsets' slope, docs/model.md). */
     out->crv[k] = row[B_CRVAC];
     out->swp[k] = row[B_SWPAC];
+    out->crvang[k] = ys_angle_rad(row[B_CRVANG]);
   }
   return YS_OK;
 

@@ -345,6 +345,10 @@ int ys__ty_take_blade(loader *L, ys_turbine *t, ys_polar *pol, size_t n_pol)
     t->node_prebend[k] = b->crv[k];
     t->node_sweep[k] = b->swp[k];
   }
+  /* AeroDyn's rule: the file's curvature angle leans each node. */
+  if ((t->node_crvang = malloc(n * sizeof(double))) == NULL)
+    return YS_ERR_NOMEM;
+  memcpy(t->node_crvang, b->crvang, n * sizeof(double));
   L->from[K_BLADE] = (origin){L->ad.blade_path, 0, "blade"};
   return YS_OK;
 }

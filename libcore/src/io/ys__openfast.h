@@ -85,12 +85,13 @@ int ys__polar_check_span(const ys_polar *p, const char *file, long line_first, l
  * BlTwist (rad) and BlAFID (0-based here) at n nodes. */
 typedef struct ys__blade {
   size_t n;
-  double *span;  /* m, >= 0, strictly increasing */
-  double *chord; /* m, > 0 */
-  double *twist; /* rad */
-  size_t *afid;  /* 0-based index into the airfoil list */
-  double *crv;   /* m, BlCrvAC: out of plane, positive downwind */
-  double *swp;   /* m, BlSwpAC: in plane, positive opposite the rotation */
+  double *span;   /* m, >= 0, strictly increasing */
+  double *chord;  /* m, > 0 */
+  double *twist;  /* rad */
+  size_t *afid;   /* 0-based index into the airfoil list */
+  double *crv;    /* m, BlCrvAC: out of plane, positive downwind */
+  double *swp;    /* m, BlSwpAC: in plane, positive opposite the rotation */
+  double *crvang; /* rad, BlCrvAng */
 } ys__blade;
 
 /* Reads exactly NumBlNds rows after the two header lines; `n_af` is the

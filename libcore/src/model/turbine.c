@@ -53,6 +53,7 @@ void ys_turbine_free(ys_turbine *t)
   free(t->node_polar);
   free(t->node_prebend);
   free(t->node_sweep);
+  free(t->node_crvang);
   if (t->polars)
     for (size_t i = 0; i < t->n_polars; i++)
       ys_polar_free(&t->polars[i]);
@@ -65,6 +66,7 @@ int ys_turbine_copy(ys_turbine *dst, const ys_turbine *src)
 {
   *dst = *src;
   dst->node_r = dst->node_chord = dst->node_twist = dst->node_prebend = dst->node_sweep = NULL;
+  dst->node_crvang = NULL;
   dst->node_polar = NULL;
   dst->polars = NULL;
   dst->n_nodes = dst->n_polars = 0;
@@ -89,6 +91,13 @@ int ys_turbine_copy(ys_turbine *dst, const ys_turbine *src)
     memcpy(dst->node_prebend, src->node_prebend, src->n_nodes * sizeof(double));
   if (src->node_sweep)
     memcpy(dst->node_sweep, src->node_sweep, src->n_nodes * sizeof(double));
+  if (src->node_crvang) {
+    if ((dst->node_crvang = malloc(src->n_nodes * sizeof(double))) == NULL) {
+      ys_turbine_free(dst);
+      return YS_ERR_NOMEM;
+    }
+    memcpy(dst->node_crvang, src->node_crvang, src->n_nodes * sizeof(double));
+  }
   for (size_t i = 0; i < src->n_polars; i++) {
     if ((rc = ys_polar_copy(&dst->polars[i], &src->polars[i])) != YS_OK) {
       ys_turbine_free(dst);
@@ -165,6 +174,11 @@ static int check_blade(const ys_turbine *t, const char *where, ys_diag *d)
     const double off[2] = {t->node_prebend ? t->node_prebend[i] : 0.0,
                            t->node_sweep ? t->node_sweep[i] : 0.0};
     static const char *const off_field[2] = {"blade.prebend", "blade.sweep"};
+    if (t->node_crvang && !(fabs(t->node_crvang[i]) <= M_PI / 4))
+      return ys_diag_set(d, isfinite(t->node_crvang[i]) ? YS_ERR_RANGE : YS_ERR_NONFINITE, where, 0,
+                         "blade.curve_angle",
+                         "blade node %zu: curvature angle %g deg is outside [-45, 45]", i + 1,
+                         ys_angle_deg(t->node_crvang[i]));
     for (int q = 0; q < 2; q++) {
       if (!isfinite(off[q]))
         return ys_diag_set(d, YS_ERR_NONFINITE, where, 0, off_field[q],
@@ -349,7 +363,7 @@ int ys_turbine_curved(const ys_turbine *t)
 {
   for (size_t i = 0; i < t->n_nodes; i++)
     if ((t->node_prebend && t->node_prebend[i] != 0.0) ||
-        (t->node_sweep && t->node_sweep[i] != 0.0))
+        (t->node_sweep && t->node_sweep[i] != 0.0) || (t->node_crvang && t->node_crvang[i] != 0.0))
       return 1;
   return 0;
 }
@@ -381,6 +395,8 @@ uint64_t ys_turbine_hash(const ys_turbine *t)
   if (ys_turbine_curved(t)) {
     h = ys__fnv1a(h, t->node_prebend, t->n_nodes * sizeof(double));
     h = ys__fnv1a(h, t->node_sweep, t->n_nodes * sizeof(double));
+    if (t->node_crvang)
+      h = ys__fnv1a(h, t->node_crvang, t->n_nodes * sizeof(double));
   }
   for (size_t i = 0; i < t->n_polars; i++) {
     const ys_polar *p = &t->polars[i];
