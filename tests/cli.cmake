@@ -95,10 +95,10 @@ ys_add_cli_fail_test(turbine_no_file "give one FILE" turbine)
 set(YS_WINDIO ${CMAKE_CURRENT_SOURCE_DIR}/data/parsers/windio)
 add_test(NAME cli.turbine_windio_v1 COMMAND yawsweep turbine ${YS_WINDIO}/turbine_v1.yaml)
 set_tests_properties(cli.turbine_windio_v1 PROPERTIES TIMEOUT 30 PASS_REGULAR_EXPRESSION
-  "windio +[^\n]*turbine_v1\\.yaml\n.*tip radius R +40 m +[^\n]*components\\.hub\\.diameter / 2 \\+ components\\.blade\\.outer_shape_bem\\.reference_axis\\.z.*air density +1\\.2 kg/m\\^3 +[^\n]*turbine_v1\\.yaml:[0-9]+: environment\\.air_density.*precone +-2\\.5 deg +[^\n]*components\\.hub\\.cone_angle.*prebend \\(tip\\) +0 m +[^\n]*reference_axis\\.x \\(read, not modelled.*gearbox ratio N +50 .*K_0 \\(low-speed shaft\\) +[0-9.e+]+ [^\n]*no torque gain in windIO.*rated rotor speed +19\\.6716 rpm +[^\n]*control\\.torque\\.VS_maxspd")
+  "windio +[^\n]*turbine_v1\\.yaml\n.*tip radius R +40 m +[^\n]*components\\.hub\\.diameter / 2 \\+ components\\.blade\\.outer_shape_bem\\.reference_axis\\.z.*air density +1\\.2 kg/m\\^3 +[^\n]*turbine_v1\\.yaml:[0-9]+: environment\\.air_density.*precone +-2\\.5 deg +[^\n]*components\\.hub\\.cone_angle.*prebend \\(tip\\) +0 m +[^\n]*reference_axis\\.x \\(at the tip; --geometry full models it.*gearbox ratio N +50 .*K_0 \\(low-speed shaft\\) +[0-9.e+]+ [^\n]*no torque gain in windIO.*rated rotor speed +19\\.6716 rpm +[^\n]*control\\.torque\\.VS_maxspd")
 add_test(NAME cli.turbine_windio_v2_json COMMAND yawsweep turbine ${YS_WINDIO}/with_density.yaml --format json)
 set_tests_properties(cli.turbine_windio_v2_json PROPERTIES TIMEOUT 30 PASS_REGULAR_EXPRESSION
-  "\"files\": \\{\"windio\": \"[^\"]*turbine_v2\\.yaml \\(named at [^\"]*with_density\\.yaml:3: windio\\)\"\\}.*\"label\": \"prebend \\(tip\\)\", \"value\": -0\\.5, \"unit\": \"m\", \"from\": \"[^\"]*turbine_v2\\.yaml:[0-9]+: components\\.blade\\.reference_axis\\.x \\(read, not modelled")
+  "\"files\": \\{\"windio\": \"[^\"]*turbine_v2\\.yaml \\(named at [^\"]*with_density\\.yaml:3: windio\\)\"\\}.*\"label\": \"prebend \\(tip\\)\", \"value\": 0, \"unit\": \"m\", \"from\": \"[^\"]*turbine_v2\\.yaml:[0-9]+: components\\.blade\\.reference_axis\\.x \\(at the tip; --geometry full models it")
 add_test(NAME cli.point_windio COMMAND yawsweep point --turbine ${YS_WINDIO}/turbine_v1.yaml --yaw 20)
 set_tests_properties(cli.point_windio PROPERTIES TIMEOUT 60 PASS_REGULAR_EXPRESSION
   "# turbine turbine_v1;.*yaw \\+20 deg: P_r 0\\.[0-9]+ ")
