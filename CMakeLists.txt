@@ -46,8 +46,8 @@ find_package(NLopt REQUIRED)
 find_package(Threads REQUIRED)
 pkg_check_modules(YAML REQUIRED IMPORTED_TARGET yaml-0.1)
 pkg_check_modules(GSL REQUIRED IMPORTED_TARGET gsl)
-# OpenSSL's libcrypto: the SHA-256 of a turbine's source files (libcore) and
-# the DDS Security documents (cli).
+# OpenSSL's libcrypto: the SHA-256 of a turbine's source files (libcore; the
+# cli finds OpenSSL on its own for the DDS Security documents).
 pkg_check_modules(CRYPTO REQUIRED IMPORTED_TARGET libcrypto)
 find_path(CSV_INCLUDE_DIR csv.h REQUIRED)
 find_library(CSV_LIBRARY csv REQUIRED)

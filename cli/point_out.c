@@ -20,17 +20,58 @@ static const char *status_word(int status)
 }
 
 /* Writes a JSON string literal (control characters and quotes escaped). */
+/* The length of the well-formed UTF-8 sequence at s (RFC 3629: no
+ * overlong forms, no surrogates, at most U+10FFFF), 0 if there is none. */
+static size_t utf8_len(const unsigned char *s)
+{
+  const unsigned char c = s[0];
+  size_t n;
+  unsigned lo = 0x80, hi = 0xbf;
+  if (c >= 0xc2 && c <= 0xdf)
+    n = 2;
+  else if (c >= 0xe0 && c <= 0xef) {
+    n = 3;
+    lo = c == 0xe0 ? 0xa0 : 0x80;
+    hi = c == 0xed ? 0x9f : 0xbf;
+  } else if (c >= 0xf0 && c <= 0xf4) {
+    n = 4;
+    lo = c == 0xf0 ? 0x90 : 0x80;
+    hi = c == 0xf4 ? 0x8f : 0xbf;
+  } else
+    return 0;
+  if (s[1] < lo || s[1] > hi)
+    return 0;
+  for (size_t i = 2; i < n; i++)
+    if (s[i] < 0x80 || s[i] > 0xbf)
+      return 0;
+  return n;
+}
+
 void ys__pt_json_str(FILE *f, const char *s)
 {
   fputc('"', f);
-  for (; *s; s++) {
-    const unsigned char c = (unsigned char)*s;
-    if (c == '"' || c == '\\')
+  const unsigned char *p = (const unsigned char *)s;
+  while (*p) {
+    const unsigned char c = *p;
+    if (c == '"' || c == '\\') {
       fprintf(f, "\\%c", c);
-    else if (c < 0x20)
+    } else if (c < 0x20 || c == 0x7f) {
       fprintf(f, "\\u%04x", c);
-    else
+    } else if (c >= 0x80) {
+      /* a path or name in another encoding: its bytes that are not UTF-8
+       * as '?', so that the output stays JSON */
+      const size_t n = utf8_len(p);
+      if (n == 0) {
+        fputc('?', f);
+      } else {
+        fwrite(p, 1, n, f);
+        p += n;
+        continue;
+      }
+    } else {
       fputc(c, f);
+    }
+    p++;
   }
   fputc('"', f);
 }

@@ -215,6 +215,42 @@ static void set_service_state(ys__coord *c)
 
 /* ---- the lead's Job: its cut ---- */
 
+/* The lead's list of the turbine's source files becomes this job's (its
+ * table's and its own Job sample's), so that the table names the files
+ * as the lead read them whichever coordinator writes it; the job hash,
+ * which the lead's matched, covers the numbers only. */
+static void adopt_sources(ys__coord *c, ys__cjob *j, const yawsweep_Job *s)
+{
+  ys_source *v = NULL;
+  size_t n = 0;
+  ys_diag d;
+  ys_diag_clear(&d);
+  if (ys__sources_from_sample(&s->turbine.sources, &v, &n, s->job_id, "turbine.sources", &d) !=
+      YS_OK) {
+    char msg[700];
+    YS__LOG(c, 1,
+            "standby: job %s: the lead's list of source files is refused (%s); this "
+            "coordinator's own is kept",
+            j->job.name, ys_diag_format(&d, msg, sizeof(msg)));
+    return;
+  }
+  const ys_turbine *own = &j->job.turbine;
+  const int same = n == own->n_sources && (n == 0 || memcmp(v, own->sources, n * sizeof(*v)) == 0);
+  if (!same) {
+    YS__LOG(c, 1,
+            "standby: job %s: the lead read the turbine from %zu files as it names them, this "
+            "coordinator from %zu: the table takes the lead's list",
+            j->job.name, n, own->n_sources);
+    if (ys_table_set_sources(&j->table, v, n) == YS_OK) {
+      free(j->job.turbine.sources);
+      j->job.turbine.sources = v;
+      j->job.turbine.n_sources = n;
+      v = NULL;
+    }
+  }
+  free(v);
+}
+
 static void adopt(ys__coord *c, ys__cjob *j, const yawsweep_Job *s)
 {
   if (s->pairs_per_item == 0 || s->n_items == 0)
@@ -230,6 +266,7 @@ static void adopt(ys__coord *c, ys__cjob *j, const yawsweep_Job *s)
     return;
   }
   ys__strlcpy(j->lead, s->coordinator_id, sizeof(j->lead));
+  adopt_sources(c, j, s);
   j->t_lead_beat = ys__now();
   j->lead_beat = 0;
   j->lead_gone = 0;
@@ -253,6 +290,7 @@ void ys__follow_job_sample(ys__coord *c, const yawsweep_Job *s, int valid, int a
   else if (j->lead[0] == '\0' && s->n_items == j->n_items &&
            s->yaws_per_item == j->cut.yaws_per_item && s->pairs_per_item == j->cut.pairs_per_item) {
     ys__strlcpy(j->lead, s->coordinator_id, sizeof(j->lead));
+    adopt_sources(c, j, s);
     j->t_lead_beat = ys__now();
     j->lead_gone = 0;
     YS__LOG(c, 1, "standby: following coordinator %s for job %s", j->lead, j->job.name);

@@ -150,9 +150,12 @@ int ys__sources_from_sample(const dds_sequence_yawsweep_SourceFile *s, ys_source
   *n = 0;
   if (s->_length == 0)
     return YS_OK;
-  if (s->_length > YS_SOURCES_MAX || s->_buffer == NULL)
+  if (s->_length > YS_SOURCES_MAX)
     return ys_diag_set(d, YS_ERR_RANGE, where, 0, field, "%u files, at most %d",
                        (unsigned)s->_length, YS_SOURCES_MAX);
+  if (s->_buffer == NULL)
+    return ys_diag_set(d, YS_ERR_INVAL, where, 0, field, "%u files but no entries",
+                       (unsigned)s->_length);
   ys_source *v = calloc(s->_length, sizeof(*v));
   if (v == NULL)
     return YS_ERR_NOMEM;

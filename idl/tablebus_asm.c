@@ -465,7 +465,15 @@ static int header_ok(ys__asm *a, atab *e, const yawsweep_Table *h, size_t n[YS_N
     report(a, e, h->job_id, h->content_hash, "header: %s", msg);
     return 0;
   }
-  /* The turbine's source files: text a person reads, so checked as such. */
+  /* The turbine's name and source files: text a person reads (and a CSV's
+   * '#' lines hold), so checked as such. */
+  for (const char *p = h->turbine_name; *p; p++)
+    if ((unsigned char)*p < 0x20 || *p == 0x7f) {
+      report(a, e, h->job_id, h->content_hash,
+             "header: turbine_name: holds a control character at byte %zu",
+             (size_t)(p - h->turbine_name));
+      return 0;
+    }
   for (uint32_t i = 0; i < h->turbine_sources._length; i++) {
     ys_source src;
     ys_diag sd;

@@ -3,7 +3,8 @@
 # Idempotent and non-interactive: packages already present are left alone.
 set -eu
 
-# libssl-dev: libcrypto for `yawsweep security` (CA, identities, signed documents);
+# libssl-dev: libcrypto for the SHA-256 of a turbine's source files (libcore) and
+# `yawsweep security` (CA, identities, signed documents);
 # openssl: the tests verify what it makes. fastddsgen, libfastrtps-dev and g++:
 # the Fast DDS 2.9 subscriber of service.fastdds (another vendor on the bus).
 # libclang-rt-dev: clang's sanitizer and libFuzzer runtimes (scripts/fuzz.sh);

@@ -693,8 +693,51 @@ static void turbine_sources_recorded(void **state)
   assert_string_equal(d.field, "sources[0].path");
   bad.path[0] = '\0';
   assert_int_equal(ys_source_check(&bad, 0, "t", "sources", &d), YS_ERR_INVAL);
+  /* a turbine's name is one line of text */
+  c.name[3] = '\n';
+  assert_int_equal(ys_turbine_check(&c, "t", &d), YS_ERR_RANGE);
+  assert_string_equal(d.field, "name");
   ys_turbine_free(&b);
   ys_turbine_free(&c);
+}
+
+/* A file whose path is longer than a list entry holds still loads (a
+ * turbine YAML whose path fits names a windIO file two folders down):
+ * the entry keeps the path's end (the file's name) behind "...", with the
+ * file's digest. */
+static void sources_long_path(void **state)
+{
+  const scratch *s = *state;
+  char dir[1200];
+  snprintf(dir, sizeof(dir), "%s", in(s, "a"));
+  assert_int_equal(mkdir(dir, 0700), 0);
+  while (strlen(dir) < 440) {
+    strcat(dir, "/a_rather_long_folder_name");
+    assert_int_equal(mkdir(dir, 0700), 0);
+  }
+  static const char sub[] = "another_long_folder_name_for_the_windio_file_of_the_turbine";
+  char wdir[1400], wpath[1500], ypath[1300];
+  snprintf(wdir, sizeof(wdir), "%s/%s", dir, sub);
+  assert_int_equal(mkdir(wdir, 0700), 0);
+  snprintf(wpath, sizeof(wpath), "%s/turbine_v1.yaml", wdir);
+  copy_file(FIXTURES "/windio/turbine_v1.yaml", wpath);
+  snprintf(ypath, sizeof(ypath), "%s/t.yaml", dir);
+  char yaml[200];
+  snprintf(yaml, sizeof(yaml), "windio: %s/turbine_v1.yaml\n", sub);
+  spit_text(ypath, yaml);
+  assert_true(strlen(ypath) < YS_SOURCE_PATH_LEN && strlen(wpath) >= YS_SOURCE_PATH_LEN);
+  ys_turbine t = {0};
+  load_ok(ypath, &t);
+  assert_int_equal(t.n_sources, 2);
+  assert_string_equal(t.sources[0].path, ypath);
+  const char *e = t.sources[1].path;
+  assert_int_equal(strlen(e), YS_SOURCE_PATH_LEN - 1);
+  assert_int_equal(strncmp(e, "...", 3), 0);
+  assert_string_equal(e + strlen(e) - 23, "turbine/turbine_v1.yaml");
+  char hex[65];
+  sha256sum_of(wpath, hex);
+  assert_string_equal(t.sources[1].sha256, hex);
+  ys_turbine_free(&t);
 }
 
 #define WINDIO_DIR   FIXTURES "/windio"
@@ -1245,6 +1288,7 @@ static const struct CMUnitTest tests[] = {
     DECK(servodyn_with_inline_gain),
     cmocka_unit_test(fst_deck_is_its_yaml),
     cmocka_unit_test(turbine_sources_recorded),
+    SCRATCH(sources_long_path),
     cmocka_unit_test(controller_file_not_a_controller),
     cmocka_unit_test(windio_v1_is_the_deck),
     cmocka_unit_test(windio_v2_is_the_deck),

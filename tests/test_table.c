@@ -404,6 +404,8 @@ static void csv_header_rows(void **state)
   table_local(&t, &job);
   ys_diag d;
   put_sources(&t);
+  /* a name with a line break (a table from the bus) keeps to its line */
+  snprintf(t.turbine_name, sizeof(t.turbine_name), "tur\nbine");
   assert_int_equal(ys_table_write_csv(&t, "t.csv", &d), YS_OK);
   FILE *f = fopen("t.csv", "r");
   assert_non_null(f);
@@ -411,6 +413,7 @@ static void csv_header_rows(void **state)
   /* What made it and the turbine, as '#' lines before the header row. */
   assert_non_null(fgets(line, sizeof(line), f));
   assert_int_equal(strncmp(line, "# yawsweep table: job small (job_hash ", 38), 0);
+  assert_non_null(strstr(line, "turbine tur?bine (turbine_hash "));
   assert_non_null(fgets(line, sizeof(line), f));
   char want[1024];
   snprintf(want, sizeof(want), "# turbine: rotor_diameter_m %.17g, hub_height_m %.17g,",

@@ -390,6 +390,10 @@ static void garble_source_hash(wire *w)
 {
   w->header.turbine_sources._buffer[1].sha256[7] = 'E';
 }
+static void garble_turbine_name(wire *w)
+{
+  w->header.turbine_name[2] = '\n';
+}
 static void garble_source_path(wire *w)
 {
   w->header.turbine_sources._buffer[0].path[3] = '\n';
@@ -420,6 +424,8 @@ static const bad_case BAD[] = {
     {"foreign chunk", foreign_chunk, "chunk 3: hash_in"},
     {"source hash", garble_source_hash,
      "header: turbine_sources[1].sha256: needs 64 lowercase hex digits"},
+    {"turbine name", garble_turbine_name,
+     "header: turbine_name: holds a control character at byte 2"},
     {"source path", garble_source_path,
      "header: turbine_sources[0].path: holds a control character at byte 3"},
 };

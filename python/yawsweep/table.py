@@ -167,15 +167,19 @@ def sources(ds) -> list:
     if text is None:
         return []
     where = ds.encoding.get("source", "<table>")
+    lines = str(text).split("\n")
+    if lines and lines[-1] == "":
+        lines.pop()
+    if len(lines) > 1024:
+        raise TableError(f"{where}: turbine_sources: {len(lines)} lines, at most 1024")
     out = []
-    for i, line in enumerate(str(text).split("\n")):
-        if line == "" and i == len(str(text).split("\n")) - 1:
-            break
+    for i, line in enumerate(lines):
         digest, sep, path = line.partition("  ")
         if (not sep or len(digest) != 64 or any(c not in "0123456789abcdef" for c in digest)
-                or not path or any(ord(c) < 32 or ord(c) == 127 for c in path)):
+                or not path or len(path.encode("utf-8", "surrogateescape")) > 511
+                or any(ord(c) < 32 or ord(c) == 127 for c in path)):
             raise TableError(f"{where}: turbine_sources line {i + 1}: needs '<64 lowercase hex "
-                             "digits of SHA-256>  <path>'")
+                             "digits of SHA-256>  <path of at most 511 bytes>'")
         out.append((digest, path))
     return out
 

@@ -67,18 +67,20 @@ int ys__sources_note(const char *path, const void *data, size_t n, ys_diag *d)
   }
   ys_source *e = &s->v[s->n];
   memset(e, 0, sizeof(*e));
-  if (strlen(path) >= sizeof(e->path))
-    return ys_diag_set(d, YS_ERR_RANGE, path, 0, "",
-                       "the path is longer than %zu bytes, which a table's list of sources holds",
-                       sizeof(e->path) - 1);
-  snprintf(e->path, sizeof(e->path), "%s", path);
+  /* The list names every file it can: a path longer than an entry holds
+   * keeps its end behind "..." (the file's name), and a control character
+   * (which sha256sum's lines cannot hold) becomes '?'. Neither refuses a
+   * turbine that loads. */
+  const size_t len = strlen(path), room = sizeof(e->path) - 1;
+  if (len > room)
+    snprintf(e->path, sizeof(e->path), "...%s", path + len - (room - 3));
+  else
+    snprintf(e->path, sizeof(e->path), "%s", path);
+  for (char *p = e->path; *p; p++)
+    if ((unsigned char)*p < 0x20 || *p == 0x7f)
+      *p = '?';
   if (ys__sha256_hex(data, n, e->sha256) != YS_OK)
     return ys_diag_set(d, YS_ERR_NOMEM, path, 0, "", "cannot compute its SHA-256 (OpenSSL)");
-  int rc = ys_source_check(e, s->n, path, "sources", d);
-  if (rc != YS_OK)
-    return ys_diag_set(d, YS_ERR_RANGE, path, 0, "",
-                       "the path holds a control character, which a table's list of sources "
-                       "cannot hold");
   s->n++;
   return YS_OK;
 }

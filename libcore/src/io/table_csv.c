@@ -14,6 +14,17 @@
 #include "ys__cell.h"
 #include "ys__file.h"
 
+/* A name on a '#' line: control characters as '?', so that the line stays
+ * one line whatever the name (a table received from the bus). */
+static const char *one_line(const char *s, char *buf, size_t n)
+{
+  snprintf(buf, n, "%s", s);
+  for (char *p = buf; *p; p++)
+    if ((unsigned char)*p < 0x20 || *p == 0x7f)
+      *p = '?';
+  return buf;
+}
+
 int ys_table_write_csv(const ys_table *t, const char *path, ys_diag *d)
 {
   if (t == NULL || path == NULL || t->cells == NULL)
@@ -50,17 +61,20 @@ int ys_table_write_csv(const ys_table *t, const char *path, ys_diag *d)
   /* The table's description as '#' lines before the header row (pandas:
    * read_csv(comment='#')): what made it, the turbine, and the files the
    * turbine was read from as sha256sum prints them. */
+  char jn[sizeof(t->job_name)], tn[sizeof(t->turbine_name)], sp[YS_SOURCE_PATH_LEN];
   fprintf(f,
           "# yawsweep table: job %s (job_hash %016" PRIx64 "), turbine %s (turbine_hash %016" PRIx64
           "), yawsweep %s\n",
-          t->job_name, t->job_hash, t->turbine_name, t->turbine_hash, ys_version());
+          one_line(t->job_name, jn, sizeof(jn)), t->job_hash,
+          one_line(t->turbine_name, tn, sizeof(tn)), t->turbine_hash, ys_version());
   fprintf(f,
           "# turbine: rotor_diameter_m %.17g, hub_height_m %.17g, rated_power_W %.17g, "
           "gearbox_ratio %.17g, tilt_deg %.17g, cone_deg %.17g, k0_Nms2 %.17g\n",
           t->rotor_diameter, t->hub_height, t->rated_power, t->gearbox_ratio, ys_angle_deg(t->tilt),
           ys_angle_deg(t->cone), t->k0);
   for (size_t i = 0; i < t->n_sources; i++)
-    fprintf(f, "# turbine_source: %s  %s\n", t->sources[i].sha256, t->sources[i].path);
+    fprintf(f, "# turbine_source: %s  %s\n", t->sources[i].sha256,
+            one_line(t->sources[i].path, sp, sizeof(sp)));
   /* The axes' columns in YS_AXIS_MAP's order, then the cell's: YS_CELL_MAP's
    * with csv set, in its order; the status's name and the model follow
    * them. */

@@ -85,7 +85,8 @@ int ys__yaml_load(const char *path, const char *what, yaml_document_t *doc, ys_d
    * sources: the file is read whole (precheck bounded its size). */
   struct stat st;
   size_t size = YS__YAML_MAX_BYTES;
-  if (fstat(fileno(f), &st) == 0 && S_ISREG(st.st_mode) && (uintmax_t)st.st_size < size)
+  if (fstat(fileno(f), &st) == 0 && S_ISREG(st.st_mode) && st.st_size > 0 &&
+      (uintmax_t)st.st_size < size)
     size = (size_t)st.st_size;
   unsigned char *buf = malloc(size + 1);
   if (buf == NULL) {

@@ -31,9 +31,11 @@ void ys__sources_end(ys__sources *s);
 void ys__sources_free(ys__sources *s);
 
 /* Notes `path` read as data[0..n) in the thread's recording; a path noted
- * before is not noted again. No recording: nothing, YS_OK.
- * @retval YS_OK, YS_ERR_RANGE (the path is too long or holds a control
- *         character; d names it), YS_ERR_NOMEM (also a hash OpenSSL cannot compute) */
+ * before is not noted again. A path longer than YS_SOURCE_PATH_LEN - 1 is
+ * kept as "..." and its end, control characters as '?'. No recording:
+ * nothing, YS_OK.
+ * @retval YS_OK, YS_ERR_RANGE (more than YS_SOURCES_MAX files; d says so),
+ *         YS_ERR_NOMEM (also a hash OpenSSL cannot compute) */
 int ys__sources_note(const char *path, const void *data, size_t n, ys_diag *d);
 
 /* Hex SHA-256 of data[0..n) into hex[65]. @retval YS_OK, YS_ERR_NOMEM */

@@ -216,6 +216,11 @@ static int check_blade(const ys_turbine *t, const char *where, ys_diag *d)
 int ys_turbine_check(const ys_turbine *t, const char *where, ys_diag *d)
 {
   int rc;
+  /* The name goes into file headers, logs and the bus as a line of text. */
+  for (size_t i = 0; i < sizeof(t->name) && t->name[i]; i++)
+    if ((unsigned char)t->name[i] < 0x20 || t->name[i] == 0x7f)
+      return ys_diag_set(d, YS_ERR_RANGE, where, 0, "name",
+                         "the turbine's name holds a control character at byte %zu", i);
   if (t->n_blades < 1 || t->n_blades > 20)
     return ys_diag_set(d, YS_ERR_RANGE, where, 0, "blades", "blade count %d is outside [1, 20]",
                        t->n_blades);

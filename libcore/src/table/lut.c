@@ -233,7 +233,9 @@ int ys_lut_build_finish(ys_lut *l, const ys_table *meta, ys_diag *d)
   in->cone = meta->cone;
   if (meta->n_sources > 0) {
     if (meta->n_sources > YS_SOURCES_MAX || meta->sources == NULL)
-      return YS_ERR_INVAL;
+      return ys_diag_set(d, YS_ERR_INVAL, "<table>", 0, "turbine_sources",
+                         "%zu source files (at most %d, and a list to go with them)",
+                         meta->n_sources, YS_SOURCES_MAX);
     ys_source *v = malloc(meta->n_sources * sizeof(*v));
     if (v == NULL)
       return YS_ERR_NOMEM;
