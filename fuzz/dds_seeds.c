@@ -15,6 +15,7 @@
 #include "fuzz_dds.h"
 
 static const char *dir;
+#define YS__SEED_MAX_NODES 256
 
 static void put(const char *target, const char *name, const dds_topic_descriptor_t *desc,
                 const void *sample)
@@ -206,6 +207,29 @@ static void seeds_job(ys__cjob *j)
   js.turbine.sources._buffer = src;
   js.turbine.sources._length = js.turbine.sources._maximum = 2;
   put("fuzz_dds_job", "lead-sources", &yawsweep_Job_desc, &js);
+  /* and a curved blade (another turbine: the coordinator refuses its hash) */
+  double crv[YS__SEED_MAX_NODES], swp[YS__SEED_MAX_NODES], ang[YS__SEED_MAX_NODES];
+  const uint32_t nn = js.turbine.node_r._length < YS__SEED_MAX_NODES ? js.turbine.node_r._length
+                                                                     : YS__SEED_MAX_NODES;
+  for (uint32_t i = 0; i < nn; i++) {
+    crv[i] = -0.02 * js.turbine.node_r._buffer[i];
+    swp[i] = 0.1;
+    ang[i] = -0.02;
+  }
+  js.turbine.node_prebend._buffer = crv;
+  js.turbine.node_sweep._buffer = swp;
+  js.turbine.node_crvang._buffer = ang;
+  js.turbine.node_prebend._length = js.turbine.node_sweep._length = js.turbine.node_crvang._length =
+      nn;
+  js.turbine.node_prebend._maximum = js.turbine.node_sweep._maximum =
+      js.turbine.node_crvang._maximum = nn;
+  put("fuzz_dds_job", "curved", &yawsweep_Job_desc, &js);
+  js.turbine.node_prebend._buffer = js.turbine.node_sweep._buffer = js.turbine.node_crvang._buffer =
+      NULL;
+  js.turbine.node_prebend._length = js.turbine.node_sweep._length = js.turbine.node_crvang._length =
+      0;
+  js.turbine.node_prebend._maximum = js.turbine.node_sweep._maximum =
+      js.turbine.node_crvang._maximum = 0;
   js.turbine.sources._buffer = NULL;
   js.turbine.sources._length = js.turbine.sources._maximum = 0;
   ys__job_sample_release(&js);

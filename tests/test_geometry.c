@@ -21,6 +21,7 @@
 #include "yawsweep/inflow.h"
 #include "yawsweep/solve.h"
 #include "yawsweep/turbine.h"
+#include "ys__rotor.h" /* the stations' geometry, for curved_stations_are_ccblade */
 #include "ys_test.h"
 #include "ys_test_model.h"
 
@@ -274,6 +275,8 @@ static void offsets_without_slope(void **s)
     curved_fixture(&fs, models[im], 1.0, 0.0, 0.0, 0.0, 0.0, YS_GEOMETRY_FULL);
     curved_fixture(&ff, models[im], 1.0, -0.05, 1.5, -6.0, -4.0, YS_GEOMETRY_FLAT);
     assert_int_equal(ys_turbine_curved(&fo.t), 1);
+    /* one K_0 for both (the design point solves each to its tolerance) */
+    fo.t.k0 = fs.t.k0;
     ys_case *co = open_case(&fo, 0.0, 0.0), *cs = open_case(&fs, 0.0, 0.0);
     for (double yaw = 0.0; yaw <= 30.0; yaw += 15.0) {
       const ys_point a = point(co, yaw, fo.t.k0), b = point(cs, yaw, fs.t.k0);
@@ -301,8 +304,10 @@ static void offsets_without_slope(void **s)
 /* A sweep y on a coned rotor turns the rotation's wind into the blade's
  * normal, -Omega y sin(k) (CCBlade's Vrot_x), beside the wind's U cos(k):
  * in uniform inflow without yaw, a blade swept by y0 at wind U is the
- * straight blade at U' = U - Omega y0 tan(k), element for element, under
- * constant induction; the heights it moves to do not matter there. */
+ * straight blade at U' = U - Omega y0 tan(k), element for element (the
+ * heights it moves to do not matter there): the same thrust, and the
+ * torque with the normal force's moment on the swept elements, y0 sin(k)
+ * F_n = y0 tan(k) T, so that the power is F . v. */
 static void sweep_is_a_slower_wind(void **s)
 {
   (void)s;
@@ -318,13 +323,131 @@ static void sweep_is_a_slower_wind(void **s)
     ys_state a, b;
     assert_int_equal(ys_case_eval(cw, 0.0, omega, &a), YS_OK);
     assert_int_equal(ys_case_eval(cs, 0.0, omega, &b), YS_OK);
-    ys_assert_near(a.torque, b.torque, 1e-9 * fabs(b.torque));
+    ys_assert_near(a.torque, b.torque + y0 * tan(k) * b.thrust, 1e-9 * fabs(b.torque));
     ys_assert_near(a.thrust, b.thrust, 1e-9 * fabs(b.thrust));
     ys_case_destroy(cw);
     ys_case_destroy(cs);
     fixture_fini(&fw);
     fixture_fini(&fs);
   }
+}
+
+/* The stations of a curved blade (prebend -3.5 (r/R)^2 m, sweep 0.8 r/R
+ * m) on a rotor tilted 5 deg and coned 4 deg, against CCBlade's
+ * definecurvature written out here: the place (x_a, z_a, y_a), the local
+ * cone atan2(-dx_a, dz_a) of the segment, ds/dr and -y sin(cone); the
+ * heights the profile is sampled at (a linear profile returns them), and
+ * the normal wind of both models' fields at zero yaw, with the local cone. */
+static void curved_stations_are_ccblade(void **s)
+{
+  (void)s;
+  fixture f;
+  curved_fixture(&f, M_DEFAULT, 1.0, 0.0, 0.0, -5.0, -4.0, YS_GEOMETRY_FULL);
+  const double R = f.t.r_tip;
+  for (size_t i = 0; i < f.t.n_nodes; i++) {
+    const double q = f.t.node_r[i] / R;
+    f.t.node_prebend[i] = -3.5 * q * q;
+    f.t.node_sweep[i] = 0.8 * q;
+  }
+  ys_rotor_destroy(f.rotor);
+  assert_int_equal(ys_rotor_create(&f.t, NR, NA, &f.rotor), YS_OK);
+  ys__geom g;
+  ys__rotor_geom(f.rotor, 1, &g);
+  assert_true(g.on && g.st != NULL);
+  const double pc = 4.0 * DEG, tau = 5.0 * DEG, zh = f.t.z_hub;
+  const double *rr = ys_rotor_radii(f.rotor);
+  double sm[NR * NA], da[NR * NA], field[3 * NR * NA], pfield[2 * NR * NA], skew, pp[NA];
+  const ys_profile lin = ys_profile_power_law(1.0, 0.0), flat = ys_profile_power_law(0.0, 0.0);
+  ys__rotor_samples(f.rotor, &lin, &g, sm, da);
+  for (size_t j = 0; j < NR; j++) {
+    const double r = rr[j];
+    size_t i = 0;
+    while (i + 2 < f.t.n_nodes && f.t.node_r[i + 1] <= r)
+      i++;
+    const double h = f.t.node_r[i + 1] - f.t.node_r[i], w = (r - f.t.node_r[i]) / h;
+    const double x = f.t.node_prebend[i] + w * (f.t.node_prebend[i + 1] - f.t.node_prebend[i]);
+    const double y = f.t.node_sweep[i] + w * (f.t.node_sweep[i + 1] - f.t.node_sweep[i]);
+    const double xs = (f.t.node_prebend[i + 1] - f.t.node_prebend[i]) / h;
+    const double ys = (f.t.node_sweep[i + 1] - f.t.node_sweep[i]) / h;
+    const double x_az = -r * sin(pc) + x * cos(pc), z_az = r * cos(pc) + x * sin(pc);
+    const double cone = atan2(-(-sin(pc) + xs * cos(pc)), cos(pc) + xs * sin(pc));
+    const ys__gstation *c = &g.st[j];
+    ys_assert_near(c->xa, x_az, 1e-12);
+    ys_assert_near(c->za, z_az, 1e-12);
+    ys_assert_near(c->ya, y, 1e-12);
+    ys_assert_near(c->cos_k, cos(cone), 1e-14);
+    ys_assert_near(c->sin_k, sin(cone), 1e-14);
+    ys_assert_near(c->kds, sqrt(1.0 + xs * xs + ys * ys), 1e-14);
+    ys_assert_near(c->vxr, -y * sin(cone), 1e-14);
+    for (size_t k = 0; k < NA; k++) {
+      const double th = 2.0 * M_PI * (double)k / NA;
+      const double z = zh + (y * sin(th) + z_az * cos(th)) * cos(tau) - x_az * sin(tau);
+      ys_assert_near(sm[j * NA + k] * zh, z, 1e-9);
+    }
+  }
+  /* the normal wind at zero yaw in uniform inflow: W = (cos tau, 0, sin tau) */
+  ys__rotor_samples(f.rotor, &flat, &g, sm, da);
+  assert_int_equal(ys__rotor_field_sector_at(f.rotor, sm, da, 0.0, &g, field, &skew, pp), YS_OK);
+  assert_int_equal(ys__rotor_field_at(f.rotor, sm, da, 0.0, &g, pfield), YS_OK);
+  for (size_t j = 0; j < NR; j++)
+    for (size_t k = 0; k < NA; k++) {
+      const double th = 2.0 * M_PI * (double)k / NA;
+      const double ck = g.st[j].cos_k, sk = g.st[j].sin_k;
+      ys_assert_near(field[j * NA + k], ck * cos(tau) + sk * cos(th) * sin(tau), 1e-12);
+      const double a = tau * cos(th), b = -tau * sin(th);
+      ys_assert_near(pfield[j * NA + k], ck * cos(a) * cos(b) + sk * sin(a), 1e-12);
+    }
+  fixture_fini(&f);
+}
+
+/* On the aligned rotor in uniform inflow the axisymmetric BEM and the
+ * sector BEM solve the same elements (rotor-normal closure, no skew
+ * model, no tilt), a curved blade's too: each element's own speeds in
+ * both, so the design point (TSR*, C_p*, K_0), which the axisymmetric BEM
+ * finds, is the sector BEM's. And K_0 from the design point is of the
+ * curved swept area: the aligned rotor runs at TSR*. */
+static void curved_bem_is_sector(void **s)
+{
+  (void)s;
+  fixture fb, fs;
+  curved_fixture(&fb, M_BEM, 1.0, -0.05, 1.5, 0.0, -4.0, YS_GEOMETRY_FULL);
+  curved_fixture(&fs, M_SECTOR, 1.0, -0.05, 1.5, 0.0, -4.0, YS_GEOMETRY_FULL);
+  fb.m.bem.momentum = fs.m.bem.momentum = YS_MOMENTUM_NORMAL;
+  ys_case *cb = open_case(&fb, 0.0, 0.0), *cs = open_case(&fs, 0.0, 0.0);
+  for (double omega = 0.8; omega <= 1.4; omega += 0.3) {
+    ys_state a, b;
+    assert_int_equal(ys_case_eval(cb, 0.0, omega, &a), YS_OK);
+    assert_int_equal(ys_case_eval(cs, 0.0, omega, &b), YS_OK);
+    ys_assert_near(a.torque, b.torque, 1e-9 * fabs(b.torque));
+    ys_assert_near(a.thrust, b.thrust, 1e-9 * fabs(b.thrust));
+  }
+  ys_case_destroy(cb);
+  ys_case_destroy(cs);
+  fixture_fini(&fb);
+  fixture_fini(&fs);
+  /* the design point of a curved, coned rotor */
+  fixture fk;
+  memset(&fk, 0, sizeof(fk));
+  load_turbine(T_BUILTIN, &fk.t);
+  fk.t.precone = -4.0 * DEG;
+  for (size_t i = 0; i < fk.t.n_nodes; i++)
+    fk.t.node_prebend[i] = -3.0 * pow(fk.t.node_r[i] / fk.t.r_tip, 2.0);
+  fk.t.k0_from_tsr = 1;
+  ys_model_default(&fk.m);
+  set_model(&fk.m, M_BEM);
+  fk.m.n_radial = NR;
+  fk.m.n_azimuth = NA;
+  fk.m.controller = YS_CONTROLLER_REGION2;
+  ys_diag d, note;
+  assert_int_equal(ys_turbine_resolve(&fk.t, &fk.m, &d, &note), YS_OK);
+  assert_int_equal(ys_rotor_create(&fk.t, NR, NA, &fk.rotor), YS_OK);
+  ys_case *ck = open_case(&fk, 0.0, 0.0);
+  const ys_state *al = ys_case_aligned(ck);
+  const double tsr = al->omega * fk.t.r_tip / fk.m.u_hub;
+  print_message("curved design point: TSR* %.6f, the aligned rotor's %.6f\n", fk.t.tsr_opt, tsr);
+  ys_assert_near(tsr, fk.t.tsr_opt, 1e-6 * fk.t.tsr_opt);
+  ys_case_destroy(ck);
+  fixture_fini(&fk);
 }
 
 /* C_p is of the swept area pi z_a(R)^2: a cone k and a tip prebend x_R
@@ -394,7 +517,8 @@ static const struct CMUnitTest tests[] = {
     cmocka_unit_test(tilt_is_a_turned_shaft), cmocka_unit_test(cone_scales),
     cmocka_unit_test(geometry_checked),       cmocka_unit_test(prebend_is_a_cone),
     cmocka_unit_test(offsets_without_slope),  cmocka_unit_test(swept_radius_with_prebend),
-    cmocka_unit_test(sweep_is_a_slower_wind),
+    cmocka_unit_test(sweep_is_a_slower_wind), cmocka_unit_test(curved_stations_are_ccblade),
+    cmocka_unit_test(curved_bem_is_sector),
 };
 
 YS_TEST_MAIN(tests)

@@ -1042,24 +1042,25 @@ static void curved_blade_read(void **state)
     ys_assert_near(b.node_sweep[k], 0.1 * z / 38.0, 1e-14);
   }
   assert_non_null(strstr(ys_turbine_origin(&from, "prebend"), "reference_axis.x"));
-  /* The same lean; the loads run along the straight span in AeroDyn's
-   * rule and along the curved axis in CCBlade's (windIO), which is
-   * sqrt(1 + x'^2 + y'^2) - 1 = 9.0e-5 longer here. */
+  /* The same lean, the deck's stated (BlCrvAng, AeroDyn's rule), the
+   * windIO file's from the slope (CCBlade's), and both along the curved
+   * axis: the same C_p. */
   assert_non_null(a.node_crvang);
   assert_null(b.node_crvang);
   ys_model m;
   ys_model_default(&m);
-  double cp_a, cp_b;
-  assert_int_equal(ys_turbine_cp_at(&a, &m, 7.5, &cp_a), YS_OK);
-  assert_int_equal(ys_turbine_cp_at(&b, &m, 7.5, &cp_b), YS_OK);
-  print_message("curved: C_p at TSR 7.5: deck %.9f, windIO %.9f (%.2e)\n", cp_a, cp_b,
-                cp_b / cp_a - 1.0);
-  const double dl = sqrt(1.0 + pow(0.5 / 38.0, 2) + pow(0.1 / 38.0, 2)) - 1.0;
-  assert_true(cp_b > cp_a && cp_b / cp_a - 1.0 < 1.5 * dl && cp_b / cp_a - 1.0 > 0.5 * dl);
-  /* without the angle, the deck takes CCBlade's rule: the windIO file's C_p */
-  free(a.node_crvang);
-  a.node_crvang = NULL;
   same_cp(&a, &b, "curved");
+  /* the stated angle is the one used: BlCrvAng 0 leans no element */
+  ys_turbine a0 = {0};
+  assert_int_equal(ys_turbine_copy(&a0, &a), YS_OK);
+  for (size_t k = 0; k < a0.n_nodes; k++)
+    a0.node_crvang[k] = 0.0;
+  double cp_0, cp_1;
+  assert_int_equal(ys_turbine_cp_at(&a0, &m, 7.5, &cp_0), YS_OK);
+  assert_int_equal(ys_turbine_cp_at(&a, &m, 7.5, &cp_1), YS_OK);
+  print_message("C_p at TSR 7.5: BlCrvAng as the slope %.9f, BlCrvAng 0 %.9f\n", cp_1, cp_0);
+  assert_true(fabs(cp_0 / cp_1 - 1.0) > 1e-5);
+  ys_turbine_free(&a0);
   /* and the curvature is felt: against the straight deck */
   assert_int_equal(ys_turbine_load(FST, &straight, &d), YS_OK);
   double cp_c, cp_s;

@@ -581,7 +581,7 @@ static void job_sample_wind_speed(void **state)
   yawsweep_Job s;
   assert_int_equal(ys__job_to_sample(&job, "c", &cut, &s), YS_OK);
   assert_int_equal(s.protocol, yawsweep_PROTOCOL_VERSION);
-  assert_int_equal(yawsweep_PROTOCOL_VERSION, 10);
+  assert_int_equal(yawsweep_PROTOCOL_VERSION, 11);
   assert_int_equal(s.wind_speed._length, 3);
   assert_int_equal(ys__job_from_sample(&s, &back, &cut2, &d), YS_OK);
   assert_true(ys_job_hash(&back) == ys_job_hash(&job));

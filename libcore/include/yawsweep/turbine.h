@@ -164,6 +164,11 @@ int ys_turbine_copy(ys_turbine *dst, const ys_turbine *src);
 /* 1 when the blade has prebend, sweep or a curvature angle at some node. */
 int ys_turbine_curved(const ys_turbine *t);
 
+/* The swept radius, m: R without the full geometry; with it, the tip's
+ * distance from the shaft, R cos(cone) + x(R) sin(cone) (cone with the
+ * tips upwind, x the prebend at R; docs/model.md, "Rotor geometry"). */
+double ys_turbine_swept_radius(const ys_turbine *t, int full_geometry);
+
 /* Checks every field: finite, B >= 1, 0 <= r_hub < r_tip, z_hub > r_tip,
  * rho > 0, k0 > 0, nodes strictly increasing inside [r_hub, r_tip], chord > 0,
  * polar indices valid, each polar valid. `where` names the input.

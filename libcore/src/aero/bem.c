@@ -286,6 +286,12 @@ void ys_bem_options_default(ys_bem_options *o)
 int ys_rotor_bem(const ys_rotor *rt, double tsr, double pitch, const ys_bem_options *opt, double *a,
                  double *ap)
 {
+  return ys__rotor_bem_g(rt, NULL, tsr, pitch, opt, a, ap);
+}
+
+int ys__rotor_bem_g(const ys_rotor *rt, const ys__geom *g, double tsr, double pitch,
+                    const ys_bem_options *opt, double *a, double *ap)
+{
   if (!(tsr > 0.0) || !isfinite(tsr) || !isfinite(pitch))
     return YS_ERR_INVAL;
   ys_bem_options def;
@@ -309,10 +315,19 @@ int ys_rotor_bem(const ys_rotor *rt, double tsr, double pitch, const ys_bem_opti
   if ((cfg.momentum == YS_MOMENTUM_UNIFIED || cfg.momentum == YS_MOMENTUM_GLAUERT) &&
       (cfg.umm = ys__kclosure_table(cfg.momentum)) == NULL)
     rc = YS_ERR_SOLVER;
+  /* A curved blade on the full geometry: each element's own speeds, the
+   * wind along its leaning normal and the rotation's part of it, V_x / U =
+   * cos(kappa_e) - (Omega / U) y_a sin(kappa_e), and V_y / U = (Omega / U)
+   * z_a (docs/model.md, "Rotor geometry"; the aligned rotor, the tilt
+   * aside as for a straight blade). A straight coned blade's ratio is the
+   * flat one's: it keeps the flat speeds and bits. */
+  const ys__gstation *gst = g != NULL && g->on ? g->st : NULL;
+  const double w_per_u = tsr / rt->r_tip;
   for (size_t j = 0; j < rt->n_radial && rc == YS_OK; j++) {
     ys__bem_sol sol;
-    rc = ys__bem_element(rt, &rt->st[j], &cfg, NULL, 1.0, tsr * rt->st[j].r / rt->r_tip, NAN, 0.0,
-                         &w, &sol);
+    const double vx = gst ? gst[j].cos_k + w_per_u * gst[j].vxr : 1.0;
+    const double vy = gst ? w_per_u * gst[j].za : tsr * rt->st[j].r / rt->r_tip;
+    rc = ys__bem_element(rt, &rt->st[j], &cfg, NULL, vx, vy, NAN, 0.0, &w, &sol);
     if (rc != YS_OK)
       break;
     a[j] = sol.a;

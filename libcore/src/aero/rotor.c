@@ -167,7 +167,7 @@ static void offset_at(const ys_turbine *t, const double *v, double r, double *x,
  * z_a = r cos(c) + x sin(c) from it and y_a = y across; its axis leans by
  * the local cone c - atan(dx/dr), and dr becomes ds = dr sqrt(1 + x'^2 +
  * y'^2) along it. An AeroDyn blade states its lean (BlCrvAng): then the
- * local cone is c - BlCrvAng and the loads keep dr, as AeroDyn has them. */
+ * local cone is c - BlCrvAng, as AeroDyn has it. */
 static int curve_stations(const ys_turbine *t, ys_rotor *rt)
 {
   if ((rt->gst = calloc(rt->n_radial, sizeof(*rt->gst))) == NULL)
@@ -183,24 +183,22 @@ static int curve_stations(const ys_turbine *t, ys_rotor *rt)
     g->xa = -r * sc + x * cc;
     g->ya = y;
     if (t->node_crvang) {
-      /* AeroDyn's rule: the file's curvature angle leans the element, and
-       * the loads run along the straight span */
+      /* AeroDyn's rule: the file's curvature angle leans the element */
       double a, as;
       offset_at(t, t->node_crvang, r, &a, &as);
       g->cos_k = cos(rt->cone_up - a);
       g->sin_k = sin(rt->cone_up - a);
-      g->kds = 1.0;
     } else {
       const double q = sqrt(1.0 + xs * xs);
       g->cos_k = (cc + xs * sc) / q;
       g->sin_k = (sc - xs * cc) / q;
-      g->kds = sqrt(1.0 + xs * xs + ys * ys);
     }
+    /* both integrate along the curved axis (AeroDyn's line mesh through
+     * the offset nodes, CCBlade's path length) */
+    g->kds = sqrt(1.0 + xs * xs + ys * ys);
     g->vxr = -y * g->sin_k;
   }
-  double x, xs;
-  offset_at(t, t->node_prebend, t->r_tip, &x, &xs);
-  rt->r_swept_curved = t->r_tip * cc + x * sc;
+  rt->r_swept_curved = ys_turbine_swept_radius(t, 1);
   return YS_OK;
 }
 
@@ -614,7 +612,9 @@ int ys__rotor_loads_g(const ys_rotor *rt, const ys__geom *g, const double *field
       sum_x += x[k];
     }
     if (c) {
-      torque += s->kload * c->kds * rs * sum_t;
+      /* the normal force's moment on a swept element, y_a sin(kappa_e)
+       * F_n, goes with the rotation's normal wind in V_x (power is F . v) */
+      torque += s->kload * c->kds * (rs * sum_t - c->vxr * sum_x);
       thrust += s->kload * c->kds * c->cos_k * sum_x;
     } else {
       torque += s->kload * rs * sum_t;

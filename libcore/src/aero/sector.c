@@ -413,8 +413,10 @@ int ys__rotor_loads_sector_g(const ys_rotor *rt, const ys__geom *g, const double
       sum_x += w->x[k];
     }
     if (c) {
-      /* along the curved axis, ds = kds dr; the thrust along the shaft */
-      torque += s->kload * c->kds * rs * sum_t;
+      /* along the curved axis, ds = kds dr; the thrust along the shaft;
+       * the normal force's moment on a swept element, y_a sin(kappa_e)
+       * F_n, with the rotation's normal wind in V_x (power is F . v) */
+      torque += s->kload * c->kds * (rs * sum_t - c->vxr * sum_x);
       thrust += s->kload * c->kds * c->cos_k * sum_x;
     } else {
       torque += s->kload * rs * sum_t;

@@ -36,7 +36,7 @@ typedef struct ys__gstation {
   double za;           /* m, from the shaft along the rotor's radial axis (CCBlade z_az) */
   double xa;           /* m, along the shaft, downwind (x_az) */
   double ya;           /* m, in the rotor plane, against the rotation (y_az: the sweep) */
-  double kds;          /* ds/dr, the curved axis' length per unit r */
+  double kds;          /* ds/dr, the curved axis' length per unit r (both rules) */
   double vxr;          /* -ya sin(cone): the rotation's wind along the element's
                           normal, per unit Omega (CCBlade's Vrot_x) */
 } ys__gstation;
@@ -103,6 +103,11 @@ typedef struct ys__geom {
   const ys__gstation *st;
 } ys__geom;
 void ys__rotor_geom(const ys_rotor *rt, int full, ys__geom *g);
+/* ys_rotor_bem() on the geometry g (NULL: the flat rotor): a curved
+ * blade's elements solve their own speeds. */
+int ys__rotor_bem_g(const ys_rotor *rt, const ys__geom *g, double tsr, double pitch,
+                    const ys_bem_options *opt, double *a, double *ap);
+
 /* The swept area: pi (R cos(cone))^2 with the geometry (a curved blade:
  * pi z_a(R)^2, the tip's distance from the shaft), pi R^2 without. */
 double ys__rotor_swept_area(const ys_rotor *rt, const ys__geom *g);

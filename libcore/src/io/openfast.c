@@ -237,8 +237,8 @@ int ys__blade_parse(const ys__lines *l, const char *path, size_t n_af, ys__blade
     out->chord[k] = row[B_CHORD];
     out->twist[k] = ys_angle_rad(row[B_TWIST]);
     out->afid[k] = (size_t)id - 1;
-    /* The curvature's offsets (BlCrvAng is not read: the model takes the
-     * local angle from the offsets' slope, docs/model.md). */
+    /* The curvature as AeroDyn takes it: the offsets place the node,
+     * BlCrvAng leans it (docs/model.md, "Rotor geometry"). */
     out->crv[k] = row[B_CRVAC];
     out->swp[k] = row[B_SWPAC];
     out->crvang[k] = ys_angle_rad(row[B_CRVANG]);

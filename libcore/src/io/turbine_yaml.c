@@ -775,6 +775,15 @@ static void trace_row(ys_turbine_origins *o, const char *key, const char *fmt, .
   va_end(ap);
 }
 
+/* Whether the YAML's blade rows give prebend and sweep (rows of six). */
+static int rows_of_six(const loader *L)
+{
+  const yaml_node_t *list = L->key[K_BLADE].value;
+  if (list == NULL || list->type != YAML_SEQUENCE_NODE || ys__yaml_len(list) == 0)
+    return 0;
+  return ys__yaml_len(ys__yaml_node(&L->r, list->data.sequence.items.start[0])) == 6;
+}
+
 /* The files read and who named them, then each key's origin. */
 static void trace(const loader *L, ys_turbine_origins *o)
 {
@@ -811,7 +820,7 @@ static void trace(const loader *L, ys_turbine_origins *o)
   const int blade_windio = !blade_rows && L->wi.n && !L->ad.blade.n;
   for (size_t i = 0; i < sizeof(axis) / sizeof(axis[0]); i++) {
     const ys__value *v = &L->wi.val[axis[i].id];
-    if (blade_rows && axis[i].ad_col) {
+    if (blade_rows && axis[i].ad_col && rows_of_six(L)) {
       char buf[sizeof(o->row[0].from)];
       origin_text(&L->from[K_BLADE], buf, sizeof(buf));
       trace_row(o, axis[i].row, "%s (%s_m column)", buf, axis[i].row);

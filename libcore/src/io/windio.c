@@ -611,8 +611,18 @@ static int read_blade(wr *R, const yaml_node_t *root)
   size_t nu = 0;
   add_grid(u, &nu, &chord);
   add_grid(u, &nu, &twist);
-  add_grid(u, &nu, &x);
-  add_grid(u, &nu, &y);
+  /* the reference axis' x and y grids only where they bend the blade: a
+   * straight one keeps its nodes (and its hash) */
+  for (size_t i = 0; i < x.n; i++)
+    if (x.values[i] != 0.0) {
+      add_grid(u, &nu, &x);
+      break;
+    }
+  for (size_t i = 0; i < y.n; i++)
+    if (y.values[i] != 0.0) {
+      add_grid(u, &nu, &y);
+      break;
+    }
   for (size_t i = 0; i < st.n; i++)
     u[nu++] = st.pos[i];
   qsort(u, nu, sizeof(double), cmp_double);

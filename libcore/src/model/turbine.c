@@ -189,7 +189,8 @@ static int check_blade(const ys_turbine *t, const char *where, ys_diag *d)
                            "radius %g m",
                            i + 1, off[q], t->r_tip);
       if (i > 0) {
-        const double prev = q == 0 ? t->node_prebend[i - 1] : t->node_sweep[i - 1];
+        const double *v = q == 0 ? t->node_prebend : t->node_sweep;
+        const double prev = v ? v[i - 1] : 0.0;
         if (fabs(off[q] - prev) > r - t->node_r[i - 1])
           return ys_diag_set(d, YS_ERR_RANGE, where, 0, off_field[q],
                              "blade nodes %zu to %zu: the offset changes by %g m over %g m of "
@@ -363,7 +364,31 @@ double ys_controller_region3_torque(const ys_controller *c)
   return c->const_power ? c->rated_power / c->pitch_speed : c->rated_torque;
 }
 
-/* FNV-1a over the bytes of each value, in a fixed order. */
+/* The prebend at r: linear between nodes, held beyond the end nodes. */
+static double prebend_at(const ys_turbine *t, double r)
+{
+  const size_t n = t->n_nodes;
+  if (t->node_prebend == NULL || n == 0)
+    return 0.0;
+  if (r <= t->node_r[0])
+    return t->node_prebend[0];
+  if (r >= t->node_r[n - 1])
+    return t->node_prebend[n - 1];
+  size_t i = 0;
+  while (i + 2 < n && t->node_r[i + 1] <= r)
+    i++;
+  const double w = (r - t->node_r[i]) / (t->node_r[i + 1] - t->node_r[i]);
+  return t->node_prebend[i] + w * (t->node_prebend[i + 1] - t->node_prebend[i]);
+}
+
+double ys_turbine_swept_radius(const ys_turbine *t, int full_geometry)
+{
+  if (!full_geometry)
+    return t->r_tip;
+  const double k = -t->precone;
+  return t->r_tip * cos(k) + prebend_at(t, t->r_tip) * sin(k);
+}
+
 int ys_turbine_curved(const ys_turbine *t)
 {
   for (size_t i = 0; i < t->n_nodes; i++)
@@ -373,6 +398,7 @@ int ys_turbine_curved(const ys_turbine *t)
   return 0;
 }
 
+/* FNV-1a over the bytes of each value, in a fixed order. */
 uint64_t ys_turbine_hash(const ys_turbine *t)
 {
   uint64_t h = YS__FNV_OFFSET;

@@ -44,7 +44,7 @@ int ys__loads_pitch(ys_case *c, double omega, double pitch, ys_loads *l)
     if (!(tsr == c->bem_tsr) || !(pitch == c->bem_pitch)) {
       ys_bem_options o = c->m.bem;
       o.tangential = 1;
-      rc = ys_rotor_bem(c->rt, tsr, pitch, &o, c->a, c->ap);
+      rc = ys__rotor_bem_g(c->rt, &c->geom, tsr, pitch, &o, c->a, c->ap);
       if (rc != YS_OK) {
         c->bem_tsr = NAN;
         return rc;

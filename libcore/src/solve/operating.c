@@ -202,10 +202,17 @@ int ys_turbine_resolve(ys_turbine *t, const ys_model *m, ys_diag *d, ys_diag *no
                          tsr_star, cp);
     const double l3 = tsr_star * tsr_star * tsr_star;
     const double r2 = t->r_tip * t->r_tip;
-    /* C_p is of the swept area, pi (R cos(cone))^2 with the geometry */
-    const double ck = m->geometry == YS_GEOMETRY_FULL && t->precone != 0.0 ? cos(t->precone) : 1.0;
-    t->k0 = ck == 1.0 ? 0.5 * t->rho * M_PI * (r2 * r2 * t->r_tip) * cp / l3
-                      : 0.5 * t->rho * M_PI * (ck * ck * r2) * (r2 * t->r_tip) * cp / l3;
+    /* C_p is of the swept area, pi (R cos(cone))^2 with the geometry, pi
+     * z_a(R)^2 for a curved blade */
+    const int full = m->geometry == YS_GEOMETRY_FULL;
+    const double ck = full && t->precone != 0.0 ? cos(t->precone) : 1.0;
+    if (full && ys_turbine_curved(t)) {
+      const double rs = ys_turbine_swept_radius(t, 1);
+      t->k0 = 0.5 * t->rho * M_PI * (rs * rs) * (r2 * t->r_tip) * cp / l3;
+    } else {
+      t->k0 = ck == 1.0 ? 0.5 * t->rho * M_PI * (r2 * r2 * t->r_tip) * cp / l3
+                        : 0.5 * t->rho * M_PI * (ck * ck * r2) * (r2 * t->r_tip) * cp / l3;
+    }
     /* k0_source names the file and key that asked for this; the rule
      * follows it. */
     const size_t used = strnlen(t->k0_source, sizeof(t->k0_source) - 1);
