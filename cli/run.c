@@ -29,6 +29,9 @@ typedef struct run_opts {
   const char *self;          /* the yawsweep executable, NULL = /proc/self/exe */
   uint64_t max_memory;       /* --max-memory bytes, 0 = what is available */
   const char *yaws_per_item; /* --yaws-per-item, passed to the coordinator; NULL = auto */
+  /* the coordinator's journal, passed on (defaults as 'yawsweep coordinator' has them) */
+  unsigned journal_group, journal_group_ms;
+  int journal_sync_full;
 } run_opts;
 
 #define WHO         "run"
@@ -265,7 +268,7 @@ static int start_coordinator(const run_opts *o, char *exe, char *dom, char *outp
   const char *progress = o->progress > 0 ? "always" : o->progress == 0 ? "never" : "auto";
   char mem[32];
   snprintf(mem, sizeof(mem), "%llu", (unsigned long long)o->max_memory);
-  char *argv[24];
+  char *argv[32];
   int k = 0;
   argv[k++] = exe;
   argv[k++] = "coordinator";
@@ -297,6 +300,15 @@ static int start_coordinator(const run_opts *o, char *exe, char *dom, char *outp
     argv[k++] = "--yaws-per-item";
     argv[k++] = (char *)o->yaws_per_item;
   }
+  char jg[16], jgms[16];
+  snprintf(jg, sizeof(jg), "%u", o->journal_group);
+  snprintf(jgms, sizeof(jgms), "%u", o->journal_group_ms);
+  argv[k++] = "--journal-group";
+  argv[k++] = jg;
+  argv[k++] = "--journal-group-ms";
+  argv[k++] = jgms;
+  argv[k++] = "--journal-sync";
+  argv[k++] = o->journal_sync_full ? "full" : "normal";
   if (ys__verbosity == 0)
     argv[k++] = "--quiet";
   else if (ys__verbosity >= 2)
@@ -419,6 +431,8 @@ static int yaws_per_item(void *dst, const char *arg, const char *verb)
   return rc;
 }
 
+static const int RUN_SYNC[] = {0, 1};
+
 static const ys__opt RUN_ROWS[] = {
     {.name = "workers",
      .short_name = 'n',
@@ -443,6 +457,36 @@ static const ys__opt RUN_ROWS[] = {
      .arg = "SIZE",
      .help = "refuse a job whose table needs more",
      .dflt = "what is\navailable: MemAvailable, cgroup and ulimit limits"},
+    {.name = "journal-group",
+     .kind = YS__OPT_UINT,
+     .off = R(journal_group),
+     .lo = 1,
+     .hi = 1 << 16,
+     .arg = "N",
+     .help = "results the coordinator commits to its journal in one\ntransaction at most (see "
+             "'yawsweep coordinator --help')",
+     .dflt = "64",
+     .has_def = 1,
+     .def = 64},
+    {.name = "journal-group-ms",
+     .kind = YS__OPT_UINT,
+     .off = R(journal_group_ms),
+     .lo = 0,
+     .hi = 600000,
+     .arg = "MS",
+     .help = "ms a journal group stays open at most",
+     .dflt = "200",
+     .has_def = 1,
+     .def = 200},
+    {.name = "journal-sync",
+     .kind = YS__OPT_CHOICE,
+     .off = R(journal_sync_full),
+     .choices = "normal|full",
+     .values = RUN_SYNC,
+     .arg = "MODE",
+     .help = "normal (survives a crash of the process) or full\n(fsync every commit: survives "
+             "power loss too)",
+     .dflt = "normal"},
     {.name = "yaws-per-item",
      .kind = YS__OPT_FUNC,
      .fn = yaws_per_item,
