@@ -431,8 +431,6 @@ static int yaws_per_item(void *dst, const char *arg, const char *verb)
   return rc;
 }
 
-static const int RUN_SYNC[] = {0, 1};
-
 static const ys__opt RUN_ROWS[] = {
     {.name = "workers",
      .short_name = 'n',
@@ -457,36 +455,7 @@ static const ys__opt RUN_ROWS[] = {
      .arg = "SIZE",
      .help = "refuse a job whose table needs more",
      .dflt = "what is\navailable: MemAvailable, cgroup and ulimit limits"},
-    {.name = "journal-group",
-     .kind = YS__OPT_UINT,
-     .off = R(journal_group),
-     .lo = 1,
-     .hi = 1 << 16,
-     .arg = "N",
-     .help = "results the coordinator commits to its journal in one\ntransaction at most (see "
-             "'yawsweep coordinator --help')",
-     .dflt = "64",
-     .has_def = 1,
-     .def = 64},
-    {.name = "journal-group-ms",
-     .kind = YS__OPT_UINT,
-     .off = R(journal_group_ms),
-     .lo = 0,
-     .hi = 600000,
-     .arg = "MS",
-     .help = "ms a journal group stays open at most",
-     .dflt = "200",
-     .has_def = 1,
-     .def = 200},
-    {.name = "journal-sync",
-     .kind = YS__OPT_CHOICE,
-     .off = R(journal_sync_full),
-     .choices = "normal|full",
-     .values = RUN_SYNC,
-     .arg = "MODE",
-     .help = "normal (survives a crash of the process) or full\n(fsync every commit: survives "
-             "power loss too)",
-     .dflt = "normal"},
+    YS__OPT_JOURNAL_ROWS(run_opts, journal_sync_full, journal_group, journal_group_ms),
     {.name = "yaws-per-item",
      .kind = YS__OPT_FUNC,
      .fn = yaws_per_item,

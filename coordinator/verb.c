@@ -29,8 +29,6 @@ static int yaws_per_item(void *dst, const char *arg, const char *verb)
   return rc;
 }
 
-static const int SYNC_FULL[] = {0, 1};
-
 static const ys__opt COORD_ROWS[] = {
     {.name = "demo",
      .kind = YS__OPT_FLAG,
@@ -135,36 +133,7 @@ static const ys__opt COORD_ROWS[] = {
      .kind = YS__OPT_FLAG,
      .off = C(keep_journal),
      .help = "keep the journal after the table is written"},
-    {.name = "journal-sync",
-     .kind = YS__OPT_CHOICE,
-     .off = C(journal_sync_full),
-     .choices = "normal|full",
-     .values = SYNC_FULL,
-     .arg = "MODE",
-     .help = "normal (survives a crash of the process) or full\n(fsync every commit: survives "
-             "power loss too)",
-     .dflt = "normal"},
-    {.name = "journal-group",
-     .kind = YS__OPT_UINT,
-     .off = C(journal_group),
-     .lo = 1,
-     .hi = 1 << 16,
-     .arg = "N",
-     .help = "results committed to the journal in one transaction at\nmost (1: each result its "
-             "own); a crash loses at most\nthe open group, which is computed again",
-     .dflt = "64",
-     .has_def = 1,
-     .def = 64},
-    {.name = "journal-group-ms",
-     .kind = YS__OPT_UINT,
-     .off = C(journal_group_ms),
-     .lo = 0,
-     .hi = 600000,
-     .arg = "MS",
-     .help = "ms a journal group stays open at most (0: committed at\nevery turn of the loop)",
-     .dflt = "200",
-     .has_def = 1,
-     .def = 200},
+    YS__OPT_JOURNAL_ROWS(coord_cli, o.journal_sync_full, o.journal_group, o.journal_group_ms),
     {.name = "max-memory",
      .kind = YS__OPT_SIZE,
      .off = C(max_memory),

@@ -86,6 +86,7 @@ int ys__parse_size(const char *verb, const char *opt, const char *s, uint64_t *o
 }
 
 const int ys__progress_values[3] = {-1, 1, 0};
+const int ys__journal_sync_values[2] = {0, 1};
 
 int ys__parse_yaws_per_item(const char *verb, const char *s, long *out)
 {

@@ -81,6 +81,38 @@ extern const int ys__progress_values[3];
     .help = "same as --progress never"                                                             \
   }
 
+/* The rows run and coordinator share for the coordinator's journal:
+ * --journal-sync normal|full into an int (0, 1), --journal-group N and
+ * --journal-group-ms MS into unsigneds. */
+extern const int ys__journal_sync_values[2];
+#define YS__OPT_JOURNAL_ROWS(type, sync, group, group_ms)                                          \
+  {.name = "journal-sync",                                                                         \
+   .kind = YS__OPT_CHOICE,                                                                         \
+   .off = offsetof(type, sync),                                                                    \
+   .choices = "normal|full",                                                                       \
+   .values = ys__journal_sync_values,                                                              \
+   .arg = "MODE",                                                                                  \
+   .help = "normal (survives a crash of the process) or full\n(fsync every commit: survives "      \
+           "power loss too)",                                                                      \
+   .dflt = "normal"},                                                                              \
+      {.name = "journal-group",                                                                    \
+       .kind = YS__OPT_UINT,                                                                       \
+       .off = offsetof(type, group),                                                               \
+       .lo = 1,                                                                                    \
+       .hi = 1 << 16,                                                                              \
+       .arg = "N",                                                                                 \
+       .help = "results committed to the journal in one transaction at\nmost (1: each result "     \
+               "its own); a crash loses at most\nthe open group, which is computed again",         \
+       .dflt = "64",                                                                               \
+       .has_def = 1,                                                                               \
+       .def = 64},                                                                                 \
+  {                                                                                                \
+    .name = "journal-group-ms", .kind = YS__OPT_UINT, .off = offsetof(type, group_ms), .lo = 0,    \
+    .hi = 600000, .arg = "MS",                                                                     \
+    .help = "ms a journal group stays open at most (0: committed at\nevery turn of the loop)",     \
+    .dflt = "200", .has_def = 1, .def = 200                                                        \
+  }
+
 /* --yaws-per-item N|auto|off: -1 auto, 0 off, else N in [1, 100000].
  * @retval 0, 2 bad (message printed) */
 int ys__parse_yaws_per_item(const char *verb, const char *s, long *out);

@@ -586,7 +586,7 @@ int ys__rotor_loads_g(const ys_rotor *rt, const ys__geom *g, const double *field
      * trigonometry is needed beyond phi itself. */
     /* the element's distance from the shaft */
     const ys__gstation *c = geo && g->st ? &g->st[j] : NULL;
-    const double rs = c ? c->za : geo ? s->r * g->cos_k : s->r;
+    const double rs = ys__ring_arm(s, g, c);
     /* A swept element's normal wind from the rotation, -Omega y_a
      * sin(cone) (CCBlade's Vrot_x), joins the wind's before the induction
      * acts on both. */
@@ -611,15 +611,7 @@ int ys__rotor_loads_g(const ys_rotor *rt, const ys__geom *g, const double *field
       sum_t += t[k];
       sum_x += x[k];
     }
-    if (c) {
-      /* the normal force's moment on a swept element, y_a sin(kappa_e)
-       * F_n, goes with the rotation's normal wind in V_x (power is F . v) */
-      torque += s->kload * c->kds * (rs * sum_t - c->vxr * sum_x);
-      thrust += s->kload * c->kds * c->cos_k * sum_x;
-    } else {
-      torque += s->kload * rs * sum_t;
-      thrust += geo ? s->kload * g->cos_k * sum_x : s->kload * sum_x;
-    }
+    ys__ring_loads_add(s, g, c, rs, sum_t, sum_x, &torque, &thrust);
     sum_a += s->r * s->dr * a[j];
     sum_w += s->r * s->dr;
   }

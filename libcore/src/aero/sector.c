@@ -354,7 +354,7 @@ int ys__rotor_loads_sector_g(const ys_rotor *rt, const ys__geom *g, const double
     const size_t e0 = j * nt;
     /* the element's distance from the shaft */
     const ys__gstation *c = geo && g->st ? &g->st[j] : NULL;
-    const double rs = c ? c->za : geo ? s->r * g->cos_k : s->r;
+    const double rs = ys__ring_arm(s, g, c);
     for (size_t k = 0; k < nt; k++) {
       w->vx[k] = u_hub * fx[e0 + k];
       w->vy[k] = omega * rs - u_hub * fy[e0 + k];
@@ -412,16 +412,7 @@ int ys__rotor_loads_sector_g(const ys_rotor *rt, const ys__geom *g, const double
       sum_t += w->t[k];
       sum_x += w->x[k];
     }
-    if (c) {
-      /* along the curved axis, ds = kds dr; the thrust along the shaft;
-       * the normal force's moment on a swept element, y_a sin(kappa_e)
-       * F_n, with the rotation's normal wind in V_x (power is F . v) */
-      torque += s->kload * c->kds * (rs * sum_t - c->vxr * sum_x);
-      thrust += s->kload * c->kds * c->cos_k * sum_x;
-    } else {
-      torque += s->kload * rs * sum_t;
-      thrust += geo ? s->kload * g->cos_k * sum_x : s->kload * sum_x;
-    }
+    ys__ring_loads_add(s, g, c, rs, sum_t, sum_x, &torque, &thrust);
     double ring_a = 0.0;
     for (size_t k = 0; k < nt; k++)
       ring_a += a[k];

@@ -103,6 +103,31 @@ typedef struct ys__geom {
   const ys__gstation *st;
 } ys__geom;
 void ys__rotor_geom(const ys_rotor *rt, int full, ys__geom *g);
+/* A ring's torque arm (the element's distance from the shaft) and its
+ * share of the torque and thrust from the sums of its elements' tangential
+ * and normal force coefficients, on the geometry g (NULL or off: flat).
+ * A curved station c (g's st[j], else NULL) integrates along its axis
+ * (kds), takes the normal force along the shaft by its local cone and adds
+ * that force's moment on a swept element, y_a sin(kappa_e) F_n (power is F
+ * . v with the rotation's normal wind in V_x); a straight one is the coned
+ * or flat rotor's, bit for bit as before curved blades. */
+static inline double ys__ring_arm(const ys__station *s, const ys__geom *g, const ys__gstation *c)
+{
+  return c ? c->za : g != NULL && g->on ? s->r * g->cos_k : s->r;
+}
+static inline void ys__ring_loads_add(const ys__station *s, const ys__geom *g,
+                                      const ys__gstation *c, double rs, double sum_t, double sum_x,
+                                      double *torque, double *thrust)
+{
+  if (c) {
+    *torque += s->kload * c->kds * (rs * sum_t - c->vxr * sum_x);
+    *thrust += s->kload * c->kds * c->cos_k * sum_x;
+  } else {
+    *torque += s->kload * rs * sum_t;
+    *thrust += g != NULL && g->on ? s->kload * g->cos_k * sum_x : s->kload * sum_x;
+  }
+}
+
 /* ys_rotor_bem() on the geometry g (NULL: the flat rotor): a curved
  * blade's elements solve their own speeds. */
 int ys__rotor_bem_g(const ys_rotor *rt, const ys__geom *g, double tsr, double pitch,
