@@ -35,6 +35,7 @@ head -n 1 want.sha256 | grep -q "  deck/Turbine/Turbine.fst$" || fail "the .fst 
 sha256sum -c --quiet want.sha256 || fail "sha256sum -c of yawsweep turbine's list"
 
 start w "$YS_EXE" worker $DDS --id w1
+W1=$LAST_PID
 start c "$YS_EXE" coordinator job.yaml --output t.nc --no-progress $DDS
 C=$LAST_PID
 wait_exit $C 60
@@ -75,9 +76,11 @@ cmp -s want.sha256 bus.sha256 || fail "lookup --bus's sources differ: $(diff wan
 # A standby coordinator started with the job's absolute path takes the
 # job over from a lead that named it relatively: its table names the files
 # as the lead did (the lead's list from the Job sample), not as it did.
-# (the server goes first: a job whose table is on the bus is finished)
-kill $SERVE
-wait $SERVE 2>/dev/null
+# (the server goes first: a job whose table is on the bus is finished;
+# and the fast worker w1: only the slow w2 is left, so the lead cannot
+# finish the job before the standby has seen it)
+kill $SERVE $W1
+wait $SERVE $W1 2>/dev/null
 start w2 "$YS_EXE" worker $DDS --id w2 --item-delay 0.4
 W2=$LAST_PID
 start sb "$YS_EXE" coordinator "$(pwd)/job.yaml" --output standby.nc --no-progress --standby \
