@@ -38,6 +38,8 @@ static const struct verb {
      "coordinator + one worker per core on loopback: a whole sweep"},
     {NULL, "coordinator", ys_cli_coordinator, "publish a job's work and collect its table"},
     {NULL, "worker", ys_cli_worker, "compute work items for any coordinator on the domain"},
+    {NULL, "loadgen", ys_cli_loadgen,
+     "simulated workers for measuring a coordinator (many per process)"},
     {NULL, "serve", ys_cli_serve, "publish finished tables on the bus"},
     {NULL, "listen", ys_cli_listen, "receive tables as a controller would"},
     {NULL, "status", ys_cli_status,

@@ -5,7 +5,7 @@
 # host needs neither SQLite nor the coordinator.
 include(GNUInstallDirs)
 
-add_library(yawsweep_worker STATIC worker.c compute.c verb.c)
+add_library(yawsweep_worker STATIC worker.c compute.c verb.c loadgen.c)
 add_library(yawsweep::worker ALIAS yawsweep_worker)
 target_include_directories(yawsweep_worker PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}>)
 target_link_libraries(yawsweep_worker PUBLIC yawsweep::bus)

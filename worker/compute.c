@@ -140,6 +140,15 @@ static void compute_item(worker *w, witem *it)
   free(cells);
   free(refs);
   free(tmp);
+  ys__wembed *e = w->o->embed;
+  if (e != NULL && ret >= 0) {
+    pthread_mutex_lock(&e->lock);
+    const double now = ys__now();
+    if (e->results++ == 0)
+      e->t_first = now;
+    e->t_last = now;
+    pthread_mutex_unlock(&e->lock);
+  }
 
   pthread_mutex_lock(&w->lock);
   w->items_done++;
@@ -181,6 +190,7 @@ static void compute_item(worker *w, witem *it)
 void *ys__w_compute_main(void *arg)
 {
   worker *w = arg;
+  double idle_since = -1; /* the end of this slot's last item (measured when embedded) */
   pthread_mutex_lock(&w->lock);
   while (!w->quit) {
     witem *it = NULL;
@@ -198,7 +208,10 @@ void *ys__w_compute_main(void *arg)
     it->job->refs++;
     w->running++;
     pthread_mutex_unlock(&w->lock);
+    if (w->o->embed != NULL && idle_since >= 0)
+      ys__wembed_add(w->o->embed, &w->o->embed->gap, ys__now() - idle_since);
     compute_item(w, it);
+    idle_since = ys__now();
     pthread_mutex_lock(&w->lock);
   }
   pthread_mutex_unlock(&w->lock);

@@ -471,6 +471,9 @@ static int assignment_taken(void *arg, const void *sample, const dds_sample_info
   if (strcmp(a->worker_id, w->id) != 0)
     return 0; /* the topic filter should have kept it out */
   if (si->valid_data && si->instance_state == DDS_ALIVE_INSTANCE_STATE) {
+    if (w->o->embed != NULL && si->source_timestamp > 0)
+      ys__wembed_add(w->o->embed, &w->o->embed->delivery,
+                     1e-9 * (double)(dds_time() - si->source_timestamp));
     if (!w->stopping)
       assignment_received(w, a);
   } else if (si->instance_state != DDS_ALIVE_INSTANCE_STATE) {
@@ -651,14 +654,32 @@ static void worker_free_all(worker *w)
   pthread_mutex_unlock(&w->lock);
 }
 
+void ys__wembed_add(ys__wembed *e, ys__wsamples *set, double v)
+{
+  pthread_mutex_lock(&e->lock);
+  if (set->n == set->cap) {
+    size_t cap = set->cap ? 2 * set->cap : 1024;
+    double *nv = realloc(set->v, cap * sizeof(*nv));
+    if (nv != NULL) {
+      set->v = nv;
+      set->cap = cap;
+    }
+  }
+  if (set->n < set->cap)
+    set->v[set->n++] = v;
+  pthread_mutex_unlock(&e->lock);
+}
+
 int ys__worker_main(const ys__worker_opts *o)
 {
   worker w;
   int exit_code = 1;
+  ys__wembed *e = o->embed;
 
   memset(&w, 0, sizeof(w));
   w.o = o;
-  ys__signals_block();
+  if (e == NULL)
+    ys__signals_block();
   ys__hostname(w.host, sizeof(w.host));
   if (o->id != NULL) {
     ys__strlcpy(w.id, o->id, sizeof(w.id));
@@ -670,7 +691,15 @@ int ys__worker_main(const ys__worker_opts *o)
   w.n_threads = o->threads < 1 ? 1 : o->threads > MAX_THREADS ? MAX_THREADS : o->threads;
   pthread_mutex_init(&w.lock, NULL);
   pthread_cond_init(&w.cond, NULL);
-  if (open_bus(&w) != YS_OK || ys__signals_start(w.guard) != YS_OK)
+  const int opened = open_bus(&w) == YS_OK && (e != NULL || ys__signals_start(w.guard) == YS_OK);
+  if (e != NULL) {
+    pthread_mutex_lock(&e->lock);
+    e->opened = opened ? 1 : -1;
+    e->guard = w.guard;
+    pthread_cond_broadcast(&e->cond);
+    pthread_mutex_unlock(&e->lock);
+  }
+  if (!opened)
     goto out;
 
   w.threads = calloc(w.n_threads, sizeof(*w.threads));
@@ -722,12 +751,14 @@ out:
               running == 1 ? "" : "s");
       for (unsigned i = 0; i < w.n_threads; i++)
         pthread_detach(w.threads[i]);
-      ys__signals_stop();
+      if (e == NULL)
+        ys__signals_stop();
       ys__bus_close(&w.bus);
       return exit_code;
     }
   }
-  ys__signals_stop();
+  if (e == NULL)
+    ys__signals_stop();
   ys__bus_close(&w.bus);
   worker_free_all(&w);
   free(w.threads);

@@ -160,7 +160,7 @@ YS__INLINE void ys__kresid_m(const ys__kstation *st, int drag, int tangential, i
       const double om = 1.0 - a;
       const double sq = sqrt(om * om + km->gl_t2);
       const double kpg = kp * om / (sq != 0.0 ? sq : 1e-300);
-      kp = wind & (a < 1.0) ? kpg : kp;
+      kp = (wind & (a < 1.0)) ? kpg : kp;
     }
   }
   const double one_a = 1.0 - a, one_kp = 1.0 - kp;
