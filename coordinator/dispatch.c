@@ -15,15 +15,51 @@
 #define ITEM_TIMEOUT_FACTOR 10.0 /* and this many times the slowest turnaround seen */
 #define SCAN_DT             0.25 /* s between item-timeout scans */
 
-void ys__dispatch_withdraw(ys__coord *c, ys__citem *it)
+/* The key of item k's Assignment instance (worker, job, item), so that it
+ * is disposed and unregistered by key: Cyclone 0.10 finds an instance
+ * handle's key by scanning every instance of the process
+ * (ddsi_tkmap_find_by_id), so a *_ih call costs time in proportion to the
+ * results and assignments the coordinator holds, and a job's withdrawals
+ * grew with the square of its items (docs/performance.md, "A coordinator
+ * for a thousand cores"). 0: the slot holds another worker now (then the
+ * handle is used). */
+static int assign_key(const ys__coord *c, const ys__cjob *j, const ys__citem *it,
+                      yawsweep_Assignment *key)
 {
-  if (it->ih != 0) {
-    /* Dispose, then unregister: the worker learns the item is settled, and
-     * the writer's transient-local history forgets the instance. */
-    dds_dispose_ih(c->w_assign, it->ih);
+  if (it->ih_worker < 0 || (size_t)it->ih_worker >= c->n_workers)
+    return 0;
+  const ys__cworker *w = &c->workers[it->ih_worker];
+  if (w->gen != it->ih_gen)
+    return 0;
+  memset(key, 0, sizeof(*key));
+  ys__strlcpy(key->worker_id, w->id, sizeof(key->worker_id));
+  ys__strlcpy(key->job_id, j->job.name, sizeof(key->job_id));
+  key->item = (uint32_t)(it - j->items);
+  return 1;
+}
+
+void ys__dispatch_unregister(ys__coord *c, const ys__cjob *j, ys__citem *it, int dispose)
+{
+  if (it->ih == 0)
+    return;
+  yawsweep_Assignment key;
+  if (assign_key(c, j, it, &key)) {
+    if (dispose)
+      dds_dispose(c->w_assign, &key);
+    dds_unregister_instance(c->w_assign, &key);
+  } else {
+    if (dispose)
+      dds_dispose_ih(c->w_assign, it->ih);
     dds_unregister_instance_ih(c->w_assign, it->ih);
-    it->ih = 0;
   }
+  it->ih = 0;
+}
+
+void ys__dispatch_withdraw(ys__coord *c, const ys__cjob *j, ys__citem *it)
+{
+  /* Dispose, then unregister: the worker learns the item is settled, and
+   * the writer's transient-local history forgets the instance. */
+  ys__dispatch_unregister(c, j, it, 1);
 }
 
 void ys__dispatch_requeue(ys__coord *c, ys__cjob *j, uint32_t k)
@@ -33,7 +69,7 @@ void ys__dispatch_requeue(ys__coord *c, ys__cjob *j, uint32_t k)
     return;
   if (it->worker >= 0 && c->workers[it->worker].in_flight > 0)
     c->workers[it->worker].in_flight--;
-  ys__dispatch_withdraw(c, it);
+  ys__dispatch_withdraw(c, j, it);
   it->state = YS__ITEM_PENDING;
   it->worker = -1;
   j->in_flight--;
@@ -160,6 +196,8 @@ static int assign(ys__coord *c, ys__cjob *j, uint32_t k, int32_t slot)
   it->state = YS__ITEM_ASSIGNED;
   it->worker = slot;
   it->ih = ih;
+  it->ih_worker = slot;
+  it->ih_gen = w->gen;
   it->seq = a.seq;
   it->t_assigned = ys__now();
   /* The job's clock starts with its first assignment, not its publication:

@@ -501,9 +501,7 @@ static void step_down(ys__coord *c, ys__cjob *j, const char *rival, uint64_t the
       c->workers[it->worker].in_flight--;
     /* Unregistered, not disposed: the other may have written the same
      * instance (worker, job, item), and its assignment stands. */
-    if (it->ih != 0)
-      dds_unregister_instance_ih(c->w_assign, it->ih);
-    it->ih = 0;
+    ys__dispatch_unregister(c, j, it, 0);
     it->state = YS__ITEM_PENDING;
     it->worker = -1;
   }
@@ -528,10 +526,8 @@ static void done_there(ys__coord *c, ys__cjob *j, const char *who)
   if (!j->follow) {
     /* A rival that finished while this one ran the job too. */
     for (uint32_t k = 0; k < j->n_items; k++)
-      if (j->items[k].state == YS__ITEM_ASSIGNED && j->items[k].ih != 0) {
-        dds_unregister_instance_ih(c->w_assign, j->items[k].ih);
-        j->items[k].ih = 0;
-      }
+      if (j->items[k].state == YS__ITEM_ASSIGNED)
+        ys__dispatch_unregister(c, j, &j->items[k], 0);
     j->follow = 1;
   }
   if (j->job_ih != 0) {

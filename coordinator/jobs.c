@@ -278,7 +278,7 @@ ys__cjob *ys__jobs_find(ys__coord *c, const char *id)
 static void job_stop_bus(ys__coord *c, ys__cjob *j)
 {
   for (uint32_t k = 0; k < j->n_items; k++)
-    ys__dispatch_withdraw(c, &j->items[k]);
+    ys__dispatch_withdraw(c, j, &j->items[k]);
   /* The job instance goes: workers drop it and release its results. A
    * standby only lets go of it: the lead still runs it, or ended it. */
   if (j->job_ih != 0) {

@@ -308,7 +308,7 @@ static void acknowledge(ys__coord *c, ys__cjob *j, const ys__gpend *g)
     return;
   }
   if (g->item < j->n_items && j->items[g->item].state == YS__ITEM_DONE)
-    ys__dispatch_withdraw(c, &j->items[g->item]);
+    ys__dispatch_withdraw(c, j, &j->items[g->item]);
   YS__LOG(c, 2, "job %s item %u from %s%s: journaled and accepted", j->job.name, (unsigned)g->item,
           sender(c, g->worker), g->late ? " (an earlier assignment)" : "");
 }

@@ -55,8 +55,10 @@ static ys__cworker *worker_add(ys__coord *c, const char *id, double now)
     }
   }
   double *refuse = w->refuse_until;
+  const uint32_t gen = w->gen + 1;
   memset(w, 0, sizeof(*w));
   w->refuse_until = refuse;
+  w->gen = gen;
   for (size_t k = 0; k < c->n_jobs; k++)
     w->refuse_until[k] = 0;
   w->used = 1;

@@ -85,6 +85,8 @@ typedef struct ys__citem {
   uint64_t seq;             /* the current assignment's */
   double t_assigned;        /* when it was handed out */
   dds_instance_handle_t ih; /* the current Assignment instance */
+  int32_t ih_worker;        /* the slot of the worker that instance names, */
+  uint32_t ih_gen;          /* and that slot's generation then (ys__cworker.gen) */
   struct {
     int32_t worker;
     uint64_t seq;
@@ -170,7 +172,8 @@ typedef struct ys__cjob {
 } ys__cjob;
 
 typedef struct ys__cworker {
-  int used; /* the slot holds a worker */
+  int used;     /* the slot holds a worker */
+  uint32_t gen; /* counts the workers this slot has held */
   char id[64];
   char host[64];
   int32_t pid;
@@ -371,8 +374,11 @@ uint32_t ys__workers_cut_slots(const ys__coord *c);
 
 /* ---- dispatch and flow control (dispatch.c) ---- */
 
-/* Disposes and unregisters the item's current Assignment instance. */
-void ys__dispatch_withdraw(ys__coord *c, ys__citem *it);
+/* Disposes and unregisters the item's current Assignment instance (by its
+ * key, not its handle: see dispatch.c). */
+void ys__dispatch_withdraw(ys__coord *c, const ys__cjob *j, ys__citem *it);
+/* Unregisters it (and disposes it first when dispose is 1). */
+void ys__dispatch_unregister(ys__coord *c, const ys__cjob *j, ys__citem *it, int dispose);
 /* Puts an assigned item back in the queue. */
 void ys__dispatch_requeue(ys__coord *c, ys__cjob *j, uint32_t k);
 /* Puts every item of worker w back in the queue; returns how many. */

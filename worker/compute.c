@@ -174,8 +174,10 @@ static void compute_item(worker *w, witem *it)
     pthread_cond_broadcast(&w->cond);
   } else if (j->gone || ret < 0) {
     /* The job is over (or the result never went out). */
-    if (ret >= 0 && ih != 0)
-      dds_unregister_instance_ih(w->w_result, ih);
+    if (ret >= 0 && ih != 0) {
+      it->result_ih = ih;
+      ys__w_result_unregister(w, it);
+    }
     ys__w_item_unlink_free(w, it);
   } else {
     /* Withdrawn while computing: nobody waits for it, but it stays

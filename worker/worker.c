@@ -128,14 +128,28 @@ int ys__worker_assignment_verdict(const ys__cut *cut, const yawsweep_Assignment 
   return assignment_plausible(&j, &it) ? 1 : 0;
 }
 
-/* Logs a misfit (at most one line per 10 s, with the count so far) and
- * forgets the item; `linked`: it is in w->items. Lock held. */
+void ys__w_result_unregister(worker *w, witem *it)
+{
+  if (it->result_ih == 0)
+    return;
+  /* By key, not by handle: Cyclone 0.10 finds a handle's key by scanning
+   * every instance of the process, and a worker unregisters all its
+   * results of a job at once when the job ends. */
+  yawsweep_Result key;
+  memset(&key, 0, sizeof(key));
+  ys__strlcpy(key.job_id, it->job_id, sizeof(key.job_id));
+  key.item = it->item;
+  dds_unregister_instance(w->w_result, &key);
+  it->result_ih = 0;
+}
+
+/* Logs a misfit (at most one line per 10 s per thread, with the count so
+ * far) and forgets the item; `linked`: it is in w->items. Lock held. */
 void ys__w_assignment_drop(worker *w, witem *it, int linked)
 {
-  if (it->result_ih != 0)
-    dds_unregister_instance_ih(w->w_result, it->result_ih);
-  static double t_log = -1e9;
-  static unsigned long n;
+  ys__w_result_unregister(w, it);
+  static _Thread_local double t_log = -1e9;
+  static _Thread_local unsigned long n;
   n++;
   if (ys__now() - t_log > 10.0) {
     ys__log(1, WHO,
@@ -164,8 +178,8 @@ static void job_gone(worker *w, wjob *j)
       it->withdrawn = 1;
       continue;
     }
-    if ((it->state == WI_PUBLISHED || it->state == WI_SETTLED) && it->result_ih != 0)
-      dds_unregister_instance_ih(w->w_result, it->result_ih);
+    if (it->state == WI_PUBLISHED || it->state == WI_SETTLED)
+      ys__w_result_unregister(w, it);
     ys__w_item_unlink_free(w, it);
   }
   ys__w_jobs_reap(w);

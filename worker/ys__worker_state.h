@@ -100,6 +100,8 @@ void ys__w_item_unlink_free(worker *w, witem *it);
 int ys__w_item_place(worker *w, witem *it);
 void ys__w_assignment_drop(worker *w, witem *it, int linked);
 void ys__w_jobs_reap(worker *w);
+/* (w->lock held) Unregisters the item's Result instance, if it has one. */
+void ys__w_result_unregister(worker *w, witem *it);
 
 /* The head of item it's Result: which item, job and worker, answering
  * assignment seq, with the item's ranges and status (no values). */
