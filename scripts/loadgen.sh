@@ -5,7 +5,7 @@
 # (docs/performance.md, "A coordinator for a thousand cores").
 #
 #   scripts/loadgen.sh [--hosts H] [--workers "10 50 100 200 500"]
-#                      [--rates "250 1000 4000"] [--points "1"] [--seconds S]
+#                      [--rates "250 1000 2000"] [--points "1"] [--seconds S]
 #                      [--out FILE]
 #
 # For every number of workers K, offered rate R (results a second: each
@@ -14,18 +14,23 @@
 # the computation after each sleep is small) runs on a coordinator in
 # namespace "c" while H load generators (yawsweep loadgen), one a namespace,
 # hold the K workers between them. Prints a row per run and writes them to
-# FILE (default loadgen-results.txt) as a table. Needs root (ip netns); all
-# traffic stays inside the namespaces, on 10.213.79.0/24, which exist only
-# there. Each run is bounded (120 s); the whole default sweep takes about 5
-# minutes.
+# FILE (default loadgen-results.txt) as a table. The coordinator hands out
+# its first item only when all K workers are reachable (--expect-workers K,
+# --start-wait 60), so discovery is not in the measured time; the "reach"
+# column says how many compute threads it had then. "achieved" is the
+# coordinator's own figure (items accepted over the time from its first
+# assignment to its last result). Needs root (ip netns); all traffic stays
+# inside the namespaces, on 10.213.79.0/24, which exist only there. Each
+# run is bounded (180 s); the whole default sweep takes about 15 minutes on
+# 2 cores (the 500-worker runs hit the bound).
 set -eu
 cd "$(dirname "$0")/.."
 root=$(pwd)
 hosts=4
 workers="10 50 100 200 500"
-rates="250 1000 4000"
+rates="250 1000 2000"
 points="1"
-seconds=8
+seconds=6
 out=$root/loadgen-results.txt
 while [ $# -gt 0 ]; do
   case $1 in
@@ -35,7 +40,7 @@ while [ $# -gt 0 ]; do
     --points) points=$2; shift 2 ;;
     --seconds) seconds=$2; shift 2 ;;
     --out) out=$2; shift 2 ;;
-    -h | --help) sed -n '2,21p' "$0"; exit 0 ;;
+    -h | --help) sed -n '2,25p' "$0"; exit 0 ;;
     *) echo "loadgen.sh: unknown argument '$1' (--help)" >&2; exit 2 ;;
   esac
 done
@@ -56,9 +61,13 @@ cleanup() {
   for ns in $created; do ip netns del "$ns" 2>/dev/null || true; done
   rm -rf "$work"
 }
-trap cleanup EXIT INT TERM
+# (dash runs an INT or TERM trap and goes on: exit there, the EXIT trap cleans)
+trap cleanup EXIT
+trap 'exit 130' INT
+trap 'exit 143' TERM
 
 # The LAN: a bridge in its own namespace, a veth pair to each host.
+echo "loadgen.sh: hosts in the network namespaces $TAG-*"
 ip netns add "$NS_SW"
 created=$NS_SW
 ip -n "$NS_SW" link set lo up
@@ -130,8 +139,8 @@ print(yaws_per_item, nshear * 10 * runs)
 PY
 }
 
-printf '%-7s %-6s %-6s %-8s %-8s %-10s %-7s %-9s %-9s %-9s %-9s %-8s %-9s %-9s\n' \
-  workers points offer items achieved "achv/offr" coordCPU "cpu/res" "gap50" "gap99" \
+printf '%-7s %-6s %-6s %-8s %-6s %-8s %-10s %-7s %-9s %-9s %-9s %-9s %-8s %-9s %-9s\n' \
+  workers points offer items reach achieved "achv/offr" coordCPU "cpu/res" "gap50" "gap99" \
   "deliv50" "deliv99" "RSS_MB" "lgCPU" | tee "$out"
 for P in $points; do
   for K in $workers; do
@@ -156,9 +165,9 @@ for P in $points; do
         h=$((h + 1))
       done
       # The coordinator waits for all K to match before the first item.
-      ip netns exec "$TAG-c" timeout 120 /usr/bin/time -f 'time %M %U %S %e' -o "$work/coord.time" \
+      ip netns exec "$TAG-c" timeout 180 /usr/bin/time -f 'time %M %U %S %e' -o "$work/coord.time" \
         "$Y" coordinator "$work/job.yaml" --output "$work/t.nc" --no-progress --yaws-per-item "$ypi" \
-        --expect-workers "$K" $DDS >"$work/coord.out" 2>"$work/coord.err" || {
+        --expect-workers "$K" --start-wait 60 -v $DDS >"$work/coord.out" 2>"$work/coord.err" || {
         echo "run K=$K R=$R P=$P: the coordinator failed:" >&2
         tail -5 "$work/coord.err" >&2
       }
@@ -190,11 +199,17 @@ def q(v, x):
         return float("nan")
     v = sorted(v)
     return v[min(len(v) - 1, max(0, int(-(-x * len(v) // 1)) - 1))]
-rate = (res - 1) / (t1 - t0) if res > 1 and t1 > t0 else 0.0
 cpu = pct = float("nan")
-rss = float("nan")
+rss = rate = float("nan")
+reach = -1
 try:
     err = open(work + "/coord.err").read()
+    m = re.search(r"first assignment [0-9.]+ s after publication, ([0-9]+) compute threads reachable", err)
+    if m:
+        reach = int(m.group(1))
+    m = re.search(r"done: ([0-9]+) points .* in ([0-9.]+) s, ", err)
+    if m and float(m.group(2)) > 0:
+        rate = nitems / float(m.group(2))
     m = re.search(r"coordinator CPU ([0-9.]+) s \(([0-9.]+)% of the job's wall time\)", err)
     if m:
         cpu, pct = float(m.group(1)), float(m.group(2))
@@ -202,14 +217,16 @@ try:
     rss = int(tm[tm.index("time") + 1]) / 1024
 except (OSError, ValueError, IndexError):
     pass
-print("%-7d %-6d %-6.0f %-8d %-8.0f %-10.3f %-7s %-9s %-9.3f %-9.3f %-9.3f %-9.3f %-8.1f %-9.2f" % (
-    K, P, R, nitems, rate, rate / R, "%.1f%%" % pct, "%.1fus" % (1e6 * cpu / max(1, res)),
+print("%-7d %-6d %-6.0f %-8d %-6d %-8.0f %-10.3f %-7s %-9s %-9.3f %-9.3f %-9.3f %-9.3f %-8.1f %-9.2f" % (
+    K, P, R, nitems, reach, rate, rate / R, "%.1f%%" % pct, "%.1fus" % (1e6 * cpu / max(1, res)),
     1e3 * q(gap, 0.5), 1e3 * q(gap, 0.99), 1e3 * q(dl, 0.5), 1e3 * q(dl, 0.99), rss, lgcpu))
 PY
     done
   done
 done
-echo "(offer and achieved: results a second; coordCPU: the coordinator's CPU over the job's wall time;"
+echo "(offer and achieved: results a second, achieved by the coordinator's clock; reach: compute threads"
+echo " reachable at its first assignment; coordCPU: its CPU from the first assignment to the last result"
+echo " over that time;"
 echo " cpu/res: its CPU a result; gap: ms a worker's compute slot waited for its next item, p50/p99;"
 echo " deliv: ms from the coordinator's write of an assignment to its receipt; RSS: the coordinator's peak;"
 echo " lgCPU: CPU seconds of all load generators)"

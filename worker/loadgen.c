@@ -171,8 +171,13 @@ static void report(const ys__wembed *e, const loadgen_opts *lo, unsigned started
 {
   qsort(e->gap.v, e->gap.n, sizeof(double), cmp_double);
   qsort(e->delivery.v, e->delivery.n, sizeof(double), cmp_double);
-  const double span = e->results > 1 ? e->t_last - e->t_first : 0;
-  const double rate = span > 0 ? (double)(e->results - 1) / span : 0;
+  /* From about the first assignment (the first result less one item's
+   * time) to the last result: N / (span + S); (N - 1) / span would count
+   * the first wave of K results as if they took no time. */
+  const double span = e->results > 0 ? e->t_last - e->t_first : 0;
+  const double rate = e->results > 0 && span + lo->item_seconds > 0
+                          ? (double)e->results / (span + lo->item_seconds)
+                          : 0;
   /* One line a reader can take apart (scripts/loadgen.sh does). */
   printf("loadgen: workers %u threads %u item_seconds %g results %" PRIu64
          " t_first %.6f t_last %.6f span_s %.3f results_per_s %.1f gap_p50_ms %.3f gap_p99_ms %.3f "
@@ -238,6 +243,7 @@ int ys_cli_loadgen(int argc, char **argv)
   /* One at a time: a worker's bus setup writes the process's environment
    * (CYCLONEDDS_URI), which must not race. */
   unsigned started = 0;
+  int join_failed = 0;
   for (unsigned i = 0; i < lo.workers && !ys__stop_requested(); i++) {
     sim *s = &sims[i];
     s->o = lo.w;
@@ -259,11 +265,12 @@ int ys_cli_loadgen(int argc, char **argv)
     pthread_mutex_unlock(&e.lock);
     if (!ok) {
       ys__err(WHO, "worker %s could not join the bus", s->id);
+      join_failed = 1;
       break;
     }
     started++;
   }
-  const int failed = started < lo.workers;
+  const int failed = join_failed;
   if (verbosity >= 1 && !failed)
     fprintf(stderr,
             "yawsweep loadgen: %u simulated workers (%s-0 ...), items of %g s, capacity %u each\n",

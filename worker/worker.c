@@ -755,7 +755,10 @@ out:
   pthread_cond_broadcast(&w.cond);
   pthread_mutex_unlock(&w.lock);
   if (w.threads != NULL) {
-    if (running == 0) {
+    /* One of many in a process (the load generator) cannot leave a thread
+     * behind on a frame that is gone: it waits for the item (a bounded
+     * sleep and computation) instead. */
+    if (running == 0 || e != NULL) {
       for (unsigned i = 0; i < w.n_threads; i++)
         pthread_join(w.threads[i], NULL);
     } else {

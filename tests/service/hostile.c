@@ -683,10 +683,47 @@ static void open_endpoints(void)
     die("cannot create readers and writers");
 }
 
+/* --count-results: a late joiner's transient-local Result reader gets every
+ * Result instance a live writer still has registered. After `timeout` s,
+ * prints how many of the job's instances are alive, and how many Result
+ * writers the reader matched (so that 0 alive means something). */
+static int count_results_main(const char *job_id, double timeout)
+{
+  dds_entity_t r = ys__reader_keep_all(&bus, YS__T_RESULT, 1 << 20);
+  if (r < 0)
+    die("cannot create the result reader");
+  ys__sleep(timeout);
+  static uint8_t seen[1 << 16];
+  unsigned alive = 0;
+  for (;;) {
+    void *buf[64] = {NULL};
+    dds_sample_info_t si[64];
+    const dds_return_t n = dds_take_mask(
+        r, buf, si, 64, 64, DDS_ANY_SAMPLE_STATE | DDS_ANY_VIEW_STATE | DDS_ALIVE_INSTANCE_STATE);
+    if (n <= 0)
+      break;
+    for (dds_return_t i = 0; i < n; i++) {
+      const yawsweep_Result *x = buf[i];
+      if (si[i].valid_data && strcmp(x->job_id, job_id) == 0 && x->item < sizeof(seen) &&
+          !seen[x->item]) {
+        seen[x->item] = 1;
+        alive++;
+      }
+    }
+    dds_return_loan(r, buf, n);
+  }
+  dds_subscription_matched_status_t m;
+  if (dds_get_subscription_matched_status(r, &m) < 0)
+    die("cannot read the matched status");
+  printf("alive results of %s: %u (from %u result writers)\n", job_id, alive,
+         (unsigned)m.current_count);
+  return 0;
+}
+
 typedef struct hostile_opts {
   const char *job_id, *refuse;
   double timeout;
-  int forge, blind, forge_refs;
+  int forge, blind, forge_refs, count_results;
 } hostile_opts;
 
 #define HO(m) offsetof(hostile_opts, m)
@@ -722,6 +759,11 @@ static const ys__opt HOSTILE_OPTS[] = {
      .kind = YS__OPT_FLAG,
      .off = HO(blind),
      .help = "send what can be guessed without seeing the bus"},
+    {.name = "count-results",
+     .kind = YS__OPT_FLAG,
+     .off = HO(count_results),
+     .help = "join late and print how many Result instances of the job are\nalive on the bus "
+             "(their writers keep them until the job ends)"},
     {.name = "forge-references",
      .kind = YS__OPT_FLAG,
      .off = HO(forge_refs),
@@ -761,6 +803,8 @@ int main(int argc, char **argv)
   }
   if (h.forge)
     return forge_main(h.job_id);
+  if (h.count_results)
+    return count_results_main(h.job_id, h.timeout);
   w_result = ys__writer(&bus, YS__T_RESULT);
   w_status = ys__status_writer(&bus, 1.0);
   if (h.blind) {

@@ -2,9 +2,11 @@
 # coordinator (docs/performance.md). Two load generators of 8 workers each
 # serve a coordinator's job of 240 one-point items: the coordinator sees 16
 # workers and hands items to all of them, each load generator reports the
-# results its workers published (240 together, every item answered once)
+# results its workers published (240 together, and any duplicate or rejected
+# one the coordinator counted)
 # and as many waits between items and deliveries as it measured, and the
-# table is bit for bit the in-process one. A load generator whose worker
+# table is bit for bit the in-process one. Once the job is over, a late
+# Result reader finds none of the workers' results still registered. A load generator whose worker
 # cannot join the bus (a --dds-config that does not exist) says so and
 # exits 1.
 # ctest-timeout: 90
@@ -36,15 +38,24 @@ expect_line c.log "240 points in 240 items"
 [ "$(grep -c 'worker [ab]-[0-7] joined' c.log)" -eq 16 ] || fail "the coordinator saw $(grep -c 'worker [ab]-[0-7] joined' c.log) of the 16 workers"
 [ "$(grep -Ec 'worker [ab]-[0-7]: [1-9][0-9]* items' c.log)" -eq 16 ] ||
   fail "not every worker computed: $(grep -E 'worker [ab]-[0-7]: ' c.log | head -20)"
+# The job is over: every worker unregistered its results (by key), so a
+# late reader finds none of them alive, though it matches all 16 writers.
+"$YS_HOSTILE" --job load --count-results --timeout 2 $DDS >alive.out ||
+  fail "hostile --count-results exited $?"
+grep -Eq "^alive results of load: 0 \(from (1[6-9]|[2-9][0-9]) result writers\)$" alive.out ||
+  fail "results still registered after the job ended: $(cat alive.out)"
 kill -TERM $LG1 $LG2
 wait_exit $LG1 20
 [ "$EXIT_CODE" -eq 0 ] || fail "load generator a exited $EXIT_CODE"
 wait_exit $LG2 20
 [ "$EXIT_CODE" -eq 0 ] || fail "load generator b exited $EXIT_CODE"
 # What they measured: one line each, the results adding up to the items.
-/usr/bin/python3 - lg1.log lg2.log a.samples b.samples <<'PY' || fail "the load generators' reports"
+dup=$(sed -n 's/^.* done: .* \([0-9][0-9]*\) duplicate, \([0-9][0-9]*\) rejected.*$/\1 \2/p' c.log)
+[ -n "$dup" ] || fail "no summary line in c.log"
+/usr/bin/python3 - lg1.log lg2.log a.samples b.samples $dup <<'PY' || fail "the load generators' reports"
 import math, sys
 tot = 0
+extra = int(sys.argv[5]) + int(sys.argv[6])  # results the coordinator did not use
 for log, samples in ((sys.argv[1], sys.argv[3]), (sys.argv[2], sys.argv[4])):
     lines = [l for l in open(log) if l.startswith("loadgen: ")]
     assert len(lines) == 1, (log, lines)
@@ -58,6 +69,8 @@ for log, samples in ((sys.argv[1], sys.argv[3]), (sys.argv[2], sys.argv[4])):
     gaps = int(kv["gaps"])
     assert n - 8 <= gaps <= n, (n, gaps)
     assert int(kv["deliveries"]) >= n, kv
+    # an assignment takes some time on the bus, and not a second on loopback
+    assert 0 < float(kv["delivery_p50_ms"]) < 1000, kv
     for k in ("gap_p50_ms", "gap_p99_ms", "delivery_p50_ms", "delivery_p99_ms", "results_per_s"):
         v = float(kv[k])
         assert math.isfinite(v) and v >= 0, (k, v)
@@ -68,7 +81,7 @@ for log, samples in ((sys.argv[1], sys.argv[3]), (sys.argv[2], sys.argv[4])):
     assert sum(1 for k, v in got if k == "gap") == gaps, samples
     assert sum(1 for k, v in got if k == "delivery") == int(kv["deliveries"]), samples
     assert all(float(v) >= 0 for k, v in got), samples
-assert tot == 240, tot
+assert tot == 240 + extra, (tot, extra)
 PY
 local_table job.yaml local.nc
 same_table local.nc t.nc
