@@ -55,8 +55,22 @@ NET=10.213.79
 TAG=lg$$
 NS_SW=$TAG-sw
 created=""
+# Stops what is still running: TERM, then KILL after 10 s (a wait without a
+# bound would hang on a process that does not stop). The pids are kept in
+# $running: dash's "jobs -p" in a command substitution lists nothing.
+running=""
 cleanup() {
-  for p in $(jobs -p); do kill -TERM "$p" 2>/dev/null || true; done
+  left=$running
+  for p in $left; do kill -TERM "$p" 2>/dev/null || true; done
+  n=0
+  while [ $n -lt 20 ]; do
+    alive=""
+    for p in $left; do kill -0 "$p" 2>/dev/null && alive="$alive $p"; done
+    [ -z "$alive" ] && break
+    sleep 0.5
+    n=$((n + 1))
+  done
+  for p in $alive; do kill -KILL "$p" 2>/dev/null || true; done
   wait 2>/dev/null || true
   for ns in $created; do ip netns del "$ns" 2>/dev/null || true; done
   rm -rf "$work"
@@ -161,18 +175,24 @@ for P in $points; do
           ip netns exec "$TAG-h$h" "$Y" loadgen --workers $k --item-seconds "$T" --id-prefix "h$h" \
             --samples "$work/lg-$h.samples" $DDS >"$work/lg-$h.out" 2>"$work/lg-$h.err" &
           pids="$pids $!"
+          running="$running $!"
         fi
         h=$((h + 1))
       done
       # The coordinator waits for all K to match before the first item.
       ip netns exec "$TAG-c" timeout 180 /usr/bin/time -f 'time %M %U %S %e' -o "$work/coord.time" \
         "$Y" coordinator "$work/job.yaml" --output "$work/t.nc" --no-progress --yaws-per-item "$ypi" \
-        --expect-workers "$K" --start-wait 60 -v $DDS >"$work/coord.out" 2>"$work/coord.err" || {
+        --expect-workers "$K" --start-wait 60 -v $DDS >"$work/coord.out" 2>"$work/coord.err" &
+      # In the background and waited for: the shell runs a TERM or INT trap
+      # at once during a wait, only after a command run in the foreground.
+      running="$running $!"
+      wait $! || {
         echo "run K=$K R=$R P=$P: the coordinator failed:" >&2
         tail -5 "$work/coord.err" >&2
       }
       for p in $pids; do kill -TERM "$p" 2>/dev/null || true; done
       for p in $pids; do wait "$p" 2>/dev/null || true; done
+      running=""
       $PY - "$work" "$K" "$P" "$R" "$nitems" <<'PY' | tee -a "$out"
 import glob, re, sys
 work, K, P, R, nitems = sys.argv[1], int(sys.argv[2]), int(sys.argv[3]), float(sys.argv[4]), int(sys.argv[5])
