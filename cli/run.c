@@ -32,6 +32,7 @@ typedef struct run_opts {
   /* the coordinator's journal, passed on (defaults as 'yawsweep coordinator' has them) */
   unsigned journal_group, journal_group_ms;
   int journal_sync_full;
+  int no_speed_reuse; /* --no-speed-reuse, passed to the workers */
 } run_opts;
 
 #define WHO         "run"
@@ -240,18 +241,24 @@ static int start_workers(const run_opts *o, char *exe, char *dom, child *w, unsi
   for (unsigned i = 0; i < n; i++) {
     char id[64];
     snprintf(id, sizeof(id), "run%ld-w%u", (long)getpid(), i + 1);
-    char *argv[] = {exe,
-                    "worker",
-                    "--domain",
-                    dom,
-                    "--id",
-                    id,
-                    "--quiet",
-                    "--drain",
-                    "2",
-                    o->dds.security ? "--security" : NULL,
-                    (char *)o->dds.security,
-                    NULL};
+    char *argv[16];
+    int n_arg = 0;
+    argv[n_arg++] = exe;
+    argv[n_arg++] = "worker";
+    argv[n_arg++] = "--domain";
+    argv[n_arg++] = dom;
+    argv[n_arg++] = "--id";
+    argv[n_arg++] = id;
+    argv[n_arg++] = "--quiet";
+    argv[n_arg++] = "--drain";
+    argv[n_arg++] = "2";
+    if (o->no_speed_reuse)
+      argv[n_arg++] = "--no-speed-reuse";
+    if (o->dds.security) {
+      argv[n_arg++] = "--security";
+      argv[n_arg++] = (char *)o->dds.security;
+    }
+    argv[n_arg] = NULL;
     w[i].pid = spawn(exe, argv);
     if (w[i].pid < 0) {
       ys__err(WHO, "cannot start worker %u: %s", i + 1, strerror(errno));
@@ -456,6 +463,11 @@ static const ys__opt RUN_ROWS[] = {
      .help = "refuse a job whose table needs more",
      .dflt = "what is\navailable: MemAvailable, cgroup and ulimit limits"},
     YS__OPT_JOURNAL_ROWS(run_opts, journal_sync_full, journal_group, journal_group_ms),
+    {.name = "no-speed-reuse",
+     .kind = YS__OPT_FLAG,
+     .off = R(no_speed_reuse),
+     .help = "the workers solve every wind speed's region-2 points anew\n(the same table; see "
+             "'yawsweep worker --help')"},
     {.name = "yaws-per-item",
      .kind = YS__OPT_FUNC,
      .fn = yaws_per_item,

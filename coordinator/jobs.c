@@ -125,8 +125,32 @@ int ys__jobs_cut_wants_slots(const ys__coord *c, const ys__cjob *j)
          j->state == yawsweep_JOB_RUNNING;
 }
 
+/* Pairs per item when --pairs-per-item was not given: a job of several
+ * wind speeds with at least YS__SPLIT_ITEMS_PER_SLOT profiles ((shear,
+ * veer) pairs) per slot has items of one profile at all its wind speeds,
+ * so that the worker solves each region-2 point once for all of them
+ * (yawsweep/sweep.h, ys_sweep_memo) whatever the number of workers; else
+ * one pair (and always when the yaw runs are given). */
+static uint32_t auto_pairs_per_item(const ys__coord *c, const ys__cjob *j, uint32_t slots)
+{
+  const uint64_t nw = j->job.wind_speed.n;
+  if (c->o->pairs_per_item != 0 || c->o->yaws_per_item > 0 || j->ppi != 1 || nw < 2)
+    return j->ppi;
+  const uint64_t profiles = j->n_pairs / nw;
+  if (profiles < (uint64_t)YS__SPLIT_ITEMS_PER_SLOT * (slots > 0 ? slots : 1) ||
+      nw * j->points_per_pair > 4u * 1024 * 1024)
+    return 1;
+  return (uint32_t)nw;
+}
+
 int ys__jobs_cut(ys__coord *c, ys__cjob *j, uint32_t slots)
 {
+  const uint32_t ppi = auto_pairs_per_item(c, j, slots);
+  if (ppi != j->ppi) {
+    j->ppi = ppi;
+    YS__LOG(c, 1, "job %s: items of %u pairs (one profile at every wind speed)", j->job.name,
+            (unsigned)ppi);
+  }
   const uint32_t ypi = c->o->yaws_per_item < 0            ? auto_yaws_per_item(j, slots)
                        : c->o->yaws_per_item > UINT32_MAX ? 0
                                                           : (uint32_t)c->o->yaws_per_item;

@@ -48,9 +48,8 @@ static const ys__opt COORD_ROWS[] = {
      .hi = 1 << 20,
      .arg = "N",
      .help = "pairs ((shear, veer) at one wind speed) per work item",
-     .dflt = "1",
-     .has_def = 1,
-     .def = 1},
+     .dflt = "1; a job of several wind speeds with at least 16\nprofiles per compute thread: "
+             "one profile at every wind speed"},
     {.name = "yaws-per-item",
      .kind = YS__OPT_FUNC,
      .fn = yaws_per_item,

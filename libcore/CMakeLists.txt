@@ -71,6 +71,7 @@ add_library(yawsweep_core_objects OBJECT
   src/io/table_csv.c
   src/table/sweep.c
   src/solve/case_ref.c
+  src/solve/scale.c
   src/table/lut.c
   src/table/lut_slot.c
   src/io/lut_netcdf.c

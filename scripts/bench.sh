@@ -11,6 +11,9 @@
 #                               with the paper model
 #   scripts/bench.sh --journal  the journal only (about a minute): its time per result
 #                               committed one by one against in groups, sync normal and full
+#   scripts/bench.sh --winds    the wind-speed axis only (about 2 minutes): a 5-axis table
+#                               with the region-2 solves kept across wind speeds and without
+#                               (yawsweep run --no-speed-reuse), alternating, 2 repeats each
 # Everything runs on the loopback Cyclone configuration with private domain ids.
 set -eu
 cd "$(dirname "$0")/.."
@@ -18,13 +21,15 @@ root=$(pwd)
 million=0
 service_only=0
 journal_only=0
+winds_only=0
 for a in "$@"; do
   case $a in
     --million) million=1 ;;
     --service) service_only=1 ;;
     --journal) journal_only=1 ;;
+    --winds) winds_only=1 ;;
     *)
-      echo "usage: scripts/bench.sh [--service] [--million] [--journal]" >&2
+      echo "usage: scripts/bench.sh [--service] [--million] [--journal] [--winds]" >&2
       exit 2
       ;;
   esac
@@ -99,6 +104,50 @@ if [ $journal_only -eq 1 ]; then
   exit 0
 fi
 
+# ---- the wind-speed axis: region-2 solves kept across wind speeds ----
+# 36 profiles x 12 wind speeds (regions 1.5 to 3 of the built-in turbine)
+# x 61 yaws x 10 gains = 263,520 points, default model, on 2 workers: items
+# of one profile at every wind speed, the region-2 points solved once (at the
+# canonical 8 m/s) and scaled, against every wind speed solved anew. The
+# tables must be identical.
+if [ $winds_only -eq 1 ]; then
+  echo "== the wind-speed axis: 6 shear x 6 veer x 12 wind speeds x 61 yaws x 10 gains (263,520 points), default model, yawsweep run on $jobs workers"
+  cat >"$work/winds.yaml" <<YAML
+name: winds
+turbine: builtin
+grid:
+  shear: "0:0.3:0.06"
+  veer_deg: "0:25:5"
+  wind_speed: [4, 5, 6, 7, 8, 9, 10, 11, 12, 14, 17, 20]
+  yaw_deg: "-30:30:1"
+  gain: "0.775:1.225:0.05"
+YAML
+  for rep in 1 2; do
+    for mode in reuse anew; do
+      opt=""
+      [ $mode = anew ] && opt="--no-speed-reuse"
+      start=$(date +%s.%N)
+      (cd "$work" && "$ys" run "$work/winds.yaml" --workers "$jobs" --no-progress $opt \
+        --output "$work/winds_$mode.nc" >"$work/winds_${mode}_$rep.log" 2>&1)
+      end=$(date +%s.%N)
+      wall=$(echo "$end - $start" | bc)
+      echo "$mode $rep $wall" >>"$work/winds.txt"
+      printf '%-5s (run %d): wall %.1f s (the whole command); %s\n' "$mode" "$rep" "$wall" \
+        "$(summary "$work/winds_${mode}_$rep.log")"
+    done
+  done
+  /usr/bin/python3 - "$work/winds_reuse.nc" "$work/winds_anew.nc" <<'PY'
+import sys, netCDF4
+a, b = netCDF4.Dataset(sys.argv[1]), netCDF4.Dataset(sys.argv[2])
+for name, v in a.variables.items():
+    x, y = v[:], b.variables[name][:]
+    if x.tobytes() != y.tobytes():
+        sys.exit("the tables differ in %s" % name)
+print("the two tables: identical (%d variables)" % len(a.variables))
+PY
+  awk '{ w[$1] += $3; n[$1]++ } END { printf "kept across wind speeds against solved anew: %.2fx faster (mean wall of %d runs each)\n", (w["anew"] / n["anew"]) / (w["reuse"] / n["reuse"]), n["reuse"] }' "$work/winds.txt"
+  exit 0
+fi
 if [ $service_only -eq 0 ]; then
 echo "== in-process (yawsweep bench: model, then table lookups)"
 "$ys" bench

@@ -16,6 +16,7 @@
 #include <unistd.h>
 
 #include "yawsweep/job.h"
+#include "yawsweep/solve.h"
 #include "yawsweep/sweep.h"
 #include "yawsweep/table.h"
 #include "ys_test.h"
@@ -264,6 +265,147 @@ static void sub_ranges_bad_input(void **state)
   ys_job_free(&job);
 }
 
+/* The region-2 solves kept across wind speeds (ys_sweep_memo): a table over
+ * regions 1.5 to 3 is the same bits with a memo, without one, in any pair
+ * order and cut into yaw runs; the memo is used (canonical points kept,
+ * cells scaled, the rest solved at their own speed); each cell agrees with
+ * a solve at its own wind speed (the old path: ys_case_create() at the
+ * pair's model) to 1e-8 in every ratio and relative in every load, with the
+ * same status, region and flags; and the ratios of a region-2 point are
+ * the same bits at every wind speed that scales it. Returns the stats of
+ * the forward memo. */
+static ys_sweep_memo_stats check_reuse(const char *model)
+{
+  ys_job job = job_winds(model, "[0.8, 1.0, 1.25]", "[4, 5, 6.5, 8, 9.5, 11, 14, 20]");
+  ys_rotor *rotor;
+  assert_int_equal(ys_rotor_create(&job.turbine, job.model.n_radial, job.model.n_azimuth, &rotor),
+                   YS_OK);
+  const size_t ny = job.yaw.n, ng = job.gain.n, ppp = ny * ng, np = ys_job_pairs(&job);
+  ys_cell *a = calloc(np * ppp, sizeof(ys_cell)), *b = calloc(np * ppp, sizeof(ys_cell));
+  ys_cell *ra = calloc(np, sizeof(ys_cell)), *rb = calloc(np, sizeof(ys_cell));
+  assert_true(a && b && ra && rb);
+  /* Without a memo. */
+  for (size_t p = 0; p < np; p++)
+    assert_int_equal(ys_sweep_yaws(rotor, &job, p, 0, ny, NULL, &a[p * ppp], &ra[p]), YS_OK);
+  /* With one, in order. */
+  ys_sweep_memo *memo;
+  assert_int_equal(ys_sweep_memo_create(&memo), YS_OK);
+  for (size_t p = 0; p < np; p++)
+    assert_int_equal(ys_sweep_yaws_memo(rotor, &job, p, 0, ny, NULL, memo, &b[p * ppp], &rb[p]),
+                     YS_OK);
+  ys_sweep_memo_stats st;
+  ys_sweep_memo_get_stats(memo, &st);
+  ys_sweep_memo_destroy(memo);
+  assert_memory_equal(a, b, np * ppp * sizeof(ys_cell));
+  assert_memory_equal(ra, rb, np * sizeof(ys_cell));
+  /* Backwards, in runs of 2 yaws, the reference given to the later runs. */
+  memset(b, 0xa5, np * ppp * sizeof(ys_cell));
+  assert_int_equal(ys_sweep_memo_create(&memo), YS_OK);
+  for (size_t p = np; p-- > 0;)
+    for (size_t y0 = 0; y0 < ny; y0 += 2) {
+      const size_t y1 = y0 + 2 < ny ? y0 + 2 : ny;
+      ys_cell ref;
+      assert_int_equal(ys_sweep_yaws_memo(rotor, &job, p, y0, y1, y0 ? &ra[p] : NULL, memo,
+                                          &b[p * ppp + y0 * ng], &ref),
+                       YS_OK);
+      assert_memory_equal(&ref, &ra[p], sizeof(ref));
+    }
+  ys_sweep_memo_destroy(memo);
+  assert_memory_equal(a, b, np * ppp * sizeof(ys_cell));
+
+  /* Against a solve at each pair's own wind speed. */
+  const ys_profile prof[2][2] = {{ys_profile_power_law(job.shear.v[0], job.veer.v[0]),
+                                  ys_profile_power_law(job.shear.v[0], job.veer.v[1])},
+                                 {ys_profile_power_law(job.shear.v[1], job.veer.v[0]),
+                                  ys_profile_power_law(job.shear.v[1], job.veer.v[1])}};
+  size_t region2 = 0, other = 0;
+  for (size_t p = 0; p < np; p++) {
+    size_t is, iv, iw;
+    ys_job_pair_split(&job, p, &is, &iv, &iw);
+    const ys_model m = ys_job_pair_model(&job, p);
+    ys_case *c;
+    assert_int_equal(ys_case_create(rotor, job.turbine.k0, &m, &prof[is][iv], &c, NULL), YS_OK);
+    ys_assert_near(ra[p].power / ys_case_aligned(c)->power, 1.0, 1e-8);
+    assert_true(fabs(ra[p].region * 10.0 - ys_case_aligned(c)->region) < 1e-9);
+    assert_int_equal(ra[p].flags, ys_case_aligned_flags(c));
+    for (size_t k = 0; k < ppp; k++) {
+      ys_point pt;
+      const int rc = ys_case_point(c, job.yaw.v[k / ng], ys_job_gain_abs(&job, k % ng), &pt);
+      const ys_cell *x = &a[p * ppp + k];
+      assert_int_equal(x->status, rc);
+      if (rc != YS_OK)
+        continue;
+      if (fabs(x->power_ratio - pt.power_ratio) > 1e-8 ||
+          fabs(x->rotor_speed_ratio - pt.rotor_speed_ratio) > 1e-8 ||
+          fabs(x->thrust_ratio - pt.thrust_ratio) > 1e-8 ||
+          fabs(x->power / pt.yawed.power - 1.0) > 1e-8 ||
+          fabs(x->thrust / pt.yawed.thrust - 1.0) > 1e-8 ||
+          fabs(x->region * 10.0 - pt.yawed.region) > 1e-9 || x->flags != pt.flags)
+        fail_msg("pair %zu (%g m/s) point %zu: P_r %.12g against %.12g at its own speed, region "
+                 "%g against %d, flags %#x against %#x",
+                 p, m.u_hub, k, x->power_ratio, pt.power_ratio, x->region * 10.0, pt.yawed.region,
+                 (unsigned)x->flags, (unsigned)pt.flags);
+      if (pt.yawed.region == YS_REGION_2 && ys_case_aligned(c)->region == YS_REGION_2)
+        region2++;
+      else
+        other++;
+    }
+    ys_case_destroy(c);
+  }
+  assert_true(region2 > 0);
+  /* A region-2 point's ratios: the same bits at every scaled wind speed. */
+  for (size_t p = 0; p < np; p++)
+    for (size_t q = p + 1; q < np; q++) {
+      size_t is, iv, iw, js, jv, jw;
+      ys_job_pair_split(&job, p, &is, &iv, &iw);
+      ys_job_pair_split(&job, q, &js, &jv, &jw);
+      if (is != js || iv != jv || job.wind_speed.v[iw] == 8.0 || job.wind_speed.v[jw] == 8.0 ||
+          ra[p].region != 0.2 || ra[q].region != 0.2)
+        continue;
+      for (size_t k = 0; k < ppp; k++) {
+        const ys_cell *x = &a[p * ppp + k], *y = &a[q * ppp + k];
+        if (x->status == YS_OK && y->status == YS_OK && x->region == 0.2 && y->region == 0.2)
+          assert_memory_equal(&x->power_ratio, &y->power_ratio, sizeof(double));
+      }
+    }
+  (void)other;
+  free(a);
+  free(b);
+  free(ra);
+  free(rb);
+  ys_rotor_destroy(rotor);
+  ys_job_free(&job);
+  return st;
+}
+
+static void wind_speeds_default(void **state)
+{
+  (void)state;
+  const ys_sweep_memo_stats st = check_reuse("");
+  print_message("    pairs %llu scaled, %llu solved; points %llu scaled, %llu solved at their "
+                "speed; canonical points %llu solved, %llu kept\n",
+                st.pairs_scaled, st.pairs_direct, st.points_scaled, st.points_direct,
+                st.points_solved, st.points_kept);
+  /* 4 (shear, veer) x 8 wind speeds: regions 1.5 to 3 of the built-in
+   * turbine under its controller, so some pairs and points are scaled and
+   * some solved at their own speed. */
+  assert_true(st.pairs_scaled > 0 && st.pairs_direct > 0);
+  assert_true(st.points_kept > 0 && st.points_scaled > 0 && st.points_direct > 0);
+  assert_true(st.points_solved <= 4 * 7 * 3);
+}
+
+static void wind_speeds_paper(void **state)
+{
+  (void)state;
+  const ys_sweep_memo_stats st = check_reuse("  preset: paper\n  controller: region2\n");
+  /* T = K Omega^2 everywhere: every pair but 8 m/s's is scaled, and each
+   * canonical point is solved once. */
+  assert_int_equal(st.pairs_scaled, 4 * 7);
+  assert_int_equal(st.points_solved, 4 * 7 * 3);
+  assert_int_equal(st.points_kept, 4 * 6 * 7 * 3);
+  assert_int_equal(st.points_direct, 0);
+}
+
 int main(int argc, char **argv)
 {
 #define T(f) cmocka_unit_test_setup_teardown(f, setup_dir, teardown_dir)
@@ -276,6 +418,8 @@ int main(int argc, char **argv)
       T(sub_ranges_failed_reference),
       T(table_in_pieces),
       T(sub_ranges_bad_input),
+      T(wind_speeds_default),
+      T(wind_speeds_paper),
   };
 #undef T
   return ys_test_main(tests, sizeof(tests) / sizeof(tests[0]), argc, argv);

@@ -16,8 +16,9 @@
  * pair on this worker, else solves it (and keeps it for the next run);
  * whole pairs always solve their own. @retval YS_OK, YS_ERR_NOMEM,
  * YS_ERR_INVAL (the item is refused) */
-static int32_t compute_pair(worker *w, witem *it, uint32_t k, size_t ppp, ys_cell *tmp,
-                            yawsweep_Cell *cells, yawsweep_Cell *refs, int *given_used)
+static int32_t compute_pair(worker *w, witem *it, ys_sweep_memo *memo, uint32_t k, size_t ppp,
+                            ys_cell *tmp, yawsweep_Cell *cells, yawsweep_Cell *refs,
+                            int *given_used)
 {
   wjob *j = it->job;
   const ys_job *job = &j->job;
@@ -41,13 +42,13 @@ static int32_t compute_pair(worker *w, witem *it, uint32_t k, size_t ppp, ys_cel
     pthread_mutex_unlock(&w->lock);
   }
   memset(&ref, 0, sizeof(ref));
-  int rc =
-      ys_sweep_yaws(j->rotor, job, p, it->yaw_begin, it->yaw_end, have ? &given : NULL, tmp, &ref);
+  int rc = ys_sweep_yaws_memo(j->rotor, job, p, it->yaw_begin, it->yaw_end, have ? &given : NULL,
+                              memo, tmp, &ref);
   if (rc == YS_ERR_INVAL && have) {
     /* A reference no sweep could have made (a speed that is not
      * positive): solve the pair's own instead. */
     have = 0;
-    rc = ys_sweep_yaws(j->rotor, job, p, it->yaw_begin, it->yaw_end, NULL, tmp, &ref);
+    rc = ys_sweep_yaws_memo(j->rotor, job, p, it->yaw_begin, it->yaw_end, NULL, memo, tmp, &ref);
   }
   if (rc == YS_ERR_NOMEM || rc == YS_ERR_INVAL) {
     status = YS_ERR_NOMEM == rc ? rc : YS_ERR_INVAL;
@@ -111,7 +112,7 @@ static dds_return_t publish_result(worker *w, witem *it, int32_t status, double 
   return ret;
 }
 
-static void compute_item(worker *w, witem *it)
+static void compute_item(worker *w, witem *it, ys_sweep_memo *memo)
 {
   wjob *j = it->job;
   const ys_job *job = &j->job;
@@ -130,7 +131,7 @@ static void compute_item(worker *w, witem *it)
     status = YS_ERR_NOMEM;
   } else {
     for (uint32_t k = 0; k < npairs && status == YS_OK; k++)
-      status = compute_pair(w, it, k, ppp, tmp, cells, refs, &given_used);
+      status = compute_pair(w, it, memo, k, ppp, tmp, cells, refs, &given_used);
   }
   double dt = ys__now() - t0;
 
@@ -193,6 +194,12 @@ void *ys__w_compute_main(void *arg)
 {
   worker *w = arg;
   double idle_since = -1; /* the end of this slot's last item (measured when embedded) */
+  /* The region-2 solves of the last profile this thread computed, for its
+   * pairs at other wind speeds (yawsweep/sweep.h): none when switched off
+   * or out of memory (the same cells either way). */
+  ys_sweep_memo *memo = NULL;
+  if (!w->o->no_speed_reuse && ys_sweep_memo_create(&memo) != YS_OK)
+    memo = NULL;
   pthread_mutex_lock(&w->lock);
   while (!w->quit) {
     witem *it = NULL;
@@ -212,10 +219,22 @@ void *ys__w_compute_main(void *arg)
     pthread_mutex_unlock(&w->lock);
     if (w->o->embed != NULL && idle_since >= 0)
       ys__wembed_add(w->o->embed, &w->o->embed->gap, ys__now() - idle_since);
-    compute_item(w, it);
+    compute_item(w, it, memo);
     idle_since = ys__now();
     pthread_mutex_lock(&w->lock);
   }
+  if (memo != NULL) {
+    ys_sweep_memo_stats st;
+    ys_sweep_memo_get_stats(memo, &st);
+    ys_sweep_memo_stats *r = &w->reuse;
+    r->pairs_scaled += st.pairs_scaled;
+    r->pairs_direct += st.pairs_direct;
+    r->points_solved += st.points_solved;
+    r->points_kept += st.points_kept;
+    r->points_scaled += st.points_scaled;
+    r->points_direct += st.points_direct;
+  }
   pthread_mutex_unlock(&w->lock);
+  ys_sweep_memo_destroy(memo);
   return NULL;
 }

@@ -60,6 +60,11 @@ static const ys__opt ROWS[] = {
      .dflt = "10",
      .has_def = 1,
      .def = 10},
+    {.name = "no-speed-reuse",
+     .kind = YS__OPT_FLAG,
+     .off = W(no_speed_reuse),
+     .help = "solve every wind speed's region-2 points anew, not scaled from\nthe canonical "
+             "solve a compute thread keeps (the same table; for checking)"},
     {.name = "item-delay",
      .kind = YS__OPT_DOUBLE,
      .off = W(item_delay),

@@ -657,6 +657,13 @@ static void worker_free_all(worker *w)
           " items computed, %u results never acknowledged; yaw runs' references: %" PRIu64
           " solved, %" PRIu64 " given with the assignment, %" PRIu64 " kept from an earlier run",
           w->id, w->items_done, unacked, w->refs_solved, w->refs_given, w->refs_kept);
+  const ys_sweep_memo_stats *r = &w->reuse;
+  ys__log(2, WHO,
+          "%s: wind speeds: %llu pairs and %llu points scaled from the canonical solves, %llu "
+          "pairs and %llu points solved at their own speed; canonical points %llu solved, %llu "
+          "kept for another wind speed",
+          w->id, r->pairs_scaled, r->points_scaled, r->pairs_direct, r->points_direct,
+          r->points_solved, r->points_kept);
   for (witem *it = w->items, *next; it != NULL; it = next) {
     next = it->next;
     free(it);

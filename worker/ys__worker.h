@@ -29,12 +29,13 @@ typedef struct ys__wembed {
 
 typedef struct ys__worker_opts {
   ys__dds_opts dds;
-  const char *id;    /* NULL = host/pid */
-  unsigned threads;  /* compute threads (capacity) */
-  double heartbeat;  /* s */
-  double liveliness; /* s, AUTOMATIC liveliness lease offered on WorkerStatus */
-  double item_delay; /* s of sleep before each item (tests of late joiners) */
-  double drain;      /* s to let running items finish on SIGTERM */
+  const char *id;     /* NULL = host/pid */
+  unsigned threads;   /* compute threads (capacity) */
+  double heartbeat;   /* s */
+  double liveliness;  /* s, AUTOMATIC liveliness lease offered on WorkerStatus */
+  double item_delay;  /* s of sleep before each item (tests of late joiners) */
+  double drain;       /* s to let running items finish on SIGTERM */
+  int no_speed_reuse; /* 1: no ys_sweep_memo in the compute threads (the same cells) */
   /* NULL, or this worker is one of many in the process (the load
    * generator): no signal handling of its own (the process blocks the
    * signals and stops the worker by its guard; ys__stop_requested() still

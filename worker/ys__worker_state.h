@@ -79,6 +79,8 @@ typedef struct worker {
   /* Aligned references of yaw runs: solved here, given with the assignment,
    * kept from an earlier run of the same pair. */
   uint64_t refs_solved, refs_given, refs_kept;
+  /* The compute threads' ys_sweep_memo figures, summed as each thread ends. */
+  ys_sweep_memo_stats reuse;
   double compute;
   pthread_t *threads;
   unsigned n_threads;

@@ -1,7 +1,9 @@
 /* yawsweep/sweep.h: computing part of one pair (a (shear, veer) pair at one
  * wind speed, yawsweep/table.h), a run of its yaws, with the aligned
  * reference solved here or given. Every point of a pair is computed at the
- * pair's wind speed (the model's u_hub set to it, ys_job_pair_model()). A sweep service
+ * pair's wind speed (the model's u_hub set to it, ys_job_pair_model()), or,
+ * in region 2, scaled to it from the canonical wind speed (ys_sweep_memo
+ * below). A sweep service
  * cuts a pair into such yaw sub-ranges when a job has too few pairs to keep
  * every core busy; the reference is solved by whoever computes the pair
  * first and handed to the others, so it is not solved again for each
@@ -50,6 +52,38 @@ extern "C" {
 int ys_sweep_yaws(const ys_rotor *rotor, const ys_job *job, size_t pair, size_t yaw_begin,
                   size_t yaw_end, const ys_cell *ref_in /* NULL: solve it */,
                   ys_cell *cells /* out, (yaw_end - yaw_begin) * n_gain */, ys_cell *ref /* out */);
+
+/* What a memo saved (ys_sweep_yaws_memo()). */
+typedef struct ys_sweep_memo_stats {
+  unsigned long long pairs_scaled;  /* pairs whose aligned state came from the canonical case */
+  unsigned long long pairs_direct;  /* pairs solved at their own wind speed */
+  unsigned long long points_solved; /* canonical points solved */
+  unsigned long long points_kept;   /* canonical points taken from the memo */
+  unsigned long long points_scaled; /* cells scaled from a canonical point */
+  unsigned long long points_direct; /* cells solved at their pair's wind speed */
+} ys_sweep_memo_stats;
+
+/* The region-2 solves of one profile kept across its wind speeds: under
+ * T = K Omega^2 at the fine pitch a point's ratios, tip-speed ratio, C_p
+ * and C_t do not depend on the wind speed, so a sweep solves that law once,
+ * at a fixed canonical wind speed (8 m/s), and scales speed, torque, thrust
+ * and power to the pair's wind speed wherever the point's controller is in
+ * region 2 there (docs/model.md, "One solve for every wind speed of region
+ * 2"). A memo keeps those canonical solves of the last (job, shear, veer)
+ * it saw for every yaw and gain, so the next pair of the same profile at
+ * another wind speed reuses them. The cells are the same bits with a memo,
+ * without one, and whatever the memo held before. One per thread. */
+typedef struct ys_sweep_memo ys_sweep_memo;
+
+/* @retval YS_OK, YS_ERR_INVAL, YS_ERR_NOMEM */
+int ys_sweep_memo_create(ys_sweep_memo **out);
+void ys_sweep_memo_destroy(ys_sweep_memo *memo);
+void ys_sweep_memo_get_stats(const ys_sweep_memo *memo, ys_sweep_memo_stats *stats);
+
+/* ys_sweep_yaws() with a memo (NULL: none; the same cells). */
+int ys_sweep_yaws_memo(const ys_rotor *rotor, const ys_job *job, size_t pair, size_t yaw_begin,
+                       size_t yaw_end, const ys_cell *ref_in, ys_sweep_memo *memo,
+                       ys_cell *cells /* out */, ys_cell *ref /* out */);
 
 /* Computes the cells of one pair, every yaw and gain, with
  * libcore: the aligned reference once, then each yaw's inflow once for all

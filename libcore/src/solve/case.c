@@ -197,8 +197,13 @@ uint32_t ys_case_aligned_flags(const ys_case *c)
 
 uint32_t ys_case_state_flags(const ys_case *c, const ys_state *s, size_t unsolved)
 {
+  return ys__state_flags(c->rt, c->full, s, unsolved);
+}
+
+uint32_t ys__state_flags(const ys_rotor *rt, int full, const ys_state *s, size_t unsolved)
+{
   double rated_power, rated_speed, min_speed, tsr_opt;
-  ys_rotor_envelope(c->rt, &rated_power, &rated_speed, &min_speed, &tsr_opt);
+  ys_rotor_envelope(rt, &rated_power, &rated_speed, &min_speed, &tsr_opt);
   uint32_t f = 0;
   if (s->cp > BETZ_CP)
     f |= YS_FLAG_CP_ABOVE_BETZ;
@@ -212,7 +217,7 @@ uint32_t ys_case_state_flags(const ys_case *c, const ys_state *s, size_t unsolve
     f |= YS_FLAG_OUTSIDE_REGION2;
   if (unsolved > 0)
     f |= YS_FLAG_MOMENTUM_UNSOLVED;
-  if (c->full) {
+  if (full) {
     /* The controller keeps the rotor inside its envelope: what remains is
      * said by its own flags (cut-in, cut-out, pitch). */
     f &= ~(uint32_t)(YS_FLAG_ABOVE_RATED_SPEED | YS_FLAG_ABOVE_RATED_POWER |

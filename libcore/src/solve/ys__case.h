@@ -112,6 +112,9 @@ struct ys_case {
 int ys__case_new(const ys_rotor *rotor, double k0, const ys_model *m, const ys_profile *p,
                  ys_case **out);
 
+/* ys_case_state_flags() for a state of the rotor `rt`, under the full
+ * controller or not. */
+uint32_t ys__state_flags(const ys_rotor *rt, int full, const ys_state *s, size_t unsolved);
 /* Loads at omega (rad/s) for the current field at the case's pitch, or at
  * any pitch (rad); counts an evaluation.
  * @retval YS_OK, YS_ERR_NONFINITE, YS_ERR_NO_ROOT (axisymmetric BEM), YS_ERR_MAXEVAL */

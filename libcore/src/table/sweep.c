@@ -7,12 +7,14 @@
  * how the pair was cut: a table filled by many workers is the table one
  * process would fill. */
 #include <math.h>
+#include <stdlib.h>
 #include <string.h>
 
 #include "yawsweep/sweep.h"
 #include "yawsweep/table.h"
 #include "ys__case_ref.h"
 #include "ys__cell.h"
+#include "ys__scale.h"
 
 /* The state columns of a cell (ys__cell_set_failed() zeroes it first, so
  * that padding is the same in every process: tables compare cells as bytes). */
@@ -30,8 +32,151 @@ static void cell_state(ys_cell *c, const ys_state *s)
   c->axial_induction = s->induction;
 }
 
-int ys_sweep_yaws(const ys_rotor *rotor, const ys_job *job, size_t pair, size_t yaw_begin,
-                  size_t yaw_end, const ys_cell *ref_in, ys_cell *cells, ys_cell *ref)
+/* The canonical solves of one (job, shear, veer) for every yaw and gain,
+ * kept for the pairs of that profile at other wind speeds
+ * (yawsweep/sweep.h). */
+struct ys_sweep_memo {
+  int keyed;
+  uint64_t job_hash;
+  const ys_rotor *rotor;
+  size_t is, iv, n_yaw, n_gain;
+  int have_case, case_rc;
+  ys_case *cc;
+  unsigned char *have; /* n_yaw * n_gain, or NULL: nothing kept */
+  int *st;
+  ys_point *pt;
+  ys_sweep_memo_stats stats;
+};
+
+int ys_sweep_memo_create(ys_sweep_memo **out)
+{
+  if (out == NULL)
+    return YS_ERR_INVAL;
+  *out = calloc(1, sizeof(**out));
+  return *out == NULL ? YS_ERR_NOMEM : YS_OK;
+}
+
+static void memo_forget(ys_sweep_memo *mo)
+{
+  ys_case_destroy(mo->cc);
+  free(mo->have);
+  free(mo->st);
+  free(mo->pt);
+  mo->cc = NULL;
+  mo->have = NULL;
+  mo->st = NULL;
+  mo->pt = NULL;
+  mo->have_case = 0;
+  mo->keyed = 0;
+}
+
+void ys_sweep_memo_destroy(ys_sweep_memo *mo)
+{
+  if (mo == NULL)
+    return;
+  memo_forget(mo);
+  free(mo);
+}
+
+void ys_sweep_memo_get_stats(const ys_sweep_memo *mo, ys_sweep_memo_stats *st)
+{
+  if (mo != NULL && st != NULL)
+    *st = mo->stats;
+}
+
+/* Kept solves are at most this many points (a larger grid solves each
+ * canonical point where it is needed, with the same bits). */
+#define MEMO_MAX_POINTS (1u << 20)
+
+/* Keys the memo to (job, rotor, is, iv), forgetting what it kept for any
+ * other. */
+static void memo_key(ys_sweep_memo *mo, const ys_rotor *rotor, const ys_job *job, size_t is,
+                     size_t iv)
+{
+  const uint64_t h = ys_job_hash(job);
+  if (mo->keyed && mo->job_hash == h && mo->rotor == rotor && mo->is == is && mo->iv == iv &&
+      mo->n_yaw == job->yaw.n && mo->n_gain == job->gain.n)
+    return;
+  memo_forget(mo);
+  mo->keyed = 1;
+  mo->job_hash = h;
+  mo->rotor = rotor;
+  mo->is = is;
+  mo->iv = iv;
+  mo->n_yaw = job->yaw.n;
+  mo->n_gain = job->gain.n;
+  const size_t n = mo->n_yaw * mo->n_gain;
+  if (n <= MEMO_MAX_POINTS) {
+    mo->have = calloc(n, 1);
+    mo->st = malloc(n * sizeof(*mo->st));
+    mo->pt = malloc(n * sizeof(*mo->pt));
+    if (mo->have == NULL || mo->st == NULL || mo->pt == NULL) {
+      free(mo->have);
+      free(mo->st);
+      free(mo->pt);
+      mo->have = NULL;
+      mo->st = NULL;
+      mo->pt = NULL;
+    }
+  }
+}
+
+static void cell_point(ys_cell *cell, int st, const ys_point *pt)
+{
+  ys__cell_set_failed(cell, st);
+  if (st != YS_OK)
+    return;
+  cell->power_ratio = pt->power_ratio;
+  cell->rotor_speed_ratio = pt->rotor_speed_ratio;
+  cell->torque_ratio = pt->torque_ratio;
+  cell->thrust_ratio = pt->thrust_ratio;
+  cell->flags = pt->flags;
+  cell_state(cell, &pt->yawed);
+}
+
+static void cells_failed(ys_cell *cells, size_t n, ys_cell *ref, int rc)
+{
+  ys__cell_set_failed(ref, rc);
+  for (size_t i = 0; i < n; i++)
+    ys__cell_set_failed(&cells[i], rc);
+}
+
+/* Every point of the pair solved at its own wind speed. */
+static int sweep_direct(const ys_rotor *rotor, const ys_job *job, const ys_model *m,
+                        const ys_profile *p, size_t yaw_begin, size_t ny, const ys_cell *ref_in,
+                        ys_cell *cells, ys_cell *ref)
+{
+  const size_t ng = job->gain.n;
+  ys_case *c = NULL;
+  int rc = ref_in == NULL ? ys_case_create(rotor, job->turbine.k0, m, p, &c, NULL)
+                          : ys__case_with_reference(rotor, job->turbine.k0, m, p, ref_in, &c);
+  if (rc != YS_OK) {
+    cells_failed(cells, ny * ng, ref, rc);
+    return rc;
+  }
+  if (ref_in != NULL) {
+    *ref = *ref_in;
+  } else {
+    ys__cell_set_failed(ref, YS_OK);
+    cell_state(ref, ys_case_aligned(c));
+    ref->flags = ys_case_aligned_flags(c);
+    ys__cell_as_reference(ref);
+  }
+  /* Yaw outer, gain inner: the case keeps the last yaw's inflow field, so
+   * each field is computed once per yaw. */
+  for (size_t k = 0; k < ny; k++)
+    for (size_t ig = 0; ig < ng; ig++) {
+      ys_point pt;
+      const int st = ys_case_point(c, job->yaw.v[yaw_begin + k], ys_job_gain_abs(job, ig), &pt);
+      cell_point(&cells[k * ng + ig], st, &pt);
+    }
+  ys_case_destroy(c);
+  return YS_OK;
+}
+
+int ys_sweep_yaws_memo(const ys_rotor *rotor, const ys_job *job, size_t pair, size_t yaw_begin,
+                       size_t yaw_end, const ys_cell *ref_in, ys_sweep_memo *memo, ys_cell *cells,
+                       ys_cell *ref)
 {
   if (rotor == NULL || job == NULL || cells == NULL || ref == NULL)
     return YS_ERR_INVAL;
@@ -40,7 +185,7 @@ int ys_sweep_yaws(const ys_rotor *rotor, const ys_job *job, size_t pair, size_t 
   size_t is, iv, iw;
   ys_job_pair_split(job, pair, &is, &iv, &iw);
   (void)iw;
-  /* Every point at the pair's own wind speed: the model's hub wind speed
+  /* The model at the pair's own wind speed: the model's hub wind speed
    * is the one input that differs between the pairs of one profile. */
   const ys_model m = ys_job_pair_model(job, pair);
   const size_t ny = yaw_end - yaw_begin, ng = job->gain.n;
@@ -54,49 +199,92 @@ int ys_sweep_yaws(const ys_rotor *rotor, const ys_job *job, size_t pair, size_t 
     return rc;
   }
   const ys_profile p = ys_profile_power_law(job->shear.v[is], job->veer.v[iv]);
-  ys_case *c = NULL;
   /* A worker gets its job over the bus, not from ys_job_load_yaml(), so the
    * profile is checked here too; the case checks the model. */
   rc = ys_profile_check(&p, NULL, NULL);
   if (rc == YS_OK)
-    rc = ref_in == NULL ? ys_case_create(rotor, job->turbine.k0, &m, &p, &c, NULL)
-                        : ys__case_with_reference(rotor, job->turbine.k0, &m, &p, ref_in, &c);
+    rc = ys_model_check(&m, NULL, NULL);
   if (rc != YS_OK) {
-    ys__cell_set_failed(ref, rc);
-    for (size_t i = 0; i < ny * ng; i++)
-      ys__cell_set_failed(&cells[i], rc);
+    cells_failed(cells, ny * ng, ref, rc);
     return rc;
   }
+  if (!ys__canon_applies(rotor, &m))
+    return sweep_direct(rotor, job, &m, &p, yaw_begin, ny, ref_in, cells, ref);
 
-  if (ref_in != NULL) {
-    *ref = *ref_in;
-  } else {
-    const ys_state *a = ys_case_aligned(c);
-    ys__cell_set_failed(ref, YS_OK);
-    cell_state(ref, a);
-    ref->flags = ys_case_aligned_flags(c);
-    ys__cell_as_reference(ref);
+  /* Region 2 from the canonical case (ys__scale.h). Without a memo of the
+   * caller's, one for this call: the same solves, kept for less long. */
+  ys_sweep_memo local, *mo = memo;
+  if (mo == NULL) {
+    memset(&local, 0, sizeof(local));
+    mo = &local;
   }
-
-  /* Yaw outer, gain inner: the case keeps the last yaw's inflow field, so
-   * each field is computed once per yaw. */
-  for (size_t k = 0; k < ny; k++)
+  memo_key(mo, rotor, job, is, iv);
+  if (!mo->have_case) {
+    mo->case_rc = ys__canon_case(rotor, job->turbine.k0, &m, &p, &mo->cc);
+    mo->have_case = 1;
+  }
+  ys_state a;
+  uint32_t a_flags = 0;
+  if (mo->cc == NULL || !ys__canon_aligned(mo->cc, &m, job->turbine.k0, &a, &a_flags)) {
+    rc = sweep_direct(rotor, job, &m, &p, yaw_begin, ny, ref_in, cells, ref);
+    mo->stats.pairs_direct++;
+    goto out;
+  }
+  mo->stats.pairs_scaled++;
+  /* The reference as a solve at the pair's speed would write it (a given
+   * one was made by this rule too: the same bits). */
+  ys_cell rcell;
+  ys__cell_set_failed(&rcell, YS_OK);
+  cell_state(&rcell, &a);
+  rcell.flags = a_flags;
+  ys__cell_as_reference(&rcell);
+  *ref = rcell;
+  ys_case *dc = NULL; /* the pair's own case, for the points outside region 2 */
+  rc = YS_OK;
+  for (size_t k = 0; k < ny && rc == YS_OK; k++)
     for (size_t ig = 0; ig < ng; ig++) {
-      ys_cell *cell = &cells[k * ng + ig];
-      ys_point pt;
-      const int st = ys_case_point(c, job->yaw.v[yaw_begin + k], ys_job_gain_abs(job, ig), &pt);
-      ys__cell_set_failed(cell, st);
-      if (st != YS_OK)
-        continue;
-      cell->power_ratio = pt.power_ratio;
-      cell->rotor_speed_ratio = pt.rotor_speed_ratio;
-      cell->torque_ratio = pt.torque_ratio;
-      cell->thrust_ratio = pt.thrust_ratio;
-      cell->flags = pt.flags;
-      cell_state(cell, &pt.yawed);
+      const size_t idx = (yaw_begin + k) * ng + ig;
+      const double yaw = job->yaw.v[yaw_begin + k], gain = ys_job_gain_abs(job, ig);
+      ys_point cp, pt;
+      int cst;
+      if (mo->have != NULL && mo->have[idx]) {
+        cst = mo->st[idx];
+        cp = mo->pt[idx];
+        mo->stats.points_kept++;
+      } else {
+        cst = ys_case_point(mo->cc, yaw, gain, &cp);
+        mo->stats.points_solved++;
+        if (mo->have != NULL) {
+          mo->have[idx] = 1;
+          mo->st[idx] = cst;
+          mo->pt[idx] = cp;
+        }
+      }
+      int st = YS_OK;
+      if (ys__canon_point(mo->cc, &m, cst, &cp, gain, &a, a_flags, &pt)) {
+        mo->stats.points_scaled++;
+      } else {
+        if (dc == NULL &&
+            (rc = ys__case_with_reference(rotor, job->turbine.k0, &m, &p, &rcell, &dc)) != YS_OK) {
+          cells_failed(cells, ny * ng, ref, rc);
+          break;
+        }
+        st = ys_case_point(dc, yaw, gain, &pt);
+        mo->stats.points_direct++;
+      }
+      cell_point(&cells[k * ng + ig], st, &pt);
     }
-  ys_case_destroy(c);
-  return YS_OK;
+  ys_case_destroy(dc);
+out:
+  if (mo == &local)
+    memo_forget(mo);
+  return rc;
+}
+
+int ys_sweep_yaws(const ys_rotor *rotor, const ys_job *job, size_t pair, size_t yaw_begin,
+                  size_t yaw_end, const ys_cell *ref_in, ys_cell *cells, ys_cell *ref)
+{
+  return ys_sweep_yaws_memo(rotor, job, pair, yaw_begin, yaw_end, ref_in, NULL, cells, ref);
 }
 
 int ys_sweep_pair(const ys_rotor *rotor, const ys_job *job, size_t pair, ys_cell *cells,
@@ -120,10 +308,15 @@ int ys_table_compute_local(ys_table *t, const ys_job *job)
   int rc = ys_rotor_create(&job->turbine, job->model.n_radial, job->model.n_azimuth, &rotor);
   if (rc != YS_OK)
     return rc;
+  ys_sweep_memo *memo;
+  if ((rc = ys_sweep_memo_create(&memo)) != YS_OK) {
+    ys_rotor_destroy(rotor);
+    return rc;
+  }
   for (size_t p = 0; p < ys_table_pairs(t); p++) {
     const size_t i0 = p * t->n_yaw * t->n_gain;
     ys_cell ref;
-    rc = ys_sweep_pair(rotor, job, p, &t->cells[i0], &ref);
+    rc = ys_sweep_yaws_memo(rotor, job, p, 0, job->yaw.n, NULL, memo, &t->cells[i0], &ref);
     /* A failed reference is a property of the inflow, kept in the cells;
      * running out of memory is a failure of this run. */
     if (rc == YS_ERR_NOMEM || rc == YS_ERR_INVAL)
@@ -134,6 +327,7 @@ int ys_table_compute_local(ys_table *t, const ys_job *job)
   }
   rc = YS_OK;
 out:
+  ys_sweep_memo_destroy(memo);
   ys_rotor_destroy(rotor);
   return rc;
 }
