@@ -19,6 +19,7 @@
 #include "yawsweep/solve.h"
 #include "yawsweep/sweep.h"
 #include "yawsweep/table.h"
+#include "ys__case_ref.h"
 #include "ys_test.h"
 
 static char g_dir[64];
@@ -271,7 +272,8 @@ static void sub_ranges_bad_input(void **state)
  * cells scaled, the rest solved at their own speed); each cell agrees with
  * a solve at its own wind speed (the old path: ys_case_create() at the
  * pair's model) to 1e-8 in every ratio and relative in every load, with the
- * same status, region and flags; and the ratios of a region-2 point are
+ * same status, region and flags; ys_case_point() of a case from
+ * ys_case_create() gives the table's bits; and the ratios of a region-2 point are
  * the same bits at every wind speed that scales it. Returns the stats of
  * the forward memo. */
 static ys_sweep_memo_stats check_reuse(const char *model)
@@ -323,16 +325,29 @@ static ys_sweep_memo_stats check_reuse(const char *model)
     size_t is, iv, iw;
     ys_job_pair_split(&job, p, &is, &iv, &iw);
     const ys_model m = ys_job_pair_model(&job, p);
-    ys_case *c;
-    assert_int_equal(ys_case_create(rotor, job.turbine.k0, &m, &prof[is][iv], &c, NULL), YS_OK);
+    /* ys_case_create() (yawsweep point, lookup --check) makes the table's
+     * bits; without the canonical case (cc NULL) a case solves every point
+     * at its own wind speed. */
+    ys_case *pc, *c;
+    assert_int_equal(ys_case_create(rotor, job.turbine.k0, &m, &prof[is][iv], &pc, NULL), YS_OK);
+    assert_int_equal(
+        ys__case_create_canon(rotor, job.turbine.k0, &m, &prof[is][iv], NULL, NULL, &c, NULL),
+        YS_OK);
     ys_assert_near(ra[p].power / ys_case_aligned(c)->power, 1.0, 1e-8);
+    assert_memory_equal(&ra[p].power, &ys_case_aligned(pc)->power, sizeof(double));
     assert_true(fabs(ra[p].region * 10.0 - ys_case_aligned(c)->region) < 1e-9);
     assert_int_equal(ra[p].flags, ys_case_aligned_flags(c));
     for (size_t k = 0; k < ppp; k++) {
-      ys_point pt;
+      ys_point pt, pp;
       const int rc = ys_case_point(c, job.yaw.v[k / ng], ys_job_gain_abs(&job, k % ng), &pt);
+      const int prc = ys_case_point(pc, job.yaw.v[k / ng], ys_job_gain_abs(&job, k % ng), &pp);
       const ys_cell *x = &a[p * ppp + k];
       assert_int_equal(x->status, rc);
+      assert_int_equal(prc, rc);
+      if (rc == YS_OK &&
+          (memcmp(&x->power_ratio, &pp.power_ratio, sizeof(double)) != 0 ||
+           memcmp(&x->power, &pp.yawed.power, sizeof(double)) != 0 || x->flags != pp.flags))
+        fail_msg("pair %zu point %zu: the table is not ys_case_point()'s bits", p, k);
       if (rc != YS_OK)
         continue;
       if (fabs(x->power_ratio - pt.power_ratio) > 1e-8 ||
@@ -351,6 +366,7 @@ static ys_sweep_memo_stats check_reuse(const char *model)
         other++;
     }
     ys_case_destroy(c);
+    ys_case_destroy(pc);
   }
   assert_true(region2 > 0);
   /* A region-2 point's ratios: the same bits at every scaled wind speed. */

@@ -9,8 +9,10 @@
 #include <string.h>
 
 #include "ys__case.h"
+#include "ys__case_ref.h"
 #include "ys__kmath.h"
 #include "ys__rotor.h"
+#include "ys__scale.h"
 
 static int set_yaw(ys_case *c, double yaw)
 {
@@ -109,18 +111,14 @@ fail:
   return rc;
 }
 
-int ys_case_create(const ys_rotor *rotor, double k0, const ys_model *m, const ys_profile *p,
-                   ys_case **out, ys_solve_info *ref_info)
+/* The aligned reference of a fresh case: gamma = 0 with the nominal gain,
+ * always refined with NLopt (Nelder-Mead for that method, else BOBYQA),
+ * on a grid anchored at tip-speed ratio 1. */
+static int solve_aligned(ys_case *c, ys_solve_info *ref_info)
 {
-  ys_case *c;
-  int rc = ys__case_new(rotor, k0, m, p, &c);
-  *out = NULL;
-  if (rc != YS_OK)
-    return rc;
-
-  /* Aligned reference: gamma = 0 with the nominal gain, always refined with
-   * NLopt (Nelder-Mead for that method, else BOBYQA), on a grid anchored at
-   * tip-speed ratio 1. */
+  const ys_model *m = &c->m;
+  const double k0 = c->k0;
+  int rc;
   ys_solve_info info;
   memset(&info, 0, sizeof(info));
   double omega = 0.0;
@@ -128,23 +126,23 @@ int ys_case_create(const ys_rotor *rotor, double k0, const ys_model *m, const ys
   if ((rc = set_yaw(c, 0.0)) != YS_OK) {
     info.status = rc;
     snprintf(info.reason, sizeof(info.reason), "inflow profile gave non-finite values");
-    goto fail_info;
+    goto out;
   }
   ys__grid_set(c, m->u_hub / c->radius);
   ys__op op = {.pitch = c->pitch, .region = YS_REGION_2};
   if (c->full) {
     if ((rc = ys__control_state(c, k0, 0, &op, &info)) != YS_OK)
-      goto fail_info;
+      goto out;
     if (op.region == YS_REGION_1) {
       rc = info.status = YS_ERR_NO_POWER;
       snprintf(info.reason, sizeof(info.reason),
                "the aligned turbine is below cut-in at %g m/s: no power to compare with", m->u_hub);
-      goto fail_info;
+      goto out;
     }
     omega = op.omega;
     l = op.l;
   } else if ((rc = ys__balance(c, k0, 0, &omega, &l, &info)) != YS_OK) {
-    goto fail_info;
+    goto out;
   }
   op.omega = omega;
   op.l = l;
@@ -156,22 +154,114 @@ int ys_case_create(const ys_rotor *rotor, double k0, const ys_model *m, const ys
   /* The yawed points' grid: anchored at the aligned speed, so that the
    * aligned state itself is node 0. */
   ys__grid_set(c, omega);
+out:
   if (ref_info)
     *ref_info = info;
+  return rc;
+}
+
+/* The aligned state scaled from the canonical case cc, where it is in
+ * region 2 at the case's wind speed: 1, else 0 (nothing changed). */
+static int scale_aligned(ys_case *c, ys_case *cc, ys_solve_info *ref_info)
+{
+  ys_state a;
+  uint32_t flags;
+  if (cc == NULL)
+    return 0;
+  const double w = ys__canon_pc_speed(c->rt, &c->m);
+  double t_pc = NAN;
+  if (!isnan(w)) {
+    ys_state t;
+    if (ys_case_eval(cc, 0.0, w, &t) != YS_OK)
+      return 0;
+    t_pc = t.torque;
+  }
+  if (!ys__canon_aligned(c->rt, &c->m, c->k0, &cc->aligned, cc->aligned_unsolved, t_pc, &a, &flags))
+    return 0;
+  c->aligned = a;
+  memset(&c->aligned_op, 0, sizeof(c->aligned_op));
+  c->aligned_op.omega = a.omega;
+  c->aligned_op.pitch = a.pitch;
+  c->aligned_op.region = YS_REGION_2;
+  c->aligned_op.l.torque = a.torque;
+  c->aligned_op.l.thrust = a.thrust;
+  c->aligned_op.l.power = a.power;
+  c->aligned_op.l.induction = a.induction;
+  c->aligned_op.l.unsolved = cc->aligned_unsolved;
+  c->aligned_unsolved = cc->aligned_unsolved;
+  c->aligned_flags = flags;
+  c->aligned_info = cc->aligned_info;
+  if (ref_info)
+    *ref_info = cc->aligned_info;
+  ys__grid_set(c, a.omega);
+  c->cc = cc;
+  c->scaled = 1;
+  return 1;
+}
+
+int ys__case_create_canon(const ys_rotor *rotor, double k0, const ys_model *m, const ys_profile *p,
+                          ys_case *cc, const ys_cell *ref, ys_case **out, ys_solve_info *ref_info)
+{
+  ys_case *c;
+  int rc = ys__case_new(rotor, k0, m, p, &c);
+  *out = NULL;
+  if (rc != YS_OK)
+    return rc;
+  if (!scale_aligned(c, cc, ref_info)) {
+    if (ref != NULL) {
+      rc = ys__case_set_reference(c, ref);
+      if (ref_info)
+        *ref_info = c->aligned_info;
+    } else {
+      rc = solve_aligned(c, ref_info);
+    }
+    if (rc != YS_OK) {
+      ys_case_destroy(c);
+      return rc;
+    }
+  }
   *out = c;
   return YS_OK;
+}
 
-fail_info:
-  if (ref_info)
-    *ref_info = info;
-  ys_case_destroy(c);
+int ys_case_create(const ys_rotor *rotor, double k0, const ys_model *m, const ys_profile *p,
+                   ys_case **out, ys_solve_info *ref_info)
+{
+  /* Region 2 at another wind speed comes from the canonical case
+   * (ys__scale.h), which this case owns when it uses it. */
+  ys_case *cc = NULL;
+  if (out != NULL && rotor != NULL && m != NULL && p != NULL && ys__canon_applies(rotor, m) &&
+      ys__canon_case(rotor, k0, m, p, &cc) != YS_OK)
+    cc = NULL;
+  int rc = ys__case_create_canon(rotor, k0, m, p, cc, NULL, out, ref_info);
+  if (rc == YS_OK && (*out)->scaled)
+    (*out)->cc_owned = 1;
+  else
+    ys_case_destroy(cc);
   return rc;
+}
+
+int ys__canon_case(const ys_rotor *rt, double k0, const ys_model *m, const ys_profile *p,
+                   ys_case **out)
+{
+  ys_model mc = *m;
+  mc.u_hub = YS__CANON_WIND_SPEED;
+  mc.controller = YS_CONTROLLER_REGION2;
+  mc.pitch = isnan(m->pitch) ? ys_rotor_pitch(rt) : m->pitch;
+  return ys_case_create(rt, k0, &mc, p, out, NULL);
+}
+
+int ys__case_scaled(const ys_case *c)
+{
+  return c->scaled;
 }
 
 void ys_case_destroy(ys_case *c)
 {
   if (c == NULL)
     return;
+  if (c->cc_owned)
+    ys_case_destroy(c->cc);
   ys_profile_free(&c->p);
   ys_sector_work_destroy(c->sec);
   free(c->field);
@@ -192,41 +282,9 @@ uint32_t ys_case_aligned_flags(const ys_case *c)
   return c->aligned_flags;
 }
 
-/* Betz's limit on C_p. */
-#define BETZ_CP (16.0 / 27.0)
-
 uint32_t ys_case_state_flags(const ys_case *c, const ys_state *s, size_t unsolved)
 {
   return ys__state_flags(c->rt, c->full, s, unsolved);
-}
-
-uint32_t ys__state_flags(const ys_rotor *rt, int full, const ys_state *s, size_t unsolved)
-{
-  double rated_power, rated_speed, min_speed, tsr_opt;
-  ys_rotor_envelope(rt, &rated_power, &rated_speed, &min_speed, &tsr_opt);
-  uint32_t f = 0;
-  if (s->cp > BETZ_CP)
-    f |= YS_FLAG_CP_ABOVE_BETZ;
-  if (rated_speed > 0.0 && s->omega > rated_speed)
-    f |= YS_FLAG_ABOVE_RATED_SPEED;
-  if (rated_power > 0.0 && s->power > rated_power)
-    f |= YS_FLAG_ABOVE_RATED_POWER;
-  if (tsr_opt > 0.0 && s->tsr < YS_STALL_TSR_FRACTION * tsr_opt)
-    f |= YS_FLAG_STALLED;
-  if ((min_speed > 0.0 && s->omega < min_speed) || (rated_speed > 0.0 && s->omega > rated_speed))
-    f |= YS_FLAG_OUTSIDE_REGION2;
-  if (unsolved > 0)
-    f |= YS_FLAG_MOMENTUM_UNSOLVED;
-  if (full) {
-    /* The controller keeps the rotor inside its envelope: what remains is
-     * said by its own flags (cut-in, cut-out, pitch). */
-    f &= ~(uint32_t)(YS_FLAG_ABOVE_RATED_SPEED | YS_FLAG_ABOVE_RATED_POWER |
-                     YS_FLAG_OUTSIDE_REGION2);
-    /* standing still, or pitched: a low tip-speed ratio is no stall */
-    if (s->region == YS_REGION_1 || s->region == YS_REGION_3)
-      f &= ~(uint32_t)YS_FLAG_STALLED;
-  }
-  return f;
 }
 
 int ys_case_eval(ys_case *c, double yaw, double omega, ys_state *state)
@@ -241,7 +299,28 @@ int ys_case_eval(ys_case *c, double yaw, double omega, ys_state *state)
   return YS_OK;
 }
 
+static int point_direct(ys_case *c, double yaw, double gain, ys_point *out);
+
 int ys_case_point(ys_case *c, double yaw, double gain, ys_point *out)
+{
+  if (c->scaled) {
+    ys_point cp;
+    const int cst = ys_case_point(c->cc, yaw, gain, &cp);
+    int scaled;
+    return ys__case_point_from(c, yaw, gain, cst, &cp, out, &scaled);
+  }
+  return point_direct(c, yaw, gain, out);
+}
+
+int ys__case_point_from(ys_case *c, double yaw, double gain, int cst, const ys_point *cp,
+                        ys_point *out, int *scaled)
+{
+  *scaled = ys__canon_point(c->rt, &c->m, cst, cp, gain, &c->aligned, c->aligned_flags, out);
+  return *scaled ? YS_OK : point_direct(c, yaw, gain, out);
+}
+
+/* The point solved at the case's own wind speed. */
+static int point_direct(ys_case *c, double yaw, double gain, ys_point *out)
 {
   memset(out, 0, sizeof(*out));
   out->yaw = yaw;

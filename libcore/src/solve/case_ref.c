@@ -11,12 +11,8 @@
 #include "ys__case.h"
 #include "ys__case_ref.h"
 
-int ys__case_with_reference(const ys_rotor *rotor, double k0, const ys_model *m,
-                            const ys_profile *p, const ys_cell *ref, ys_case **out)
+int ys__case_set_reference(ys_case *c, const ys_cell *ref)
 {
-  if (out == NULL)
-    return YS_ERR_INVAL;
-  *out = NULL;
   if (ref == NULL || ref->status != YS_OK || !isfinite(ref->omega) || !(ref->omega > 0.0) ||
       !isfinite(ref->power) || !isfinite(ref->torque) || !isfinite(ref->thrust) ||
       !isfinite(ref->pitch) || !isfinite(ref->region))
@@ -25,15 +21,11 @@ int ys__case_with_reference(const ys_rotor *rotor, double k0, const ys_model *m,
   if (region != YS_REGION_1_5 && region != YS_REGION_2 && region != YS_REGION_2_5 &&
       region != YS_REGION_3)
     return YS_ERR_INVAL;
-  ys_case *c;
-  int rc = ys__case_new(rotor, k0, m, p, &c);
-  if (rc != YS_OK)
-    return rc;
   /* The aligned state as case.c's fill_state() writes it, from the same
    * values in the same operations: the points use omega, power, torque and
    * thrust; tsr, cp and ct are there for callers of ys_case_aligned(). */
-  const double q = 0.5 * ys_rotor_density(rotor) * c->area;
-  const double u = m->u_hub;
+  const double q = 0.5 * ys_rotor_density(c->rt) * c->area;
+  const double u = c->m.u_hub;
   ys_state *s = &c->aligned;
   s->omega = ref->omega;
   s->tsr = ref->omega * c->radius / u;
@@ -42,7 +34,7 @@ int ys__case_with_reference(const ys_rotor *rotor, double k0, const ys_model *m,
   s->power = ref->power;
   s->cp = ref->power / (q * u * u * u);
   s->ct = ref->thrust / (q * u * u);
-  s->gain = k0;
+  s->gain = c->k0;
   s->pitch = ref->pitch;
   s->region = (int)region;
   s->power_el = ref->electrical_power;
@@ -67,6 +59,5 @@ int ys__case_with_reference(const ys_rotor *rotor, double k0, const ys_model *m,
   /* The yawed points' grid, anchored at the aligned speed as
    * ys_case_create() anchors it after its solve. */
   ys__grid_set(c, ref->omega);
-  *out = c;
   return YS_OK;
 }

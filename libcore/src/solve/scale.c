@@ -1,10 +1,11 @@
 /* scale.c: region-2 states scaled from the canonical wind speed to another
- * (ys__scale.h). It reads the case's inside (ys__case.h) and changes only
- * the canonical case's inflow field (a loads evaluation). */
+ * (ys__scale.h), and the envelope flags of a state. Arithmetic on states
+ * only: the solves are case.c's. */
 #include <math.h>
 #include <string.h>
 
-#include "ys__case.h"
+#include "yawsweep/rotor.h"
+#include "yawsweep/solve.h"
 #include "ys__scale.h"
 
 static double fine_pitch(const ys_rotor *rt, const ys_model *m)
@@ -28,14 +29,36 @@ int ys__canon_applies(const ys_rotor *rt, const ys_model *m)
   return ys_controller_min_pitch(&k, m->u_hub, m->peak_shaving) == k.fine_pitch;
 }
 
-int ys__canon_case(const ys_rotor *rt, double k0, const ys_model *m, const ys_profile *p,
-                   ys_case **out)
+/* Betz's limit on C_p. */
+#define BETZ_CP (16.0 / 27.0)
+
+uint32_t ys__state_flags(const ys_rotor *rt, int full, const ys_state *s, size_t unsolved)
 {
-  ys_model mc = *m;
-  mc.u_hub = YS__CANON_WIND_SPEED;
-  mc.controller = YS_CONTROLLER_REGION2;
-  mc.pitch = fine_pitch(rt, m);
-  return ys_case_create(rt, k0, &mc, p, out, NULL);
+  double rated_power, rated_speed, min_speed, tsr_opt;
+  ys_rotor_envelope(rt, &rated_power, &rated_speed, &min_speed, &tsr_opt);
+  uint32_t f = 0;
+  if (s->cp > BETZ_CP)
+    f |= YS_FLAG_CP_ABOVE_BETZ;
+  if (rated_speed > 0.0 && s->omega > rated_speed)
+    f |= YS_FLAG_ABOVE_RATED_SPEED;
+  if (rated_power > 0.0 && s->power > rated_power)
+    f |= YS_FLAG_ABOVE_RATED_POWER;
+  if (tsr_opt > 0.0 && s->tsr < YS_STALL_TSR_FRACTION * tsr_opt)
+    f |= YS_FLAG_STALLED;
+  if ((min_speed > 0.0 && s->omega < min_speed) || (rated_speed > 0.0 && s->omega > rated_speed))
+    f |= YS_FLAG_OUTSIDE_REGION2;
+  if (unsolved > 0)
+    f |= YS_FLAG_MOMENTUM_UNSOLVED;
+  if (full) {
+    /* The controller keeps the rotor inside its envelope: what remains is
+     * said by its own flags (cut-in, cut-out, pitch). */
+    f &= ~(uint32_t)(YS_FLAG_ABOVE_RATED_SPEED | YS_FLAG_ABOVE_RATED_POWER |
+                     YS_FLAG_OUTSIDE_REGION2);
+    /* standing still, or pitched: a low tip-speed ratio is no stall */
+    if (s->region == YS_REGION_1 || s->region == YS_REGION_3)
+      f &= ~(uint32_t)YS_FLAG_STALLED;
+  }
+  return f;
 }
 
 /* A canonical state at s = U / U_c times the canonical wind speed. */
@@ -73,34 +96,36 @@ static int in_region2(const ys_rotor *rt, const ys_model *m, double omega, doubl
   return omega >= k->min_speed && omega <= om_b;
 }
 
-int ys__canon_aligned(ys_case *cc, const ys_model *m, double k0, ys_state *a, uint32_t *flags)
+double ys__canon_pc_speed(const ys_rotor *rt, const ys_model *m)
 {
-  const ys_rotor *rt = cc->rt;
+  const ys_controller *k = ys_rotor_controller(rt);
+  if (!full_controller(rt, m) || k->pitch_speed != k->rated_speed)
+    return NAN;
+  return k->pitch_speed / (m->u_hub / YS__CANON_WIND_SPEED);
+}
+
+int ys__canon_aligned(const ys_rotor *rt, const ys_model *m, double k0, const ys_state *ca,
+                      size_t unsolved, double t_pc, ys_state *a, uint32_t *flags)
+{
   const double s = m->u_hub / YS__CANON_WIND_SPEED;
   const ys_controller *k = ys_rotor_controller(rt);
-  scaled(&cc->aligned, s, k->gen_efficiency, a);
+  scaled(ca, s, k->gen_efficiency, a);
   if (!in_region2(rt, m, a->omega, k0))
     return 0;
-  if (full_controller(rt, m) && k->pitch_speed == k->rated_speed) {
-    /* control.c tests region 3 first for the aligned state: the torque at
-     * the pitch loop's speed, here at that speed over s on the canonical
-     * case, times s^2. */
-    ys_state t;
-    if (ys_case_eval(cc, 0.0, k->pitch_speed / s, &t) != YS_OK)
-      return 0;
-    if (!(t.torque * (s * s) <= ys_controller_region3_torque(k)))
-      return 0;
-  }
-  *flags = flags_at(rt, m, a, cc->aligned_unsolved > 0);
+  /* control.c tests region 3 first for the aligned state: the torque at
+   * the pitch loop's speed, here the canonical torque at that speed over s
+   * (ys__canon_pc_speed()) times s^2. */
+  if (!isnan(ys__canon_pc_speed(rt, m)) && !(t_pc * (s * s) <= ys_controller_region3_torque(k)))
+    return 0;
+  *flags = flags_at(rt, m, a, unsolved > 0);
   return 1;
 }
 
-int ys__canon_point(const ys_case *cc, const ys_model *m, int st, const ys_point *cp, double gain,
+int ys__canon_point(const ys_rotor *rt, const ys_model *m, int st, const ys_point *cp, double gain,
                     const ys_state *a, uint32_t a_flags, ys_point *out)
 {
   if (st != YS_OK)
     return 0;
-  const ys_rotor *rt = cc->rt;
   const double s = m->u_hub / YS__CANON_WIND_SPEED;
   ys_state y;
   scaled(&cp->yawed, s, ys_rotor_controller(rt)->gen_efficiency, &y);

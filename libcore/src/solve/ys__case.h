@@ -96,6 +96,11 @@ struct ys_case {
   double fine_pitch; /* the below-rated pitch (the model's or the turbine's) */
   ys__ycache yc;
   int no_root; /* YS__NO_ROOT_* of the last ys__bracket */
+  /* Region 2 from the canonical case (ys__scale.h): cc when `scaled`, i.e.
+   * the aligned state was scaled from it; owned by a case ys_case_create()
+   * made, borrowed by a sweep's. */
+  ys_case *cc;
+  int cc_owned, scaled;
   ys_state aligned;
   ys__op aligned_op;
   ys_solve_info aligned_info;
@@ -112,9 +117,6 @@ struct ys_case {
 int ys__case_new(const ys_rotor *rotor, double k0, const ys_model *m, const ys_profile *p,
                  ys_case **out);
 
-/* ys_case_state_flags() for a state of the rotor `rt`, under the full
- * controller or not. */
-uint32_t ys__state_flags(const ys_rotor *rt, int full, const ys_state *s, size_t unsolved);
 /* Loads at omega (rad/s) for the current field at the case's pitch, or at
  * any pitch (rad); counts an evaluation.
  * @retval YS_OK, YS_ERR_NONFINITE, YS_ERR_NO_ROOT (axisymmetric BEM), YS_ERR_MAXEVAL */

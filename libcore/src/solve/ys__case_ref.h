@@ -7,14 +7,33 @@
 #include "yawsweep/solve.h"
 #include "yawsweep/table.h"
 
-/* The case ys_case_create() makes, with the aligned reference taken from
- * `ref` (a solved reference cell as a sweep made it: omega, power, torque,
- * thrust and flags) instead of solving it: the yawed points it computes are
- * bit for bit those of a case that solved the same reference.
+/* Sets the aligned reference of c (fresh from ys__case_new()) from `ref`
+ * (a solved reference cell as a sweep made it: omega, power, torque,
+ * thrust and flags) instead of solving it, exactly where ys_case_create()
+ * puts a solved one: the yawed points it computes are bit for bit those of
+ * a case that solved the same reference.
  * @retval YS_OK, YS_ERR_INVAL (ref not solved, or its speed or loads are not
- *         finite, or the speed is not positive), YS_ERR_RANGE,
- *         YS_ERR_MISMATCH, YS_ERR_NOMEM (as ys_case_create) */
-int ys__case_with_reference(const ys_rotor *rotor, double k0, const ys_model *m,
-                            const ys_profile *p, const ys_cell *ref, ys_case **out);
+ *         finite, or the speed is not positive) */
+int ys__case_set_reference(ys_case *c, const ys_cell *ref);
+
+/* The case ys_case_create() makes, with the canonical case cc of the same
+ * profile (ys__scale.h; borrowed, must outlive it; NULL: none) and the
+ * reference `ref` (NULL: none): the aligned state scaled from cc where it
+ * is in region 2 at m's wind speed (ref is then not read: a sweep made it
+ * by this rule, the same bits), else taken from ref, else solved.
+ * @retval as ys_case_create(), YS_ERR_INVAL (a bad ref) */
+int ys__case_create_canon(const ys_rotor *rotor, double k0, const ys_model *m, const ys_profile *p,
+                          ys_case *cc, const ys_cell *ref, ys_case **out, ys_solve_info *ref_info);
+
+/* 1 if c's aligned state, and its points where they stay in region 2, are
+ * scaled from its canonical case. */
+int ys__case_scaled(const ys_case *c);
+
+/* ys_case_point() of a case with ys__case_scaled(), given the canonical
+ * point cp of (yaw, gain) (ys_case_point() of the canonical case, status
+ * cst): scaled where its yawed state is in region 2 (*scaled = 1), else
+ * solved at c's wind speed. */
+int ys__case_point_from(ys_case *c, double yaw, double gain, int cst, const ys_point *cp,
+                        ys_point *out, int *scaled);
 
 #endif

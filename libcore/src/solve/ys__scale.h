@@ -30,23 +30,35 @@
  * lowest pitch at u_hub (the minimum-pitch schedule does not raise it). */
 int ys__canon_applies(const ys_rotor *rt, const ys_model *m);
 
-/* The canonical case of model m and profile p: m at YS__CANON_WIND_SPEED
- * under T = K Omega^2 at the fine pitch, its aligned reference solved.
- * @retval as ys_case_create() */
+/* The speed (rad/s) at which the canonical aligned torque decides region 3
+ * at m's wind speed (the pitch loop's speed over U / U_c), or NAN where
+ * no such test is made (not the full controller, or a pitch loop at a
+ * speed other than the torque loop's). */
+double ys__canon_pc_speed(const ys_rotor *rt, const ys_model *m);
+
+/* The aligned state at m's wind speed from the canonical aligned state ca
+ * (with `unsolved` elements, and the canonical torque t_pc at
+ * ys__canon_pc_speed(), NAN if not evaluated): 1 if it is in region 2
+ * there (then *a and *flags hold it as a solve at that speed would), else
+ * 0. */
+int ys__canon_aligned(const ys_rotor *rt, const ys_model *m, double k0, const ys_state *ca,
+                      size_t unsolved, double t_pc, ys_state *a, uint32_t *flags);
+
+/* A point at m's wind speed from the canonical point cp (ys_case_point()
+ * of the canonical case, status st) with absolute gain `gain`, given the aligned state a
+ * and its flags from ys__canon_aligned(): 1 if its yawed state is in
+ * region 2 there (then *out holds it), else 0. */
+int ys__canon_point(const ys_rotor *rt, const ys_model *m, int st, const ys_point *cp, double gain,
+                    const ys_state *a, uint32_t a_flags, ys_point *out);
+
+/* The canonical case of model m and profile p (case.c): m at
+ * YS__CANON_WIND_SPEED under T = K Omega^2 at the fine pitch, its aligned
+ * reference solved. @retval as ys_case_create() */
 int ys__canon_case(const ys_rotor *rt, double k0, const ys_model *m, const ys_profile *p,
                    ys_case **out);
 
-/* The aligned state at m's wind speed from the canonical case cc: 1 if it
- * is in region 2 there (then *a and *flags hold it as a solve at that speed
- * would), else 0. May evaluate cc's loads (the region-3 test at the pitch
- * loop's speed). */
-int ys__canon_aligned(ys_case *cc, const ys_model *m, double k0, ys_state *a, uint32_t *flags);
-
-/* A point at m's wind speed from the canonical point cp (ys_case_point()
- * of cc, status st) with absolute gain `gain`, given the aligned state a
- * and its flags from ys__canon_aligned(): 1 if its yawed state is in
- * region 2 there (then *out holds it), else 0. */
-int ys__canon_point(const ys_case *cc, const ys_model *m, int st, const ys_point *cp, double gain,
-                    const ys_state *a, uint32_t a_flags, ys_point *out);
+/* ys_case_state_flags() for a state of the rotor `rt`, under the full
+ * controller or not. */
+uint32_t ys__state_flags(const ys_rotor *rt, int full, const ys_state *s, size_t unsolved);
 
 #endif

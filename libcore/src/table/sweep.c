@@ -141,39 +141,6 @@ static void cells_failed(ys_cell *cells, size_t n, ys_cell *ref, int rc)
     ys__cell_set_failed(&cells[i], rc);
 }
 
-/* Every point of the pair solved at its own wind speed. */
-static int sweep_direct(const ys_rotor *rotor, const ys_job *job, const ys_model *m,
-                        const ys_profile *p, size_t yaw_begin, size_t ny, const ys_cell *ref_in,
-                        ys_cell *cells, ys_cell *ref)
-{
-  const size_t ng = job->gain.n;
-  ys_case *c = NULL;
-  int rc = ref_in == NULL ? ys_case_create(rotor, job->turbine.k0, m, p, &c, NULL)
-                          : ys__case_with_reference(rotor, job->turbine.k0, m, p, ref_in, &c);
-  if (rc != YS_OK) {
-    cells_failed(cells, ny * ng, ref, rc);
-    return rc;
-  }
-  if (ref_in != NULL) {
-    *ref = *ref_in;
-  } else {
-    ys__cell_set_failed(ref, YS_OK);
-    cell_state(ref, ys_case_aligned(c));
-    ref->flags = ys_case_aligned_flags(c);
-    ys__cell_as_reference(ref);
-  }
-  /* Yaw outer, gain inner: the case keeps the last yaw's inflow field, so
-   * each field is computed once per yaw. */
-  for (size_t k = 0; k < ny; k++)
-    for (size_t ig = 0; ig < ng; ig++) {
-      ys_point pt;
-      const int st = ys_case_point(c, job->yaw.v[yaw_begin + k], ys_job_gain_abs(job, ig), &pt);
-      cell_point(&cells[k * ng + ig], st, &pt);
-    }
-  ys_case_destroy(c);
-  return YS_OK;
-}
-
 int ys_sweep_yaws_memo(const ys_rotor *rotor, const ys_job *job, size_t pair, size_t yaw_begin,
                        size_t yaw_end, const ys_cell *ref_in, ys_sweep_memo *memo, ys_cell *cells,
                        ys_cell *ref)
@@ -208,73 +175,83 @@ int ys_sweep_yaws_memo(const ys_rotor *rotor, const ys_job *job, size_t pair, si
     cells_failed(cells, ny * ng, ref, rc);
     return rc;
   }
-  if (!ys__canon_applies(rotor, &m))
-    return sweep_direct(rotor, job, &m, &p, yaw_begin, ny, ref_in, cells, ref);
-
-  /* Region 2 from the canonical case (ys__scale.h). Without a memo of the
-   * caller's, one for this call: the same solves, kept for less long. */
-  ys_sweep_memo local, *mo = memo;
-  if (mo == NULL) {
-    memset(&local, 0, sizeof(local));
-    mo = &local;
+  /* Region 2 at another wind speed from the canonical case (ys__scale.h),
+   * kept in the memo for the profile's other wind speeds. Without a memo
+   * of the caller's, one for this call: the same solves, kept for less
+   * long. */
+  ys_sweep_memo local, *mo = NULL;
+  const int canon = ys__canon_applies(rotor, &m);
+  if (canon) {
+    mo = memo;
+    if (mo == NULL) {
+      memset(&local, 0, sizeof(local));
+      mo = &local;
+    }
+    memo_key(mo, rotor, job, is, iv);
+    if (!mo->have_case) {
+      if (ys__canon_case(rotor, job->turbine.k0, &m, &p, &mo->cc) != YS_OK)
+        mo->cc = NULL;
+      mo->have_case = 1;
+    }
   }
-  memo_key(mo, rotor, job, is, iv);
-  if (!mo->have_case) {
-    mo->case_rc = ys__canon_case(rotor, job->turbine.k0, &m, &p, &mo->cc);
-    mo->have_case = 1;
-  }
-  ys_state a;
-  uint32_t a_flags = 0;
-  if (mo->cc == NULL || !ys__canon_aligned(mo->cc, &m, job->turbine.k0, &a, &a_flags)) {
-    rc = sweep_direct(rotor, job, &m, &p, yaw_begin, ny, ref_in, cells, ref);
-    mo->stats.pairs_direct++;
+  ys_case *c = NULL;
+  rc = ys__case_create_canon(rotor, job->turbine.k0, &m, &p, canon ? mo->cc : NULL, ref_in, &c,
+                             NULL);
+  if (rc != YS_OK) {
+    cells_failed(cells, ny * ng, ref, rc);
     goto out;
   }
-  mo->stats.pairs_scaled++;
-  /* The reference as a solve at the pair's speed would write it (a given
-   * one was made by this rule too: the same bits). */
-  ys_cell rcell;
-  ys__cell_set_failed(&rcell, YS_OK);
-  cell_state(&rcell, &a);
-  rcell.flags = a_flags;
-  ys__cell_as_reference(&rcell);
-  *ref = rcell;
-  ys_case *dc = NULL; /* the pair's own case, for the points outside region 2 */
-  rc = YS_OK;
-  for (size_t k = 0; k < ny && rc == YS_OK; k++)
+  const int scaled = ys__case_scaled(c);
+  if (canon && scaled)
+    mo->stats.pairs_scaled++;
+  else if (canon)
+    mo->stats.pairs_direct++;
+  if (ref_in != NULL && !scaled) {
+    *ref = *ref_in;
+  } else {
+    /* Solved, or scaled (a given one was made by the same rule: the same
+     * bits). */
+    ys__cell_set_failed(ref, YS_OK);
+    cell_state(ref, ys_case_aligned(c));
+    ref->flags = ys_case_aligned_flags(c);
+    ys__cell_as_reference(ref);
+  }
+  /* Yaw outer, gain inner: the case keeps the last yaw's inflow field, so
+   * each field is computed once per yaw. */
+  for (size_t k = 0; k < ny; k++)
     for (size_t ig = 0; ig < ng; ig++) {
-      const size_t idx = (yaw_begin + k) * ng + ig;
       const double yaw = job->yaw.v[yaw_begin + k], gain = ys_job_gain_abs(job, ig);
-      ys_point cp, pt;
-      int cst;
-      if (mo->have != NULL && mo->have[idx]) {
-        cst = mo->st[idx];
-        cp = mo->pt[idx];
-        mo->stats.points_kept++;
-      } else {
-        cst = ys_case_point(mo->cc, yaw, gain, &cp);
-        mo->stats.points_solved++;
-        if (mo->have != NULL) {
-          mo->have[idx] = 1;
-          mo->st[idx] = cst;
-          mo->pt[idx] = cp;
+      ys_point pt;
+      int st;
+      if (scaled) {
+        const size_t idx = (yaw_begin + k) * ng + ig;
+        ys_point cp;
+        int cst, from_canon;
+        if (mo->have != NULL && mo->have[idx]) {
+          cst = mo->st[idx];
+          cp = mo->pt[idx];
+          mo->stats.points_kept++;
+        } else {
+          cst = ys_case_point(mo->cc, yaw, gain, &cp);
+          mo->stats.points_solved++;
+          if (mo->have != NULL) {
+            mo->have[idx] = 1;
+            mo->st[idx] = cst;
+            mo->pt[idx] = cp;
+          }
         }
-      }
-      int st = YS_OK;
-      if (ys__canon_point(mo->cc, &m, cst, &cp, gain, &a, a_flags, &pt)) {
-        mo->stats.points_scaled++;
+        st = ys__case_point_from(c, yaw, gain, cst, &cp, &pt, &from_canon);
+        if (from_canon)
+          mo->stats.points_scaled++;
+        else
+          mo->stats.points_direct++;
       } else {
-        if (dc == NULL &&
-            (rc = ys__case_with_reference(rotor, job->turbine.k0, &m, &p, &rcell, &dc)) != YS_OK) {
-          cells_failed(cells, ny * ng, ref, rc);
-          break;
-        }
-        st = ys_case_point(dc, yaw, gain, &pt);
-        mo->stats.points_direct++;
+        st = ys_case_point(c, yaw, gain, &pt);
       }
       cell_point(&cells[k * ng + ig], st, &pt);
     }
-  ys_case_destroy(dc);
+  ys_case_destroy(c);
+  rc = YS_OK;
 out:
   if (mo == &local)
     memo_forget(mo);
