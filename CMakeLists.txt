@@ -36,8 +36,11 @@ if(YS_FUZZ)
   # Everything is instrumented for coverage and the sanitizers; only the fuzz
   # targets link libFuzzer's driver (-fsanitize=fuzzer, fuzz/CMakeLists.txt).
   # UBSan must stop at the first report, or libFuzzer never sees it as a crash.
+  # The numerical kernels and solvers run without coverage feedback
+  # (fuzz/coverage-ignore.txt says why), still under both sanitizers.
   add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer
-                      -fno-sanitize-recover=undefined)
+                      -fno-sanitize-recover=undefined
+                      -fsanitize-coverage-ignorelist=${CMAKE_SOURCE_DIR}/fuzz/coverage-ignore.txt)
   add_link_options(-fsanitize=address,undefined)
 endif()
 

@@ -114,7 +114,7 @@ fail:
 /* The aligned reference of a fresh case: gamma = 0 with the nominal gain,
  * always refined with NLopt (Nelder-Mead for that method, else BOBYQA),
  * on a grid anchored at tip-speed ratio 1. */
-static int solve_aligned(ys_case *c, ys_solve_info *ref_info)
+static int solve_aligned(ys_case *c, int held_min, ys_solve_info *ref_info)
 {
   const ys_model *m = &c->m;
   const double k0 = c->k0;
@@ -131,7 +131,10 @@ static int solve_aligned(ys_case *c, ys_solve_info *ref_info)
   ys__grid_set(c, m->u_hub / c->radius);
   ys__op op = {.pitch = c->pitch, .region = YS_REGION_2};
   if (c->full) {
-    if ((rc = ys__control_state(c, k0, 0, &op, &info)) != YS_OK)
+    /* held_min: the canonical solve put the balance below the minimum
+     * speed, so the controller's search for it is not made again. */
+    rc = held_min ? ys__control_held_min(c, &op, &info) : ys__control_state(c, k0, 0, &op, &info);
+    if (rc != YS_OK)
       goto out;
     if (op.region == YS_REGION_1) {
       rc = info.status = YS_ERR_NO_POWER;
@@ -160,24 +163,32 @@ out:
   return rc;
 }
 
-/* The aligned state scaled from the canonical case cc, where it is in
- * region 2 at the case's wind speed: 1, else 0 (nothing changed). */
+/* The aligned state from the canonical case cc: scaled from it where it is
+ * in region 2 at the case's wind speed (YS__CANON_REGION2), or
+ * YS__CANON_BELOW (cc is kept for the yawed points, the state is the
+ * caller's to make), or YS__CANON_OTHER (nothing changed). */
 static int scale_aligned(ys_case *c, ys_case *cc, ys_solve_info *ref_info)
 {
   ys_state a;
   uint32_t flags;
   if (cc == NULL)
-    return 0;
+    return YS__CANON_OTHER;
   const double w = ys__canon_pc_speed(c->rt, &c->m);
   double t_pc = NAN;
   if (!isnan(w)) {
     ys_state t;
     if (ys_case_eval(cc, 0.0, w, &t) != YS_OK)
-      return 0;
+      return YS__CANON_OTHER;
     t_pc = t.torque;
   }
-  if (!ys__canon_aligned(c->rt, &c->m, c->k0, &cc->aligned, cc->aligned_unsolved, t_pc, &a, &flags))
-    return 0;
+  const int cls =
+      ys__canon_aligned(c->rt, &c->m, c->k0, &cc->aligned, cc->aligned_unsolved, t_pc, &a, &flags);
+  if (cls == YS__CANON_BELOW) {
+    c->cc = cc;
+    c->canon = 1;
+  }
+  if (cls != YS__CANON_REGION2)
+    return cls;
   c->aligned = a;
   memset(&c->aligned_op, 0, sizeof(c->aligned_op));
   c->aligned_op.omega = a.omega;
@@ -196,7 +207,8 @@ static int scale_aligned(ys_case *c, ys_case *cc, ys_solve_info *ref_info)
   ys__grid_set(c, a.omega);
   c->cc = cc;
   c->scaled = 1;
-  return 1;
+  c->canon = 1;
+  return cls;
 }
 
 int ys__case_create_canon(const ys_rotor *rotor, double k0, const ys_model *m, const ys_profile *p,
@@ -207,13 +219,14 @@ int ys__case_create_canon(const ys_rotor *rotor, double k0, const ys_model *m, c
   *out = NULL;
   if (rc != YS_OK)
     return rc;
-  if (!scale_aligned(c, cc, ref_info)) {
+  const int cls = scale_aligned(c, cc, ref_info);
+  if (cls != YS__CANON_REGION2) {
     if (ref != NULL) {
       rc = ys__case_set_reference(c, ref);
       if (ref_info)
         *ref_info = c->aligned_info;
     } else {
-      rc = solve_aligned(c, ref_info);
+      rc = solve_aligned(c, cls == YS__CANON_BELOW, ref_info);
     }
     if (rc != YS_OK) {
       ys_case_destroy(c);
@@ -234,7 +247,7 @@ int ys_case_create(const ys_rotor *rotor, double k0, const ys_model *m, const ys
       ys__canon_case(rotor, k0, m, p, &cc) != YS_OK)
     cc = NULL;
   int rc = ys__case_create_canon(rotor, k0, m, p, cc, NULL, out, ref_info);
-  if (rc == YS_OK && (*out)->scaled)
+  if (rc == YS_OK && (*out)->canon)
     (*out)->cc_owned = 1;
   else
     ys_case_destroy(cc);
@@ -254,6 +267,11 @@ int ys__canon_case(const ys_rotor *rt, double k0, const ys_model *m, const ys_pr
 int ys__case_scaled(const ys_case *c)
 {
   return c->scaled;
+}
+
+int ys__case_canon(const ys_case *c)
+{
+  return c->canon;
 }
 
 void ys_case_destroy(ys_case *c)
@@ -299,28 +317,32 @@ int ys_case_eval(ys_case *c, double yaw, double omega, ys_state *state)
   return YS_OK;
 }
 
-static int point_direct(ys_case *c, double yaw, double gain, ys_point *out);
+static int point_direct(ys_case *c, double yaw, double gain, int held_min, ys_point *out);
 
 int ys_case_point(ys_case *c, double yaw, double gain, ys_point *out)
 {
-  if (c->scaled) {
+  if (c->canon) {
     ys_point cp;
     const int cst = ys_case_point(c->cc, yaw, gain, &cp);
     int scaled;
     return ys__case_point_from(c, yaw, gain, cst, &cp, out, &scaled);
   }
-  return point_direct(c, yaw, gain, out);
+  return point_direct(c, yaw, gain, 0, out);
 }
 
 int ys__case_point_from(ys_case *c, double yaw, double gain, int cst, const ys_point *cp,
                         ys_point *out, int *scaled)
 {
-  *scaled = ys__canon_point(c->rt, &c->m, cst, cp, gain, &c->aligned, c->aligned_flags, out);
-  return *scaled ? YS_OK : point_direct(c, yaw, gain, out);
+  const int cls = ys__canon_point(c->rt, &c->m, cst, cp, gain, c->scaled ? &c->aligned : NULL,
+                                  c->aligned_flags, out);
+  *scaled = cls == YS__CANON_REGION2 && c->scaled;
+  return *scaled ? YS_OK : point_direct(c, yaw, gain, cls == YS__CANON_BELOW, out);
 }
 
-/* The point solved at the case's own wind speed. */
-static int point_direct(ys_case *c, double yaw, double gain, ys_point *out)
+/* The point solved at the case's own wind speed; held_min: the canonical
+ * solve put its balance below the minimum speed (under the full
+ * controller), so that search is not made again. */
+static int point_direct(ys_case *c, double yaw, double gain, int held_min, ys_point *out)
 {
   memset(out, 0, sizeof(*out));
   out->yaw = yaw;
@@ -356,7 +378,9 @@ static int point_direct(ys_case *c, double yaw, double gain, ys_point *out)
       memset(&c->yc, 0, sizeof(c->yc));
     }
     if (c->full) {
-      if ((rc = ys__control_state(c, gain, fast, &op, info)) != YS_OK)
+      rc = held_min ? ys__control_held_min(c, &op, info)
+                    : ys__control_state(c, gain, fast, &op, info);
+      if (rc != YS_OK)
         goto out;
       omega = op.omega;
       l = op.l;

@@ -85,15 +85,18 @@ static uint32_t flags_at(const ys_rotor *rt, const ys_model *m, const ys_state *
   return f;
 }
 
-/* Region 2 at m's wind speed for a state at speed omega and gain K: the
- * test of ys__control_state(). */
-static int in_region2(const ys_rotor *rt, const ys_model *m, double omega, double gain)
+/* Where a state at speed omega and gain K is at m's wind speed, by the
+ * tests of ys__control_state() after its balance: below the minimum speed
+ * (region 1.5, or no power), on the region-2 law, or above it. */
+static int classify(const ys_rotor *rt, const ys_model *m, double omega, double gain)
 {
   if (!full_controller(rt, m))
-    return 1;
+    return YS__CANON_REGION2;
   const ys_controller *k = ys_rotor_controller(rt);
+  if (omega < k->min_speed)
+    return YS__CANON_BELOW;
   const double om_b = fmin(k->rated_speed, sqrt(k->rated_torque / gain));
-  return omega >= k->min_speed && omega <= om_b;
+  return omega <= om_b ? YS__CANON_REGION2 : YS__CANON_OTHER;
 }
 
 double ys__canon_pc_speed(const ys_rotor *rt, const ys_model *m)
@@ -109,33 +112,37 @@ int ys__canon_aligned(const ys_rotor *rt, const ys_model *m, double k0, const ys
 {
   const double s = m->u_hub / YS__CANON_WIND_SPEED;
   const ys_controller *k = ys_rotor_controller(rt);
-  scaled(ca, s, k->gen_efficiency, a);
-  if (!in_region2(rt, m, a->omega, k0))
-    return 0;
   /* control.c tests region 3 first for the aligned state: the torque at
    * the pitch loop's speed, here the canonical torque at that speed over s
    * (ys__canon_pc_speed()) times s^2. */
   if (!isnan(ys__canon_pc_speed(rt, m)) && !(t_pc * (s * s) <= ys_controller_region3_torque(k)))
-    return 0;
-  *flags = flags_at(rt, m, a, unsolved > 0);
-  return 1;
+    return YS__CANON_OTHER;
+  ys_state x;
+  scaled(ca, s, k->gen_efficiency, &x);
+  const int cls = classify(rt, m, x.omega, k0);
+  if (cls == YS__CANON_REGION2) {
+    *a = x;
+    *flags = flags_at(rt, m, a, unsolved > 0);
+  }
+  return cls;
 }
 
 int ys__canon_point(const ys_rotor *rt, const ys_model *m, int st, const ys_point *cp, double gain,
                     const ys_state *a, uint32_t a_flags, ys_point *out)
 {
   if (st != YS_OK)
-    return 0;
+    return YS__CANON_OTHER;
   const double s = m->u_hub / YS__CANON_WIND_SPEED;
   ys_state y;
   scaled(&cp->yawed, s, ys_rotor_controller(rt)->gen_efficiency, &y);
-  if (!in_region2(rt, m, y.omega, gain))
-    return 0;
-  *out = *cp;
-  out->aligned = *a;
-  out->yawed = y;
-  out->flags = flags_at(rt, m, &y, (cp->flags & YS_FLAG_MOMENTUM_UNSOLVED) != 0);
-  if (a_flags)
-    out->flags |= YS_FLAG_REFERENCE_FLAGGED;
-  return 1;
+  const int cls = classify(rt, m, y.omega, gain);
+  if (cls == YS__CANON_REGION2 && a != NULL) {
+    *out = *cp;
+    out->aligned = *a;
+    out->yawed = y;
+    out->flags = flags_at(rt, m, &y, (cp->flags & YS_FLAG_MOMENTUM_UNSOLVED) != 0);
+    if (a_flags)
+      out->flags |= YS_FLAG_REFERENCE_FLAGGED;
+  }
+  return cls;
 }

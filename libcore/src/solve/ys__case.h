@@ -101,6 +101,8 @@ struct ys_case {
    * made, borrowed by a sweep's. */
   ys_case *cc;
   int cc_owned, scaled;
+  int canon; /* cc decides the yawed points' region (aligned scaled, or held at the minimum speed)
+              */
   ys_state aligned;
   ys__op aligned_op;
   ys_solve_info aligned_info;
@@ -163,6 +165,11 @@ int ys__balance(ys_case *c, double gain, int fast, double *omega, ys_loads *l, y
  * and gain K (solve/control.c). @retval info->status */
 int ys__control_state(ys_case *c, double gain, int fast, ys__op *op, ys_solve_info *info);
 
+/* The state below the region-2 law for the current field: held at the
+ * minimum speed (region 1.5), or no power, as ys__control_state() gives it
+ * where its balance falls below the minimum speed (the canonical solve said
+ * so: ys__scale.h). @retval info->status */
+int ys__control_held_min(ys_case *c, ys__op *op, ys_solve_info *info);
 /* Region 3: the smallest pitch at or above the case's pitch at which the
  * aerodynamic torque at speed omega falls to `target` (solve/pitch.c);
  * `hint` (rad, NAN: none) is where to start looking. On success op holds

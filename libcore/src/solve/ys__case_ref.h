@@ -29,10 +29,15 @@ int ys__case_create_canon(const ys_rotor *rotor, double k0, const ys_model *m, c
  * scaled from its canonical case. */
 int ys__case_scaled(const ys_case *c);
 
-/* ys_case_point() of a case with ys__case_scaled(), given the canonical
+/* 1 if c's yawed points are decided from its canonical case (its aligned
+ * state scaled, or held at the minimum speed by the canonical solve). */
+int ys__case_canon(const ys_case *c);
+
+/* ys_case_point() of a case with ys__case_canon(), given the canonical
  * point cp of (yaw, gain) (ys_case_point() of the canonical case, status
- * cst): scaled where its yawed state is in region 2 (*scaled = 1), else
- * solved at c's wind speed. */
+ * cst): scaled where both states are in region 2 (*scaled = 1), else
+ * solved at c's wind speed (held at the minimum speed without a search
+ * for the balance where the canonical solve puts it below). */
 int ys__case_point_from(ys_case *c, double yaw, double gain, int cst, const ys_point *cp,
                         ys_point *out, int *scaled);
 

@@ -36,18 +36,28 @@ int ys__canon_applies(const ys_rotor *rt, const ys_model *m);
  * speed other than the torque loop's). */
 double ys__canon_pc_speed(const ys_rotor *rt, const ys_model *m);
 
+/* Where the canonical solve puts a state at m's wind speed, by the tests
+ * the controller makes there (section 6.1 of docs/model.md): */
+enum {
+  YS__CANON_OTHER = 0,   /* above region 2, or not decided: solve it at the wind speed */
+  YS__CANON_REGION2 = 1, /* on the region-2 law: scaled */
+  YS__CANON_BELOW = 2    /* below the minimum speed: held there (region 1.5) or stopped */
+};
+
 /* The aligned state at m's wind speed from the canonical aligned state ca
  * (with `unsolved` elements, and the canonical torque t_pc at
- * ys__canon_pc_speed(), NAN if not evaluated): 1 if it is in region 2
- * there (then *a and *flags hold it as a solve at that speed would), else
- * 0. */
+ * ys__canon_pc_speed(), NAN if not evaluated): YS__CANON_REGION2 (then *a
+ * and *flags hold it as a solve at that speed would), YS__CANON_BELOW or
+ * YS__CANON_OTHER. */
 int ys__canon_aligned(const ys_rotor *rt, const ys_model *m, double k0, const ys_state *ca,
                       size_t unsolved, double t_pc, ys_state *a, uint32_t *flags);
 
 /* A point at m's wind speed from the canonical point cp (ys_case_point()
- * of the canonical case, status st) with absolute gain `gain`, given the aligned state a
- * and its flags from ys__canon_aligned(): 1 if its yawed state is in
- * region 2 there (then *out holds it), else 0. */
+ * of the canonical case, status st) with absolute gain `gain`: where its
+ * yawed state is (YS__CANON_*; OTHER if st is a failure). On
+ * YS__CANON_REGION2 with the scaled aligned state a (and its flags) given,
+ * *out holds the point; a NULL: the aligned state was not scaled, nothing
+ * written. */
 int ys__canon_point(const ys_rotor *rt, const ys_model *m, int st, const ys_point *cp, double gain,
                     const ys_state *a, uint32_t a_flags, ys_point *out);
 

@@ -201,7 +201,7 @@ int ys_sweep_yaws_memo(const ys_rotor *rotor, const ys_job *job, size_t pair, si
     cells_failed(cells, ny * ng, ref, rc);
     goto out;
   }
-  const int scaled = ys__case_scaled(c);
+  const int scaled = ys__case_scaled(c), from_cc = ys__case_canon(c);
   if (canon && scaled)
     mo->stats.pairs_scaled++;
   else if (canon)
@@ -223,7 +223,7 @@ int ys_sweep_yaws_memo(const ys_rotor *rotor, const ys_job *job, size_t pair, si
       const double yaw = job->yaw.v[yaw_begin + k], gain = ys_job_gain_abs(job, ig);
       ys_point pt;
       int st;
-      if (scaled) {
+      if (from_cc) {
         const size_t idx = (yaw_begin + k) * ng + ig;
         ys_point cp;
         int cst, from_canon;
