@@ -466,8 +466,8 @@ static const ys__opt RUN_ROWS[] = {
     {.name = "no-speed-reuse",
      .kind = YS__OPT_FLAG,
      .off = R(no_speed_reuse),
-     .help = "the workers solve every wind speed's region-2 points anew\n(the same table; see "
-             "'yawsweep worker --help')"},
+     .help = "the workers solve the canonical 8 m/s points again for every\npair (the same "
+             "table; see 'yawsweep worker --help')"},
     {.name = "yaws-per-item",
      .kind = YS__OPT_FUNC,
      .fn = yaws_per_item,

@@ -125,6 +125,11 @@ int ys__jobs_cut_wants_slots(const ys__coord *c, const ys__cjob *j)
          j->state == yawsweep_JOB_RUNNING;
 }
 
+/* The largest item the automatic grouping makes (a lost item is computed
+ * again whole; the Result sample and the worker's buffers grow with it):
+ * 12 wind speeds of a pair of 61 yaws x 100 gains. */
+#define YS__AUTO_ITEM_MAX_POINTS (12u * 61 * 100)
+
 /* Pairs per item when --pairs-per-item was not given: a job of several
  * wind speeds with at least YS__SPLIT_ITEMS_PER_SLOT profiles ((shear,
  * veer) pairs) per slot has items of one profile at all its wind speeds,
@@ -138,7 +143,7 @@ static uint32_t auto_pairs_per_item(const ys__coord *c, const ys__cjob *j, uint3
     return j->ppi;
   const uint64_t profiles = j->n_pairs / nw;
   if (profiles < (uint64_t)YS__SPLIT_ITEMS_PER_SLOT * (slots > 0 ? slots : 1) ||
-      nw * j->points_per_pair > 4u * 1024 * 1024)
+      nw * j->points_per_pair > YS__AUTO_ITEM_MAX_POINTS)
     return 1;
   return (uint32_t)nw;
 }

@@ -10,7 +10,10 @@
 #
 # --runs N runs each target for N executions (libFuzzer's -runs), or until
 # SECONDS_CAP (default 14400) if that comes first; the summary says which.
-# YS_FUZZ_PARALLEL=K runs K targets at once (default 1).
+# YS_FUZZ_PARALLEL=K runs K targets at once (default 1); YS_FUZZ_PROCS=P runs
+# P processes of each target over its shared corpus, with N / P executions
+# each (default 1: one process, the count libFuzzer prints; 2 on this
+# machine's 2 cores reaches 10^7 in about 40 min for the slowest target).
 #
 # Environment: YS_FUZZ_BUILD_DIR (default build-fuzz), CC (default clang),
 # YS_FUZZ_TIMEOUT (seconds one input may take, default 10), YS_FUZZ_TMP
@@ -79,6 +82,10 @@ UBSAN_OPTIONS=${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1}
 export ASAN_OPTIONS UBSAN_OPTIONS
 
 parallel=${YS_FUZZ_PARALLEL:-1}
+procs=${YS_FUZZ_PROCS:-1}
+case $procs in
+  '' | *[!0-9]* | 0) echo "fuzz.sh: YS_FUZZ_PROCS must be a whole number >= 1, got '$procs'" >&2; exit 2 ;;
+esac
 failed=0
 summary=""
 # run_target T: fuzzes one target; its summary line goes to
@@ -104,18 +111,35 @@ run_target() {
   fi
   # stdin from /dev/null: a fuzzed path naming /dev/stdin must not wait for
   # a terminal. Each target has a scratch TMPDIR of its own.
+  # YS_FUZZ_PROCS processes of the target share its corpus (each picks up
+  # the others' new inputs), each with its share of --runs; the counts add.
   rc=0
-  mkdir -p "$tmp/$t"
   runs_opt=""
-  [ -n "$runs" ] && runs_opt="-runs=$runs"
-  TMPDIR="$tmp/$t" "$exe" -max_total_time="$seconds" $runs_opt -timeout="$timeout" \
-    -rss_limit_mb=2048 -print_final_stats=1 -artifact_prefix="$artifacts/" $dict "$corpus" \
-    "$seeds" </dev/null >"$log" 2>&1 || rc=$?
-  execs=$(sed -n 's/^stat::number_of_executed_units: *//p' "$log" | tail -n 1)
-  if [ -z "$execs" ]; then
-    execs=$(sed -n 's/^#\([0-9][0-9]*\).*/\1/p' "$log" | tail -n 1)
-  fi
-  rate=$(sed -n 's/^stat::average_exec_per_sec: *//p' "$log" | tail -n 1)
+  [ -n "$runs" ] && runs_opt="-runs=$(((runs + procs - 1) / procs))"
+  i=1
+  pids=""
+  while [ $i -le "$procs" ]; do
+    mkdir -p "$tmp/$t/$i"
+    TMPDIR="$tmp/$t/$i" "$exe" -max_total_time="$seconds" $runs_opt -timeout="$timeout" \
+      -rss_limit_mb=2048 -print_final_stats=1 -artifact_prefix="$artifacts/" $dict "$corpus" \
+      "$seeds" </dev/null >"$log.$i" 2>&1 &
+    pids="$pids $!"
+    i=$((i + 1))
+  done
+  for p in $pids; do wait "$p" || rc=$?; done
+  execs=0
+  rate=0
+  i=1
+  while [ $i -le "$procs" ]; do
+    e=$(sed -n 's/^stat::number_of_executed_units: *//p' "$log.$i" | tail -n 1)
+    [ -n "$e" ] || e=$(sed -n 's/^#\([0-9][0-9]*\).*/\1/p' "$log.$i" | tail -n 1)
+    r=$(sed -n 's/^stat::average_exec_per_sec: *//p' "$log.$i" | tail -n 1)
+    execs=$((execs + ${e:-0}))
+    rate=$((rate + ${r:-0}))
+    i=$((i + 1))
+  done
+  cat "$log".[0-9]* >"$log"
+  rm -f "$log".[0-9]*
   crashes=$(find "$artifacts" -type f -newer "$start" | wc -l)
   # A non-zero exit without an artifact (e.g. the target failed to start)
   # is a failure too.
@@ -124,7 +148,7 @@ run_target() {
   fi
   rm -f "$build/fuzz-logs/$t.failed"
   [ "$crashes" -eq 0 ] || : >"$build/fuzz-logs/$t.failed"
-  took=$(sed -n 's/^Done [0-9]* runs in \([0-9]*\) second.*/\1/p' "$log" | tail -n 1)
+  took=$(sed -n 's/^Done [0-9]* runs in \([0-9]*\) second.*/\1/p' "$log" | sort -n | tail -n 1)
   printf '%-20s %8s s %12s execs %8s exec/s %6s inputs %4s crashes\n' \
     "$t" "${took:-$seconds}" "${execs:-?}" "${rate:-?}" "$(find "$corpus" -type f | wc -l)" "$crashes" \
     >"$build/fuzz-logs/$t.summary"

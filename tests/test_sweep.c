@@ -422,6 +422,40 @@ static void wind_speeds_paper(void **state)
   assert_int_equal(st.points_direct, 0);
 }
 
+/* A memo outlives the rotor it was used with: a new rotor of the same job
+ * (perhaps at the freed one's address) gets no canonical solve made on the
+ * old one (the memo keys rotors by serial; under ASan a stale solve would
+ * read freed memory), and its cells are those of a sweep without a memo. */
+static void memo_outlives_rotor(void **state)
+{
+  (void)state;
+  ys_job job = job_winds("", "[1.0]", "[6, 7]");
+  const size_t ppp = job.yaw.n * job.gain.n;
+  ys_cell *a = calloc(ppp, sizeof(ys_cell)), *b = calloc(ppp, sizeof(ys_cell)), ra, rb;
+  assert_true(a && b);
+  ys_sweep_memo *memo;
+  assert_int_equal(ys_sweep_memo_create(&memo), YS_OK);
+  ys_rotor *r1, *r2;
+  assert_int_equal(ys_rotor_create(&job.turbine, job.model.n_radial, job.model.n_azimuth, &r1),
+                   YS_OK);
+  assert_int_equal(ys_sweep_yaws_memo(r1, &job, 0, 0, job.yaw.n, NULL, memo, a, &ra), YS_OK);
+  ys_rotor_destroy(r1);
+  assert_int_equal(ys_rotor_create(&job.turbine, job.model.n_radial, job.model.n_azimuth, &r2),
+                   YS_OK);
+  assert_int_equal(ys_sweep_yaws_memo(r2, &job, 1, 0, job.yaw.n, NULL, memo, a, &ra), YS_OK);
+  ys_sweep_memo_stats st;
+  ys_sweep_memo_get_stats(memo, &st);
+  assert_int_equal(st.points_kept, 0);
+  assert_int_equal(ys_sweep_yaws(r2, &job, 1, 0, job.yaw.n, NULL, b, &rb), YS_OK);
+  assert_memory_equal(a, b, ppp * sizeof(ys_cell));
+  assert_memory_equal(&ra, &rb, sizeof(ys_cell));
+  ys_sweep_memo_destroy(memo);
+  ys_rotor_destroy(r2);
+  free(a);
+  free(b);
+  ys_job_free(&job);
+}
+
 int main(int argc, char **argv)
 {
 #define T(f) cmocka_unit_test_setup_teardown(f, setup_dir, teardown_dir)
@@ -436,6 +470,7 @@ int main(int argc, char **argv)
       T(sub_ranges_bad_input),
       T(wind_speeds_default),
       T(wind_speeds_paper),
+      T(memo_outlives_rotor),
   };
 #undef T
   return ys_test_main(tests, sizeof(tests) / sizeof(tests[0]), argc, argv);

@@ -63,8 +63,8 @@ static const ys__opt ROWS[] = {
     {.name = "no-speed-reuse",
      .kind = YS__OPT_FLAG,
      .off = W(no_speed_reuse),
-     .help = "solve every wind speed's region-2 points anew, not scaled from\nthe canonical "
-             "solve a compute thread keeps (the same table; for checking)"},
+     .help = "solve the canonical 8 m/s points again for every pair, not\nkept for the "
+             "profile's other wind speeds (the same table; for checking)"},
     {.name = "item-delay",
      .kind = YS__OPT_DOUBLE,
      .off = W(item_delay),

@@ -2,6 +2,7 @@
  * docs/model.md (Howland et al., "Power production model with shear and veer",
  * after Kragh & Hansen 2014). */
 #include <math.h>
+#include <stdatomic.h>
 #include <stdint.h>
 #include <stdlib.h>
 #include <string.h>
@@ -210,6 +211,8 @@ static int rotor_new(const ys_turbine *t, size_t n_radial, size_t n_azimuth, con
   ys_rotor *rt = calloc(1, sizeof(*rt));
   if (rt == NULL)
     return YS_ERR_NOMEM;
+  static _Atomic uint64_t next_serial = 1;
+  rt->serial = atomic_fetch_add(&next_serial, 1);
   rt->n_blades = t->n_blades;
   rt->r_tip = t->r_tip;
   rt->r_hub = t->r_hub;
@@ -378,6 +381,11 @@ void ys_rotor_destroy(ys_rotor *rt)
   free(rt->cos_th);
   free(rt->sin_th);
   free(rt);
+}
+
+uint64_t ys__rotor_serial(const ys_rotor *rt)
+{
+  return rt->serial;
 }
 
 size_t ys_rotor_n_radial(const ys_rotor *rt)

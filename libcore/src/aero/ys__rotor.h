@@ -56,6 +56,7 @@ typedef struct ys__rotor_tables {
 #define YS__ROTOR_TABLE_SLOTS 192
 
 struct ys_rotor {
+  uint64_t serial; /* unique in the process, never reused (ys__rotor_serial) */
   int n_blades;
   double r_tip, r_hub, z_hub, rho;
   double pitch, k0; /* the turbine's below-rated pitch (rad) and gain K_0 */
@@ -190,5 +191,9 @@ int ys__rotor_loads_sector_g(const ys_rotor *rt, const ys__geom *g, const double
                              const double *field, double skew, double u_hub, double omega,
                              double pitch, double table_pitch, const ys_bem_options *opt,
                              int skew_model, ys_sector_work *w, ys_loads *out);
+
+/* The rotor's serial: unique among the rotors this process ever made (a
+ * key that outlives the rotor without being reused, unlike its address). */
+uint64_t ys__rotor_serial(const ys_rotor *rt);
 
 #endif

@@ -177,7 +177,10 @@ static int scale_aligned(ys_case *c, ys_case *cc, ys_solve_info *ref_info)
   double t_pc = NAN;
   if (!isnan(w)) {
     ys_state t;
-    if (ys_case_eval(cc, 0.0, w, &t) != YS_OK)
+    const int rc = ys_case_eval(cc, 0.0, w, &t);
+    if (rc == YS_ERR_NOMEM)
+      return rc;
+    if (rc != YS_OK)
       return YS__CANON_OTHER;
     t_pc = t.torque;
   }
@@ -220,6 +223,10 @@ int ys__case_create_canon(const ys_rotor *rotor, double k0, const ys_model *m, c
   if (rc != YS_OK)
     return rc;
   const int cls = scale_aligned(c, cc, ref_info);
+  if (cls < 0) {
+    ys_case_destroy(c);
+    return cls;
+  }
   if (cls != YS__CANON_REGION2) {
     if (ref != NULL) {
       rc = ys__case_set_reference(c, ref);
@@ -243,9 +250,18 @@ int ys_case_create(const ys_rotor *rotor, double k0, const ys_model *m, const ys
   /* Region 2 at another wind speed comes from the canonical case
    * (ys__scale.h), which this case owns when it uses it. */
   ys_case *cc = NULL;
-  if (out != NULL && rotor != NULL && m != NULL && p != NULL && ys__canon_applies(rotor, m) &&
-      ys__canon_case(rotor, k0, m, p, &cc) != YS_OK)
-    cc = NULL;
+  if (out != NULL && rotor != NULL && m != NULL && p != NULL && ys__canon_applies(rotor, m)) {
+    /* Without one (no balance at 8 m/s, say) every point is solved at its
+     * own speed; out of memory is a failure (the rule must not depend on
+     * the memory a process has). */
+    const int rc = ys__canon_case(rotor, k0, m, p, &cc);
+    if (rc == YS_ERR_NOMEM) {
+      *out = NULL;
+      return rc;
+    }
+    if (rc != YS_OK)
+      cc = NULL;
+  }
   int rc = ys__case_create_canon(rotor, k0, m, p, cc, NULL, out, ref_info);
   if (rc == YS_OK && (*out)->canon)
     (*out)->cc_owned = 1;
@@ -333,6 +349,12 @@ int ys_case_point(ys_case *c, double yaw, double gain, ys_point *out)
 int ys__case_point_from(ys_case *c, double yaw, double gain, int cst, const ys_point *cp,
                         ys_point *out, int *scaled)
 {
+  if (cst == YS_ERR_NOMEM) {
+    /* a failed point, not one solved by the other rule */
+    *scaled = 0;
+    *out = *cp;
+    return cst;
+  }
   const int cls = ys__canon_point(c->rt, &c->m, cst, cp, gain, c->scaled ? &c->aligned : NULL,
                                   c->aligned_flags, out);
   *scaled = cls == YS__CANON_REGION2 && c->scaled;

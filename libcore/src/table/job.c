@@ -147,8 +147,11 @@ static uint64_t fnv_f64(uint64_t h, double v)
  * collide by accident. 5: the wind speed is an axis (and the model's u_hub,
  * its first value, is no longer hashed on its own). 6: the controller
  * (model.controller, and model.peak_shaving under the full one) and the
- * rotor's geometry (model.geometry). */
-#define JOB_HASH_FORMAT 6
+ * rotor's geometry (model.geometry). 7: region 2 at a wind speed other
+ * than 8 m/s is scaled from the canonical solve (docs/model.md 6.2), which
+ * changes those cells in their last bits: a journal, a worker or a table of
+ * format 6 must not mix with them. */
+#define JOB_HASH_FORMAT 7
 
 uint64_t ys_job_hash(const ys_job *job)
 {

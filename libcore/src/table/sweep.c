@@ -14,6 +14,7 @@
 #include "yawsweep/table.h"
 #include "ys__case_ref.h"
 #include "ys__cell.h"
+#include "ys__rotor.h"
 #include "ys__scale.h"
 
 /* The state columns of a cell (ys__cell_set_failed() zeroes it first, so
@@ -37,8 +38,7 @@ static void cell_state(ys_cell *c, const ys_state *s)
  * (yawsweep/sweep.h). */
 struct ys_sweep_memo {
   int keyed;
-  uint64_t job_hash;
-  const ys_rotor *rotor;
+  uint64_t job_hash, rotor_serial;
   size_t is, iv, n_yaw, n_gain;
   int have_case, case_rc;
   ys_case *cc;
@@ -84,29 +84,30 @@ void ys_sweep_memo_get_stats(const ys_sweep_memo *mo, ys_sweep_memo_stats *st)
     *st = mo->stats;
 }
 
-/* Kept solves are at most this many points (a larger grid solves each
- * canonical point where it is needed, with the same bits). */
-#define MEMO_MAX_POINTS (1u << 20)
+/* What a memo keeps is at most this many bytes a thread (a larger grid
+ * solves each canonical point where it is needed, with the same bits). */
+#define MEMO_MAX_BYTES (64u << 20)
 
 /* Keys the memo to (job, rotor, is, iv), forgetting what it kept for any
- * other. */
+ * other. The rotor by its serial: a freed rotor's address can come back
+ * for another. `keep` 0: a memo of one call, which keeps no points. */
 static void memo_key(ys_sweep_memo *mo, const ys_rotor *rotor, const ys_job *job, size_t is,
-                     size_t iv)
+                     size_t iv, int keep)
 {
-  const uint64_t h = ys_job_hash(job);
-  if (mo->keyed && mo->job_hash == h && mo->rotor == rotor && mo->is == is && mo->iv == iv &&
-      mo->n_yaw == job->yaw.n && mo->n_gain == job->gain.n)
+  const uint64_t h = ys_job_hash(job), serial = ys__rotor_serial(rotor);
+  if (mo->keyed && mo->job_hash == h && mo->rotor_serial == serial && mo->is == is &&
+      mo->iv == iv && mo->n_yaw == job->yaw.n && mo->n_gain == job->gain.n)
     return;
   memo_forget(mo);
   mo->keyed = 1;
   mo->job_hash = h;
-  mo->rotor = rotor;
+  mo->rotor_serial = serial;
   mo->is = is;
   mo->iv = iv;
   mo->n_yaw = job->yaw.n;
   mo->n_gain = job->gain.n;
   const size_t n = mo->n_yaw * mo->n_gain;
-  if (n <= MEMO_MAX_POINTS) {
+  if (keep && n <= MEMO_MAX_BYTES / (sizeof(*mo->pt) + sizeof(*mo->st) + 1)) {
     mo->have = calloc(n, 1);
     mo->st = malloc(n * sizeof(*mo->st));
     mo->pt = malloc(n * sizeof(*mo->pt));
@@ -187,9 +188,18 @@ int ys_sweep_yaws_memo(const ys_rotor *rotor, const ys_job *job, size_t pair, si
       memset(&local, 0, sizeof(local));
       mo = &local;
     }
-    memo_key(mo, rotor, job, is, iv);
+    memo_key(mo, rotor, job, is, iv, mo != &local);
     if (!mo->have_case) {
-      if (ys__canon_case(rotor, job->turbine.k0, &m, &p, &mo->cc) != YS_OK)
+      /* A canonical case that cannot be made (no balance at 8 m/s, say)
+       * leaves every point to its own wind speed; out of memory fails the
+       * call (the rule must not depend on the memory a process has). */
+      rc = ys__canon_case(rotor, job->turbine.k0, &m, &p, &mo->cc);
+      if (rc == YS_ERR_NOMEM) {
+        mo->cc = NULL;
+        cells_failed(cells, ny * ng, ref, rc);
+        goto out;
+      }
+      if (rc != YS_OK)
         mo->cc = NULL;
       mo->have_case = 1;
     }
@@ -234,7 +244,7 @@ int ys_sweep_yaws_memo(const ys_rotor *rotor, const ys_job *job, size_t pair, si
         } else {
           cst = ys_case_point(mo->cc, yaw, gain, &cp);
           mo->stats.points_solved++;
-          if (mo->have != NULL) {
+          if (mo->have != NULL && cst != YS_ERR_NOMEM) {
             mo->have[idx] = 1;
             mo->st[idx] = cst;
             mo->pt[idx] = cp;
