@@ -69,10 +69,13 @@ typedef struct ys_sweep_memo_stats {
  * at a fixed canonical wind speed (8 m/s), and scales speed, torque, thrust
  * and power to the pair's wind speed wherever the point's controller is in
  * region 2 there (docs/model.md, "One solve for every wind speed of region
- * 2"). A memo keeps those canonical solves of the last (job, shear, veer)
- * it saw for every yaw and gain, so the next pair of the same profile at
- * another wind speed reuses them. The cells are the same bits with a memo,
- * without one, and whatever the memo held before. One per thread. */
+ * 2"; a state the canonical solve puts below the minimum speed is held
+ * there without a search). A memo keeps those canonical solves of the last
+ * (job, rotor, shear, veer) it saw for every yaw and gain (at most 64 MB;
+ * a larger grid solves them where needed), so the next pair of the same
+ * profile at another wind speed reuses them. The cells are the same bits
+ * with a memo, without one, and whatever the memo held before. One per
+ * thread; it may outlive the rotors and jobs it saw. */
 typedef struct ys_sweep_memo ys_sweep_memo;
 
 /* @retval YS_OK, YS_ERR_INVAL, YS_ERR_NOMEM */
