@@ -40,11 +40,13 @@ struct ys_sweep_memo {
   int keyed;
   uint64_t job_hash, rotor_serial;
   size_t is, iv, n_yaw, n_gain;
-  int have_case, case_rc;
+  int have_case;
   ys_case *cc;
-  unsigned char *have; /* n_yaw * n_gain, or NULL: nothing kept */
-  int *st;
-  ys_point *pt;
+  /* n_yaw * n_gain, yaw-major, or NULL: nothing kept */
+  struct memo_point {
+    int have, st; /* st: ys_case_point()'s status */
+    ys_point pt;
+  } * kept;
   ys_sweep_memo_stats stats;
 };
 
@@ -59,13 +61,9 @@ int ys_sweep_memo_create(ys_sweep_memo **out)
 static void memo_forget(ys_sweep_memo *mo)
 {
   ys_case_destroy(mo->cc);
-  free(mo->have);
-  free(mo->st);
-  free(mo->pt);
+  free(mo->kept);
   mo->cc = NULL;
-  mo->have = NULL;
-  mo->st = NULL;
-  mo->pt = NULL;
+  mo->kept = NULL;
   mo->have_case = 0;
   mo->keyed = 0;
 }
@@ -107,19 +105,9 @@ static void memo_key(ys_sweep_memo *mo, const ys_rotor *rotor, const ys_job *job
   mo->n_yaw = job->yaw.n;
   mo->n_gain = job->gain.n;
   const size_t n = mo->n_yaw * mo->n_gain;
-  if (keep && n <= MEMO_MAX_BYTES / (sizeof(*mo->pt) + sizeof(*mo->st) + 1)) {
-    mo->have = calloc(n, 1);
-    mo->st = malloc(n * sizeof(*mo->st));
-    mo->pt = malloc(n * sizeof(*mo->pt));
-    if (mo->have == NULL || mo->st == NULL || mo->pt == NULL) {
-      free(mo->have);
-      free(mo->st);
-      free(mo->pt);
-      mo->have = NULL;
-      mo->st = NULL;
-      mo->pt = NULL;
-    }
-  }
+  /* out of memory here keeps nothing: the same cells, solved again */
+  if (keep && n <= MEMO_MAX_BYTES / sizeof(*mo->kept))
+    mo->kept = calloc(n, sizeof(*mo->kept));
 }
 
 static void cell_point(ys_cell *cell, int st, const ys_point *pt)
@@ -237,18 +225,16 @@ int ys_sweep_yaws_memo(const ys_rotor *rotor, const ys_job *job, size_t pair, si
         const size_t idx = (yaw_begin + k) * ng + ig;
         ys_point cp;
         int cst, from_canon;
-        if (mo->have != NULL && mo->have[idx]) {
-          cst = mo->st[idx];
-          cp = mo->pt[idx];
+        struct memo_point *kp = mo->kept != NULL ? &mo->kept[idx] : NULL;
+        if (kp != NULL && kp->have) {
+          cst = kp->st;
+          cp = kp->pt;
           mo->stats.points_kept++;
         } else {
           cst = ys_case_point(mo->cc, yaw, gain, &cp);
           mo->stats.points_solved++;
-          if (mo->have != NULL && cst != YS_ERR_NOMEM) {
-            mo->have[idx] = 1;
-            mo->st[idx] = cst;
-            mo->pt[idx] = cp;
-          }
+          if (kp != NULL && cst != YS_ERR_NOMEM)
+            *kp = (struct memo_point){.have = 1, .st = cst, .pt = cp};
         }
         st = ys__case_point_from(c, yaw, gain, cst, &cp, &pt, &from_canon);
         if (from_canon)
