@@ -71,7 +71,7 @@ cleanup() {
     n=$((n + 1))
   done
   for p in $alive; do kill -KILL "$p" 2>/dev/null || true; done
-  wait 2>/dev/null || true
+  for p in $left; do wait "$p" 2>/dev/null || true; done
   for ns in $created; do ip netns del "$ns" 2>/dev/null || true; done
   rm -rf "$work"
 }

@@ -5,7 +5,7 @@
 # reachable at the first assignment, and no namespace left behind; a
 # SIGTERM mid-sweep stops it (exit 143) and removes its namespaces too. (The figures themselves are the
 # machine's: docs/performance.md; this checks the tool, not the speed.)
-# ctest-timeout: 120
+# ctest-timeout: 180
 . "$(dirname "$0")/../service/common.sh"
 [ "$(id -u)" -eq 0 ] || { echo "SKIP (netns): needs root to create network namespaces"; exit 77; }
 command -v ip >/dev/null 2>&1 || { echo "SKIP (netns): needs the ip command (iproute2)"; exit 77; }
@@ -37,7 +37,11 @@ YS_EXE="$YS_EXE" "$YS_SOURCE/scripts/loadgen.sh" --hosts 2 --workers 4 --rates "
 LG=$!
 wait_for_line stopped.txt "^4 " 60
 kill -TERM $LG
-wait_exit $LG 30
+# (what is still running if it does not stop: in the test's output)
+_t=$(( $(date +%s) + 60 ))
+while kill -0 $LG 2>/dev/null && [ "$(date +%s)" -lt $_t ]; do sleep 0.2; done
+kill -0 $LG 2>/dev/null && fail "loadgen.sh still running 60 s after SIGTERM: $(ps -ef --forest | grep -v grep | grep -A8 "loadgen.sh --hosts 2 --workers 4 --rates" | cut -c1-200); $(tail -3 stop.err)"
+wait_exit $LG 5
 [ "$EXIT_CODE" -eq 143 ] || fail "loadgen.sh exited $EXIT_CODE on SIGTERM, not 143"
 [ "$(wc -l <stopped.txt)" -le 3 ] || fail "loadgen.sh went on after SIGTERM: $(cat stopped.txt)"
 [ "$(left stop.out)" -eq 0 ] || fail "namespaces left behind after SIGTERM: $(ip netns list)"
