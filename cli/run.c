@@ -33,6 +33,10 @@ typedef struct run_opts {
   unsigned journal_group, journal_group_ms;
   int journal_sync_full;
   int no_speed_reuse; /* --no-speed-reuse, passed to the workers */
+  /* the host-shared root-table cache, passed to the workers */
+  const char *table_cache;
+  uint64_t table_cache_max;
+  int no_table_cache;
 } run_opts;
 
 #define WHO         "run"
@@ -241,7 +245,8 @@ static int start_workers(const run_opts *o, char *exe, char *dom, child *w, unsi
   for (unsigned i = 0; i < n; i++) {
     char id[64];
     snprintf(id, sizeof(id), "run%ld-w%u", (long)getpid(), i + 1);
-    char *argv[16];
+    char *argv[24];
+    char cmax[32];
     int n_arg = 0;
     argv[n_arg++] = exe;
     argv[n_arg++] = "worker";
@@ -254,6 +259,17 @@ static int start_workers(const run_opts *o, char *exe, char *dom, child *w, unsi
     argv[n_arg++] = "2";
     if (o->no_speed_reuse)
       argv[n_arg++] = "--no-speed-reuse";
+    if (o->no_table_cache)
+      argv[n_arg++] = "--no-table-cache";
+    if (o->table_cache) {
+      argv[n_arg++] = "--table-cache";
+      argv[n_arg++] = (char *)o->table_cache;
+    }
+    if (o->table_cache_max) {
+      snprintf(cmax, sizeof(cmax), "%llu", (unsigned long long)o->table_cache_max);
+      argv[n_arg++] = "--table-cache-max";
+      argv[n_arg++] = cmax;
+    }
     if (o->dds.security) {
       argv[n_arg++] = "--security";
       argv[n_arg++] = (char *)o->dds.security;
@@ -468,6 +484,22 @@ static const ys__opt RUN_ROWS[] = {
      .off = R(no_speed_reuse),
      .help = "the workers solve the canonical 8 m/s points again for every\npair (the same "
              "table; see 'yawsweep worker --help')"},
+    {.name = "table-cache",
+     .kind = YS__OPT_STRING,
+     .off = R(table_cache),
+     .arg = "DIR",
+     .help = "the workers' shared root tables (see 'yawsweep worker --help')",
+     .dflt = "$YAWSWEEP_TABLE_CACHE, else /dev/shm/yawsweep-UID"},
+    {.name = "table-cache-max",
+     .kind = YS__OPT_SIZE,
+     .off = R(table_cache_max),
+     .arg = "SIZE",
+     .help = "the most the cache's files may take",
+     .dflt = "a quarter of its file system, at most 1G"},
+    {.name = "no-table-cache",
+     .kind = YS__OPT_FLAG,
+     .off = R(no_table_cache),
+     .help = "each worker builds its own root tables (the same table)"},
     {.name = "yaws-per-item",
      .kind = YS__OPT_FUNC,
      .fn = yaws_per_item,

@@ -47,6 +47,7 @@ add_library(yawsweep_core_objects OBJECT
   src/aero/umm_pressure.c
   src/aero/kpolar.c
   src/aero/ktable.c
+  src/aero/kcache.c
   src/aero/kernel.c
   src/aero/kernel_generic.c
   src/solve/model.c

@@ -148,6 +148,12 @@ target_compile_definitions(test_job PRIVATE YS_EXAMPLES_DIR="${PROJECT_SOURCE_DI
 # aligned reference solved per run or given; a table stored in pieces.
 ys_add_cmocka_test(test_sweep SOURCES test_sweep.c TIMEOUT 180)
 
+# The host-shared root-table cache (libcore/src/aero/kcache.c): the same
+# cells with it off, cold, warm, after corrupted, unmarked, foreign and
+# linked files, with concurrent builders (one killed), a small budget and
+# eviction; folders it must refuse; written by one kernel, read by another.
+ys_add_cmocka_test(test_kcache SOURCES test_kcache.c TIMEOUT 240)
+
 # The coordinator's progress (coordinator/rate.c, progress.c) on made-up
 # clocks: points/s over a moving window of results, an ETA, a resumed job's
 # rate, the bar line's text.

@@ -12,6 +12,8 @@ set(YS_FLORIS_DIR "${YS_SHARED_DIR}/vendor/floris-4.4.2" CACHE PATH "FLORIS 4.4 
 file(GLOB _py_tests RELATIVE ${PROJECT_SOURCE_DIR}/python/tests CONFIGURE_DEPENDS
      ${PROJECT_SOURCE_DIR}/python/tests/test_*.py)
 set(_py_env
+  # the workers' shared root tables, in the build tree (not /dev/shm)
+  "YAWSWEEP_TABLE_CACHE=${CMAKE_CURRENT_BINARY_DIR}/python/table-cache"
   "YS_EXE=$<TARGET_FILE:yawsweep>" "YS_TOOL=$<TARGET_FILE:ys_table_tool>"
   "YS_SOURCE=${PROJECT_SOURCE_DIR}" "YS_FLORIS=${YS_FLORIS_DIR}" "MPLBACKEND=Agg"
   "PYTHONDONTWRITEBYTECODE=1" "YS_SANITIZED=$<BOOL:${YS_SANITIZE}>")

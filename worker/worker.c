@@ -664,6 +664,18 @@ static void worker_free_all(worker *w)
           "kept for another wind speed",
           w->id, r->pairs_scaled, r->points_scaled, r->pairs_direct, r->points_direct,
           r->points_solved, r->points_kept);
+  ys_table_cache_stats cs;
+  ys_table_cache_get_stats(&cs);
+  char cdir[4096];
+  const uint64_t cap = ys_table_cache_budget(cdir, sizeof(cdir));
+  ys__log(2, WHO,
+          "%s: root tables: %" PRIu64 " chunks built, %" PRIu64
+          " read from the host's cache, %" PRIu64 " written to it, %" PRIu64 " rejected, %" PRIu64
+          " not written (full), %" PRIu64 " left while another process built them; %" PRIu64
+          " files opened, %" PRIu64 " replaced, %" PRIu64 " evicted, %" PRIu64
+          " slots without the cache; cache %s (at most %" PRIu64 " MiB)",
+          w->id, cs.built, cs.read, cs.written, cs.rejected, cs.full, cs.deferred, cs.files,
+          cs.replaced, cs.evicted, cs.refused, cdir[0] ? cdir : "off", cap >> 20);
   for (witem *it = w->items, *next; it != NULL; it = next) {
     next = it->next;
     free(it);
@@ -710,6 +722,14 @@ int ys__worker_main(const ys__worker_opts *o)
     snprintf(w.id, sizeof(w.id), "%s/%ld", host, (long)getpid());
   }
   w.n_threads = o->threads < 1 ? 1 : o->threads > MAX_THREADS ? MAX_THREADS : o->threads;
+  if (e == NULL && !o->no_table_cache) {
+    /* the root tables the other workers of the host built */
+    char dflt[4096], why[4300];
+    const char *dir =
+        o->table_cache ? o->table_cache : ys_table_cache_default_dir(dflt, sizeof(dflt));
+    if (ys_table_cache_use(dir, o->table_cache_max, why, sizeof(why)) != YS_OK)
+      ys__err(WHO, "%s: %s; the root tables are built in this process alone", w.id, why);
+  }
   pthread_mutex_init(&w.lock, NULL);
   pthread_cond_init(&w.cond, NULL);
   const int opened = open_bus(&w) == YS_OK && (e != NULL || ys__signals_start(w.guard) == YS_OK);

@@ -36,6 +36,12 @@ typedef struct ys__worker_opts {
   double item_delay;  /* s of sleep before each item (tests of late joiners) */
   double drain;       /* s to let running items finish on SIGTERM */
   int no_speed_reuse; /* 1: no ys_sweep_memo in the compute threads (the same cells) */
+  /* the host-shared root-table cache (yawsweep/rotor.h): its folder (NULL:
+   * ys_table_cache_default_dir), its budget in bytes (0: the default), or
+   * off (the same tables) */
+  const char *table_cache;
+  uint64_t table_cache_max;
+  int no_table_cache;
   /* NULL, or this worker is one of many in the process (the load
    * generator): no signal handling of its own (the process blocks the
    * signals and stops the worker by its guard; ys__stop_requested() still

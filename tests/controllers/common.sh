@@ -6,6 +6,9 @@ TEST_NAME=$(basename "$0" .sh)
 rm -rf "$YS_WORK"
 mkdir -p "$YS_WORK"
 cd "$YS_WORK" || exit 1
+# the workers' shared root tables in a folder of this test's own
+YAWSWEEP_TABLE_CACHE="$YS_WORK/table-cache"
+export YAWSWEEP_TABLE_CACHE
 JOB=$YS_SOURCE/tests/data/controllers/small-paper.yaml
 
 fail() {

@@ -14,6 +14,11 @@ cd "$YS_WORK" || exit 1
 
 TAG="ystest-$TEST_NAME-$$-$(date +%s)"
 DDS="--domain $YS_DOMAIN --dds-config $YS_DDS_CONFIG --dds-tag $TAG"
+# The workers' shared root tables (yawsweep/rotor.h): a folder of this
+# test's own, so that no test reads what another left (the tables are the
+# same bits either way) and nothing is left in /dev/shm.
+YAWSWEEP_TABLE_CACHE="$YS_WORK/table-cache"
+export YAWSWEEP_TABLE_CACHE
 # Belt and braces: nothing in a test may fall back to Cyclone's default.
 CYCLONEDDS_URI="file://$YS_DDS_CONFIG"
 export CYCLONEDDS_URI

@@ -225,6 +225,48 @@ int ys_kernel_use(const char *name);
  * the variable is unset or names a kernel this CPU runs. */
 const char *ys_kernel_refused(void);
 
+/* ---- The host-shared cache of the sector BEM's root tables ----
+ * (docs/performance.md, "Root tables shared by a host's workers"). Off
+ * unless turned on: then every rotor slot (a pitch and a set of momentum
+ * options) the process builds reads the chunks of its tables that another
+ * process of the host, or an earlier run, built, from one file per slot in
+ * `dir`, and writes those it builds. A file is named by the SHA-256 of
+ * everything the chunks' bits depend on (the stations' constants and
+ * polars, the options, the table's layout and this library's binary); its
+ * header and every chunk's checksum are verified before use, so a stale,
+ * foreign or damaged file is never read into a table. The tables are the
+ * same bits with and without the cache. */
+
+/* What the cache did in this process (every field counts chunks of
+ * YS__KCHUNK nodes of one station's table, unless said). */
+typedef struct ys_table_cache_stats {
+  uint64_t built;    /* chunks this process built (with the cache on or off) */
+  uint64_t read;     /* chunks read from the cache instead */
+  uint64_t written;  /* chunks built here and written to the cache */
+  uint64_t rejected; /* chunks there that failed their check (then built) */
+  uint64_t full;     /* chunks not written: the budget or the file system is full */
+  uint64_t files;    /* slot files opened */
+  uint64_t replaced; /* slot files found stale or foreign, replaced */
+  uint64_t evicted;  /* slot files removed to stay within the budget */
+  uint64_t refused;  /* slots built without the cache (a file could not be used) */
+  uint64_t deferred; /* chunks left for later: another process was building them */
+} ys_table_cache_stats;
+
+/* Turns the cache on in `dir` (made with its parents, mode 0700, if missing; it must be a
+ * directory owned by this user that no one else can write), at most
+ * `max_bytes` of files (0: a quarter of the file system, at most 1 GiB);
+ * dir NULL turns it off. Rotor slots made from now on follow the setting.
+ * @retval YS_OK, YS_ERR_IO (dir unusable: the cache stays off; why says
+ *         why, when why_size > 0), YS_ERR_INVAL */
+int ys_table_cache_use(const char *dir, uint64_t max_bytes, char *why, size_t why_size);
+/* The default folder: $YAWSWEEP_TABLE_CACHE when set, else
+ * /dev/shm/yawsweep-UID (host memory, gone at reboot). */
+const char *ys_table_cache_default_dir(char *buf, size_t n);
+/* The process's totals since it started. */
+void ys_table_cache_get_stats(ys_table_cache_stats *out);
+/* The budget now in use: the folder ("" when off) and its bytes. */
+uint64_t ys_table_cache_budget(char *dir, size_t n);
+
 #ifdef __cplusplus
 }
 #endif

@@ -16,6 +16,7 @@
 
 #include "yawsweep/rotor.h"
 #include "yawsweep/status.h"
+#include "ys__kcache.h"
 #include "ys__kresid.h"
 
 /* ---- the sector BEM's solution tables ---- */
@@ -178,6 +179,7 @@ struct ys__ktable_lazy {
   double sd[KT_SPAN], sds[KT_SPAN];
   uint8_t sok[KT_SPAN];
   kt_region reg[3];     /* momentum, reversed flow, propeller brake */
+  int momentum_scanned; /* reg[0] is scanned when the first chunk is built */
   int reversed_scanned; /* reg[1] is scanned when a chunk first needs it */
   int brake_scanned;    /* reg[2] likewise */
   pthread_mutex_t lock;
@@ -188,6 +190,10 @@ struct ys__ktable_lazy {
   int32_t todo[KT_SPAN], iters[KT_SPAN];
   uint8_t ok[KT_SPAN];
   ys__kring_state state[KT_SPAN];
+  /* the host-shared store of built chunks (NULL: off) and this table's
+   * index in its slot's file */
+  ys__kcache *cache;
+  size_t cache_table;
 };
 
 /* The nodes a .. b of a chunk and its stencil: their velocities and, in the
@@ -258,6 +264,10 @@ static void kt_build_chunk(const ys__ktable *t, ys__ktable_lazy *z, int32_t c)
   const int32_t c0 = c * YS__KCHUNK, c1 = c0 + YS__KCHUNK - 1 < n2 ? c0 + YS__KCHUNK - 1 : n2;
   const int32_t a = c0 - 2 > 0 ? c0 - 2 : 0, b = c1 + 2 < n2 ? c1 + 2 : n2;
   const size_t nb = (size_t)(b - a + 1);
+  if (!z->momentum_scanned) {
+    kt_scan(z->k, &z->st, &z->cfg, &z->km, z->umm, KT_EPS, 0.5 * KM_PI, 1, &z->reg[0]);
+    z->momentum_scanned = 1;
+  }
   if (b > n && !z->reversed_scanned) {
     /* reversed in-plane flow: the elements of few cases reach it */
     kt_scan(z->k, &z->st, &z->cfg, &z->km, z->umm, 0.5 * KM_PI + KT_EPS, KM_PI - KT_EPS, 0,
@@ -361,6 +371,39 @@ static void kt_build_chunk(const ys__ktable *t, ys__ktable_lazy *z, int32_t c)
   }
 }
 
+/* Chunk c's nodes, under the table's lock: from the host's store when
+ * another process built it, else built here and written there (the same
+ * bits either way). While another process of the host builds it (its
+ * claim on the record), nothing is done unless `wait`: then its record is
+ * waited for, for a while, and built here if it does not come.
+ * @retval 1 the chunk is filled, 0 left for later */
+static int kt_fill_chunk(const ys__ktable *t, ys__ktable_lazy *z, int32_t c, int32_t top, int wait)
+{
+  const int32_t c0 = c * YS__KCHUNK;
+  const int32_t cnt = c0 + YS__KCHUNK - 1 < top ? YS__KCHUNK : top + 1 - c0;
+  const size_t tb = z->cache_table;
+  int got = ys__kcache_get(z->cache, tb, c, c0, cnt, t->phi, t->dphi, t->dphis, t->dsu, t->ok);
+  if (got == 1)
+    return 1;
+  int claim = -1;
+  if (z->cache && got == 0) {
+    claim = ys__kcache_claim(z->cache, tb, c, wait);
+    if (claim == 0)
+      return 0;
+    if (ys__kcache_get(z->cache, tb, c, c0, cnt, t->phi, t->dphi, t->dphis, t->dsu, t->ok) == 1) {
+      if (claim == 1)
+        ys__kcache_release(z->cache, tb, c);
+      return 1;
+    }
+  }
+  kt_build_chunk(t, z, c);
+  ys__kcache_count_built();
+  ys__kcache_put(z->cache, tb, c, c0, cnt, t->phi, t->dphi, t->dphis, t->dsu, t->ok);
+  if (claim == 1)
+    ys__kcache_release(z->cache, tb, c);
+  return 1;
+}
+
 int ys__ktable_ensure(const ys__ktable *t, int64_t m_lo, int64_t m_hi)
 {
   ys__ktable_lazy *z = t->lazy;
@@ -393,16 +436,20 @@ int ys__ktable_ensure(const ys__ktable *t, int64_t m_lo, int64_t m_hi)
     }
     ys__kpages_populate(t->ok + n0, cnt);
   }
-  for (int64_t c = first; c <= last; c++) {
-    if (atomic_load_explicit(&z->built[c], memory_order_acquire))
-      continue;
-    pthread_mutex_lock(&z->lock);
-    if (!atomic_load_explicit(&z->built[c], memory_order_relaxed)) {
-      kt_build_chunk(t, z, (int32_t)c);
-      atomic_store_explicit(&z->built[c], 1, memory_order_release);
+  /* Twice over the chunks: first those no other process of the host is
+   * building (those are left for the second pass, by when they are
+   * usually in the store), then the rest, waiting a little for their
+   * builders. */
+  for (int pass = 0; pass < 2; pass++)
+    for (int64_t c = first; c <= last; c++) {
+      if (atomic_load_explicit(&z->built[c], memory_order_acquire))
+        continue;
+      pthread_mutex_lock(&z->lock);
+      if (!atomic_load_explicit(&z->built[c], memory_order_relaxed) &&
+          kt_fill_chunk(t, z, (int32_t)c, (int32_t)top, pass))
+        atomic_store_explicit(&z->built[c], 1, memory_order_release);
+      pthread_mutex_unlock(&z->lock);
     }
-    pthread_mutex_unlock(&z->lock);
-  }
   return YS_OK;
 }
 
@@ -426,7 +473,7 @@ size_t ys__ktable_bytes(void)
  * (2n + 1 each, zeroed) or, when phi is NULL, in mem too. */
 static int kt_build_at(ys__ktable *t, const ys__kernel_ops *k, const ys__kstation *st,
                        const ys__kcfg *cfg, void *mem, double *phi, double *dphi, double *dphis,
-                       double *dsu, uint8_t *ok)
+                       double *dsu, uint8_t *ok, ys__kcache *cache, size_t cache_table)
 {
   memset(t, 0, sizeof(*t));
   const int32_t n = YS__KTABLE_N;
@@ -466,7 +513,8 @@ static int kt_build_at(ys__ktable *t, const ys__kernel_ops *k, const ys__kstatio
     pthread_mutex_destroy(&z->lock);
     return YS_ERR_SOLVER;
   }
-  kt_scan(k, st, cfg, &z->km, z->umm, KT_EPS, 0.5 * KM_PI, 1, &z->reg[0]);
+  z->cache = cache;
+  z->cache_table = cache_table;
   t->lazy = z;
   /* The nodes at u = pi/4 now: elements with a non-finite or non-positive
    * V_x read them (without using them). The rest when elements need them. */
@@ -474,9 +522,9 @@ static int kt_build_at(ys__ktable *t, const ys__kernel_ops *k, const ys__kstatio
 }
 
 int ys__ktable_build(ys__ktable *t, const ys__kernel_ops *k, const ys__kstation *st,
-                     const ys__kcfg *cfg, void *mem)
+                     const ys__kcfg *cfg, void *mem, ys__kcache *cache, size_t cache_table)
 {
-  return kt_build_at(t, k, st, cfg, mem, NULL, NULL, NULL, NULL, NULL);
+  return kt_build_at(t, k, st, cfg, mem, NULL, NULL, NULL, NULL, NULL, cache, cache_table);
 }
 
 /* ---- the skew families ---- */
@@ -484,7 +532,7 @@ int ys__ktable_build(ys__ktable *t, const ys__kernel_ops *k, const ys__kstation 
 static _Atomic uint64_t next_family_id = (uint64_t)1 << 62;
 
 int ys__kfamily_init(ys__kfamily *f, const ys__kernel_ops *k, const ys__kstation *st,
-                     const ys__kcfg *cfg)
+                     const ys__kcfg *cfg, ys__kcache *cache, size_t cache_table)
 {
   memset(f, 0, sizeof(*f));
   const size_t nsk = YS__KSKEW_N + 1, nn = KT_NN;
@@ -494,6 +542,8 @@ int ys__kfamily_init(ys__kfamily *f, const ys__kernel_ops *k, const ys__kstation
   f->st = *st;
   f->cfg = *cfg;
   f->k = k;
+  f->cache = cache;
+  f->cache_table = cache_table;
   f->tab = calloc(nsk, sizeof(*f->tab));
   f->phi = ys__kpages_alloc(nsk * nn * sizeof(double));
   f->dphi = ys__kpages_alloc(nsk * nn * sizeof(double));
@@ -550,7 +600,8 @@ int ys__kfamily_ensure(const ys__kfamily *cf, int32_t j_lo, int32_t j_hi, int64_
         c.s2 = (double)j / YS__KSKEW_N;
         const size_t at = (size_t)j * (size_t)f->nn;
         rc = kt_build_at(&f->tab[j], f->k, &f->st, &c, f->lazy_mem + (size_t)j * KT_BYTES,
-                         f->phi + at, f->dphi + at, f->dphis + at, f->dsu + at, f->ok + at);
+                         f->phi + at, f->dphi + at, f->dphis + at, f->dsu + at, f->ok + at,
+                         f->cache, f->cache_table + (size_t)j);
         if (rc == YS_OK)
           atomic_store_explicit(&f->ready[j], 1, memory_order_release);
       }

@@ -7,6 +7,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "ys__kcache.h"
 #include "ys__kresid.h"
 #include "ys__rotor.h"
 
@@ -47,7 +48,19 @@ static const ys__rotor_tables *slot_get(ys_rotor *rt, double pitch, const ys__kc
   c.s2 = 0.0;
   int rc = YS_OK;
   ys__rotor_tables slot = {.pitch = pitch, .cfg = c};
-  if (c.momentum != YS_MOMENTUM_NORMAL) {
+  const int family = c.momentum != YS_MOMENTUM_NORMAL;
+  {
+    /* the host-shared store of the slot's chunks, when the process uses one */
+    ys__kstation *ks = malloc(rt->n_radial * sizeof(*ks));
+    if (ks) {
+      for (size_t j = 0; j < rt->n_radial; j++)
+        ys__station_kernel(&rt->st[j], pitch, &ks[j]);
+      slot.cache = ys__kcache_open(ks, rt->n_radial, &c, family);
+      free(ks);
+    }
+  }
+  const size_t per = (size_t)YS__KSKEW_N + 1;
+  if (family) {
     /* a family per station, each skew node made when first needed */
     slot.fam = calloc(rt->n_radial, sizeof(*slot.fam));
     rc = slot.fam ? YS_OK : YS_ERR_NOMEM;
@@ -55,12 +68,13 @@ static const ys__rotor_tables *slot_get(ys_rotor *rt, double pitch, const ys__kc
     for (; j < rt->n_radial && rc == YS_OK; j++) {
       ys__kstation ks;
       ys__station_kernel(&rt->st[j], pitch, &ks);
-      rc = ys__kfamily_init(&slot.fam[j], ys__kernel(), &ks, &c);
+      rc = ys__kfamily_init(&slot.fam[j], ys__kernel(), &ks, &c, slot.cache, j * per);
     }
     if (rc != YS_OK) {
       for (size_t i = 0; slot.fam && i + 1 < j; i++)
         ys__kfamily_free(&slot.fam[i]);
       free(slot.fam);
+      ys__kcache_close(slot.cache);
       return NULL;
     }
   } else {
@@ -75,7 +89,7 @@ static const ys__rotor_tables *slot_get(ys_rotor *rt, double pitch, const ys__kc
     for (size_t j = 0; j < rt->n_radial && rc == YS_OK; j++) {
       ys__kstation ks;
       ys__station_kernel(&rt->st[j], pitch, &ks);
-      rc = ys__ktable_build(&slot.tab[j], ys__kernel(), &ks, &c, mem + j * each);
+      rc = ys__ktable_build(&slot.tab[j], ys__kernel(), &ks, &c, mem + j * each, slot.cache, j);
     }
     if (rc != YS_OK) {
       if (slot.tab)
@@ -83,6 +97,7 @@ static const ys__rotor_tables *slot_get(ys_rotor *rt, double pitch, const ys__kc
           ys__ktable_free(&slot.tab[j]);
       free(slot.tab);
       ys__kpages_free(mem, rt->n_radial * each);
+      ys__kcache_close(slot.cache);
       return NULL;
     }
   }
@@ -369,6 +384,7 @@ void ys_rotor_destroy(ys_rotor *rt)
     free(rt->tables[i].tab);
     free(rt->tables[i].fam);
     ys__kpages_free(rt->tables[i].mem, rt->n_radial * ys__ktable_bytes());
+    ys__kcache_close(rt->tables[i].cache);
   }
   if (rt->lock_ok)
     pthread_mutex_destroy(&rt->lock);

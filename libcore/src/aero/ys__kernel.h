@@ -40,6 +40,8 @@ typedef struct ys__kpolar {
   double *coef;  /* 8 (n_bins + 1) */
 } ys__kpolar;
 
+struct ys__kcache; /* ys__kcache.h */
+
 /* The element constants the momentum residual needs. */
 typedef struct ys__kstation {
   const ys__kpolar *pol;
@@ -129,6 +131,8 @@ typedef struct ys__kfamily {
   const struct ys__kernel_ops *k; /* the kernel that builds the nodes */
   unsigned char *lazy_mem;        /* the nodes' build states, ys__ktable_bytes() each */
   uint64_t id;                    /* unique, never 0 (ys__kbounds) */
+  struct ys__kcache *cache;       /* the host's store (ys__kcache.h) or NULL */
+  size_t cache_table;             /* skew node 0's table there */
 } ys__kfamily;
 
 /* An element solve carried over to the second phase of ring_solve. */
@@ -244,9 +248,11 @@ size_t ys__ktable_bytes(void);
  * (a piece of a rotor's block from ys__kpages_alloc), which
  * the table uses until ys__ktable_free and does not free. The kernel k
  * solves its nodes, now and when a reader asks for more (every kernel
- * gives the same bits; handed in, so that the tables need no dispatch). */
+ * gives the same bits; handed in, so that the tables need no dispatch).
+ * With a cache (ys__kcache.h, else NULL), the chunks are read from and
+ * written to table `cache_table` of the slot's file. */
 int ys__ktable_build(ys__ktable *t, const struct ys__kernel_ops *k, const ys__kstation *st,
-                     const ys__kcfg *cfg, void *mem);
+                     const ys__kcfg *cfg, void *mem, struct ys__kcache *cache, size_t cache_table);
 void ys__ktable_free(ys__ktable *t);
 
 /* Whether node m is built (its chunk is; ys__ktable_ensure): for the debug
@@ -254,10 +260,11 @@ void ys__ktable_free(ys__ktable *t);
 int ys__ktable_built(const ys__ktable *t, int64_t m);
 
 /* A station's family for a skewed closure (cfg->momentum != normal), its
- * storage from ys__kpages_alloc; nothing is built yet.
+ * storage from ys__kpages_alloc; nothing is built yet. Skew node s's
+ * table is table cache_table + s of the cache (NULL: none).
  * @retval YS_OK, YS_ERR_NOMEM */
 int ys__kfamily_init(ys__kfamily *f, const struct ys__kernel_ops *k, const ys__kstation *st,
-                     const ys__kcfg *cfg);
+                     const ys__kcfg *cfg, struct ys__kcache *cache, size_t cache_table);
 void ys__kfamily_free(ys__kfamily *f);
 /* Makes skew nodes j_lo .. j_hi (clamped) exist and their nodes m_lo .. m_hi
  * readable (thread-safe). @retval YS_OK, or the failure of a node's table */

@@ -46,9 +46,10 @@ typedef struct ys__gstation {
 typedef struct ys__rotor_tables {
   double pitch;
   ys__kcfg cfg;
-  ys__ktable *tab;  /* n_radial, the axial balance's (cfg.momentum normal) */
-  void *mem;        /* their storage, n_radial x ys__ktable_bytes() (ys__kpages_alloc) */
-  ys__kfamily *fam; /* n_radial, a skewed closure's */
+  ys__ktable *tab;          /* n_radial, the axial balance's (cfg.momentum normal) */
+  void *mem;                /* their storage, n_radial x ys__ktable_bytes() (ys__kpages_alloc) */
+  ys__kfamily *fam;         /* n_radial, a skewed closure's */
+  struct ys__kcache *cache; /* the host's store of their chunks, or NULL */
 } ys__rotor_tables;
 /* Slots: the below-rated pitch and the 181 nodes of the pitch grid
  * (solve/pitch.c, one degree apart) for one set of options, and a few more

@@ -1,0 +1,552 @@
+/* test_kcache.c: the host-shared root-table cache (yawsweep/rotor.h,
+ * ys_table_cache_use; libcore/src/aero/kcache.c). A table is the same bits
+ * with the cache off, cold (written), warm (read) and after every kind of
+ * damage to the cache's folder: records corrupted, records a writer left
+ * half written, foreign and stale files, a symbolic link in a file's place,
+ * concurrent processes building the same slots (one of them killed), a
+ * budget too small for the job, and a folder that must be refused. */
+#define _GNU_SOURCE /* nftw's FTW_DEPTH | FTW_PHYS, SEEK_DATA */
+#include <dirent.h>
+#include <fcntl.h>
+#include <ftw.h>
+#include <signal.h>
+#include <stdint.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include "yawsweep/job.h"
+#include "yawsweep/rotor.h"
+#include "yawsweep/sweep.h"
+#include "ys_test.h"
+
+static char g_dir[64];
+static char g_cache[128];
+static char g_old_cwd[4096];
+
+static int rm_entry(const char *path, const struct stat *st, int flag, struct FTW *ftw)
+{
+  (void)st;
+  (void)flag;
+  (void)ftw;
+  return remove(path);
+}
+
+static int setup_dir(void **state)
+{
+  (void)state;
+  snprintf(g_dir, sizeof(g_dir), "/tmp/ys_kcache_XXXXXX");
+  if (mkdtemp(g_dir) == NULL || getcwd(g_old_cwd, sizeof(g_old_cwd)) == NULL || chdir(g_dir) != 0)
+    return -1;
+  snprintf(g_cache, sizeof(g_cache), "%s/cache", g_dir);
+  return 0;
+}
+
+static int teardown_dir(void **state)
+{
+  (void)state;
+  ys_table_cache_use(NULL, 0, NULL, 0);
+  if (chdir(g_old_cwd) != 0)
+    return -1;
+  return nftw(g_dir, rm_entry, 16, FTW_DEPTH | FTW_PHYS);
+}
+
+/* Regions 2 and 3 (pitch nodes: several slots), two profiles, three yaws. */
+static ys_job job_of(const char *momentum)
+{
+  char text[1024];
+  snprintf(text, sizeof(text),
+           "name: kc\nturbine: builtin\nmodel:\n  momentum: %s\n"
+           "  resolution: {radial: 10, azimuth: 8}\n"
+           "grid:\n  shear: [0.0, 0.2]\n  veer_deg: [8]\n  wind_speed: [7, 15]\n"
+           "  yaw_deg: [-20, 0, 25]\n  gain: [1.0]\n",
+           momentum);
+  FILE *f = fopen("kc.yaml", "w");
+  assert_non_null(f);
+  fputs(text, f);
+  assert_int_equal(fclose(f), 0);
+  ys_job job;
+  ys_diag d;
+  if (ys_job_load_yaml("kc.yaml", &job, &d) != YS_OK) {
+    char buf[1400];
+    fail_msg("kc.yaml: %s", ys_diag_format(&d, buf, sizeof(buf)));
+  }
+  return job;
+}
+
+static size_t n_cells(const ys_job *job)
+{
+  return ys_job_pairs(job) * job->yaw.n * job->gain.n;
+}
+
+/* The whole job on a rotor of its own (so that nothing is kept from an
+ * earlier call), into cells (n_cells), and what the cache did meanwhile. */
+static void sweep(const ys_job *job, ys_cell *cells, ys_table_cache_stats *delta)
+{
+  ys_table_cache_stats a, b;
+  ys_table_cache_get_stats(&a);
+  ys_rotor *rotor;
+  assert_int_equal(
+      ys_rotor_create(&job->turbine, job->model.n_radial, job->model.n_azimuth, &rotor), YS_OK);
+  const size_t per = job->yaw.n * job->gain.n;
+  for (size_t p = 0; p < ys_job_pairs(job); p++) {
+    ys_cell ref;
+    assert_int_equal(ys_sweep_pair(rotor, job, p, cells + p * per, &ref), YS_OK);
+  }
+  ys_rotor_destroy(rotor);
+  ys_table_cache_get_stats(&b);
+  delta->built = b.built - a.built;
+  delta->read = b.read - a.read;
+  delta->written = b.written - a.written;
+  delta->rejected = b.rejected - a.rejected;
+  delta->full = b.full - a.full;
+  delta->files = b.files - a.files;
+  delta->replaced = b.replaced - a.replaced;
+  delta->evicted = b.evicted - a.evicted;
+  delta->refused = b.refused - a.refused;
+  delta->deferred = b.deferred - a.deferred;
+}
+
+static void show(const char *what, const ys_table_cache_stats *s)
+{
+  printf("    %-28s built %llu, read %llu, written %llu, rejected %llu, full %llu, files %llu, "
+         "replaced %llu, evicted %llu, refused %llu, deferred %llu\n",
+         what, (unsigned long long)s->built, (unsigned long long)s->read,
+         (unsigned long long)s->written, (unsigned long long)s->rejected,
+         (unsigned long long)s->full, (unsigned long long)s->files, (unsigned long long)s->replaced,
+         (unsigned long long)s->evicted, (unsigned long long)s->refused,
+         (unsigned long long)s->deferred);
+}
+
+static void use_cache(uint64_t cap)
+{
+  char why[512];
+  if (ys_table_cache_use(g_cache, cap, why, sizeof(why)) != YS_OK)
+    fail_msg("ys_table_cache_use: %s", why);
+}
+
+/* The cache's slot files, by name, into names (at most max). */
+static size_t cache_files(char names[][64], size_t max)
+{
+  DIR *d = opendir(g_cache);
+  assert_non_null(d);
+  size_t n = 0;
+  for (struct dirent *e; (e = readdir(d)) != NULL;)
+    if (strlen(e->d_name) == 35 && strcmp(e->d_name + 32, ".kt") == 0 && n < max)
+      snprintf(names[n++], 64, "%s", e->d_name);
+  closedir(d);
+  return n;
+}
+
+/* Bytes the folder's files take (allocated blocks). */
+static uint64_t cache_usage(void)
+{
+  DIR *d = opendir(g_cache);
+  assert_non_null(d);
+  uint64_t used = 0;
+  for (struct dirent *e; (e = readdir(d)) != NULL;) {
+    struct stat sb;
+    if (fstatat(dirfd(d), e->d_name, &sb, AT_SYMLINK_NOFOLLOW) == 0 && S_ISREG(sb.st_mode))
+      used += (uint64_t)sb.st_blocks * 512u;
+  }
+  closedir(d);
+  return used;
+}
+
+/* Calls fn(fd, offset, length) on every data extent of every slot file. */
+static void each_extent(void (*fn)(int fd, off_t at, off_t len, void *arg), void *arg)
+{
+  char names[512][64];
+  const size_t n = cache_files(names, 512);
+  assert_true(n > 0);
+  for (size_t i = 0; i < n; i++) {
+    char path[256];
+    snprintf(path, sizeof(path), "%s/%s", g_cache, names[i]);
+    const int fd = open(path, O_RDWR);
+    assert_true(fd >= 0);
+    const off_t end = lseek(fd, 0, SEEK_END);
+    for (off_t at = 4096; at < end;) {
+      const off_t d = lseek(fd, at, SEEK_DATA);
+      if (d < 0)
+        break;
+      off_t h = lseek(fd, d, SEEK_HOLE);
+      h = h < 0 ? end : h;
+      fn(fd, d, h - d, arg);
+      at = h;
+    }
+    close(fd);
+  }
+}
+
+/* ---- the cases ---- */
+
+static void check_modes(const char *momentum)
+{
+  ys_job job = job_of(momentum);
+  const size_t n = n_cells(&job);
+  ys_cell *ref = calloc(n, sizeof(ys_cell)), *got = calloc(n, sizeof(ys_cell));
+  assert_non_null(ref);
+  assert_non_null(got);
+  ys_table_cache_stats s;
+  ys_table_cache_use(NULL, 0, NULL, 0);
+  sweep(&job, ref, &s);
+  show("off", &s);
+  assert_true(s.built > 0);
+  assert_int_equal(s.files + s.read + s.written, 0);
+
+  use_cache(0);
+  sweep(&job, got, &s);
+  show("cold", &s);
+  assert_memory_equal(got, ref, n * sizeof(ys_cell));
+  assert_true(s.files > 0);
+  assert_int_equal(s.read, 0);
+  assert_int_equal(s.written, s.built); /* every chunk built was written */
+  const uint64_t built_cold = s.built;
+
+  memset(got, 0x5a, n * sizeof(ys_cell));
+  sweep(&job, got, &s);
+  show("warm", &s);
+  assert_memory_equal(got, ref, n * sizeof(ys_cell));
+  assert_int_equal(s.built, 0); /* everything read */
+  assert_int_equal(s.read, built_cold);
+  assert_int_equal(s.rejected + s.replaced, 0);
+  free(ref);
+  free(got);
+  ys_job_free(&job);
+}
+
+static void modes_unified(void **state)
+{
+  (void)state;
+  check_modes("unified"); /* skew families */
+}
+
+static void modes_normal(void **state)
+{
+  (void)state;
+  check_modes("normal"); /* one table per station */
+}
+
+/* Flips one byte in every 9973 of the records' bytes: about one record in
+ * five (the others read as they were). */
+static void flip(int fd, off_t at, off_t len, void *arg)
+{
+  size_t *count = arg;
+  for (off_t o = at + 40; o < at + len; o += 9973) {
+    unsigned char c;
+    assert_int_equal(pread(fd, &c, 1, o), 1);
+    c ^= 0x10;
+    assert_int_equal(pwrite(fd, &c, 1, o), 1);
+    (*count)++;
+  }
+}
+
+/* Zeroes the first 4 bytes of every record in the extent: "not built" with
+ * the payload there, as a writer killed before its last write leaves it. */
+static void unmark(int fd, off_t at, off_t len, void *arg)
+{
+  const size_t stride = *(size_t *)arg;
+  const off_t first = 4096 + ((at - 4096 + (off_t)stride - 1) / (off_t)stride) * (off_t)stride;
+  for (off_t o = first; o + 4 <= at + len; o += (off_t)stride) {
+    const uint32_t zero = 0;
+    assert_int_equal(pwrite(fd, &zero, 4, o), 4);
+  }
+}
+
+static void damaged_records(void **state)
+{
+  (void)state;
+  ys_job job = job_of("unified");
+  const size_t n = n_cells(&job);
+  ys_cell *ref = calloc(n, sizeof(ys_cell)), *got = calloc(n, sizeof(ys_cell));
+  assert_non_null(ref);
+  assert_non_null(got);
+  ys_table_cache_stats s;
+  ys_table_cache_use(NULL, 0, NULL, 0);
+  sweep(&job, ref, &s);
+  use_cache(0);
+  sweep(&job, got, &s);
+  const uint64_t built = s.built;
+  assert_memory_equal(got, ref, n * sizeof(ys_cell));
+
+  size_t flipped = 0;
+  each_extent(flip, &flipped);
+  printf("    %zu bytes flipped\n", flipped);
+  memset(got, 0x5a, n * sizeof(ys_cell));
+  sweep(&job, got, &s);
+  show("corrupted", &s);
+  assert_memory_equal(got, ref, n * sizeof(ys_cell));
+  assert_true(s.rejected > 0);
+  assert_true(s.read > 0);
+  /* each one rejected (or whose mark was hit) is built again, and written
+   * over the damaged record */
+  assert_true(s.built >= s.rejected);
+  assert_int_equal(s.read + s.built, built);
+  assert_int_equal(s.written, s.built);
+
+  /* A writer that died before marking its records: read as missing. */
+  size_t stride = 2176; /* 16 + 64 (4 x 8 + 1) bytes, rounded to 64 */
+  each_extent(unmark, &stride);
+  memset(got, 0x5a, n * sizeof(ys_cell));
+  sweep(&job, got, &s);
+  show("unmarked", &s);
+  assert_memory_equal(got, ref, n * sizeof(ys_cell));
+  assert_int_equal(s.read, 0);
+  assert_int_equal(s.rejected, 0);
+  assert_int_equal(s.built, built);
+  assert_int_equal(s.written, built);
+  /* and written again: the next run reads everything */
+  sweep(&job, got, &s);
+  assert_memory_equal(got, ref, n * sizeof(ys_cell));
+  assert_int_equal(s.read, built);
+  free(ref);
+  free(got);
+  ys_job_free(&job);
+}
+
+static void foreign_files(void **state)
+{
+  (void)state;
+  ys_job job = job_of("normal");
+  const size_t n = n_cells(&job);
+  ys_cell *ref = calloc(n, sizeof(ys_cell)), *got = calloc(n, sizeof(ys_cell));
+  assert_non_null(ref);
+  assert_non_null(got);
+  ys_table_cache_stats s;
+  ys_table_cache_use(NULL, 0, NULL, 0);
+  sweep(&job, ref, &s);
+  use_cache(0);
+  sweep(&job, got, &s);
+  const uint64_t files = s.files, built = s.built;
+  char names[512][64];
+  const size_t nf = cache_files(names, 512);
+  assert_int_equal(nf, files);
+  assert_true(nf >= 3);
+  /* File 0: another header (a file of another version or key); file 1:
+   * cut short; file 2: a symbolic link to a file of ours elsewhere. */
+  char path[256], target[256];
+  snprintf(path, sizeof(path), "%s/%s", g_cache, names[0]);
+  int fd = open(path, O_RDWR);
+  assert_true(fd >= 0);
+  assert_int_equal(pwrite(fd, "YSKTCACX", 8, 0), 8);
+  close(fd);
+  snprintf(path, sizeof(path), "%s/%s", g_cache, names[1]);
+  assert_int_equal(truncate(path, 8192), 0);
+  snprintf(path, sizeof(path), "%s/%s", g_cache, names[2]);
+  snprintf(target, sizeof(target), "%s/target", g_dir);
+  assert_int_equal(rename(path, target), 0);
+  assert_int_equal(symlink(target, path), 0);
+  struct stat before;
+  assert_int_equal(stat(target, &before), 0);
+
+  memset(got, 0x5a, n * sizeof(ys_cell));
+  sweep(&job, got, &s);
+  show("foreign", &s);
+  assert_memory_equal(got, ref, n * sizeof(ys_cell));
+  assert_int_equal(s.replaced, 3);
+  assert_int_equal(s.files, files);
+  assert_true(s.built > 0 && s.built < built); /* the three files' chunks */
+  assert_int_equal(s.read + s.built, built);
+  struct stat after, link_st;
+  assert_int_equal(stat(target, &after), 0);
+  assert_int_equal(after.st_mtim.tv_sec, before.st_mtim.tv_sec);
+  assert_int_equal(after.st_mtim.tv_nsec, before.st_mtim.tv_nsec);
+  assert_int_equal(lstat(path, &link_st), 0);
+  assert_true(S_ISREG(link_st.st_mode)); /* the link replaced, not followed */
+  free(ref);
+  free(got);
+  ys_job_free(&job);
+}
+
+/* Processes building the same slots at once, one killed part way: every
+ * table the in-process one. */
+static void concurrent_builders(void **state)
+{
+  (void)state;
+  ys_job job = job_of("unified");
+  const size_t n = n_cells(&job);
+  ys_cell *ref = calloc(n, sizeof(ys_cell)), *got = calloc(n, sizeof(ys_cell));
+  assert_non_null(ref);
+  assert_non_null(got);
+  ys_table_cache_stats s;
+  ys_table_cache_use(NULL, 0, NULL, 0);
+  sweep(&job, ref, &s);
+  const uint64_t built = s.built;
+  use_cache(0);
+  pid_t pid[3];
+  for (int k = 0; k < 3; k++) {
+    pid[k] = fork();
+    assert_true(pid[k] >= 0);
+    if (pid[k] == 0) {
+      ys_table_cache_stats cs;
+      sweep(&job, got, &cs);
+      char name[32];
+      snprintf(name, sizeof(name), "cells%d", k);
+      FILE *f = fopen(name, "wb");
+      const int ok = f && fwrite(got, sizeof(ys_cell), n, f) == n && fclose(f) == 0;
+      _exit(ok ? 0 : 3);
+    }
+  }
+  usleep(150 * 1000);
+  kill(pid[2], SIGKILL);
+  for (int k = 0; k < 3; k++) {
+    int st = 0;
+    assert_int_equal(waitpid(pid[k], &st, 0), pid[k]);
+    if (k < 2) {
+      assert_true(WIFEXITED(st) && WEXITSTATUS(st) == 0);
+      char name[32];
+      snprintf(name, sizeof(name), "cells%d", k);
+      FILE *f = fopen(name, "rb");
+      assert_non_null(f);
+      memset(got, 0x5a, n * sizeof(ys_cell));
+      assert_int_equal(fread(got, sizeof(ys_cell), n, f), n);
+      fclose(f);
+      assert_memory_equal(got, ref, n * sizeof(ys_cell));
+    }
+  }
+  memset(got, 0x5a, n * sizeof(ys_cell));
+  sweep(&job, got, &s);
+  show("after the builders", &s);
+  assert_memory_equal(got, ref, n * sizeof(ys_cell));
+  assert_int_equal(s.read, built);
+  assert_int_equal(s.rejected, 0);
+  free(ref);
+  free(got);
+  ys_job_free(&job);
+}
+
+static void budget(void **state)
+{
+  (void)state;
+  ys_job job = job_of("normal");
+  const size_t n = n_cells(&job);
+  ys_cell *ref = calloc(n, sizeof(ys_cell)), *got = calloc(n, sizeof(ys_cell));
+  assert_non_null(ref);
+  assert_non_null(got);
+  ys_table_cache_stats s;
+  ys_table_cache_use(NULL, 0, NULL, 0);
+  sweep(&job, ref, &s);
+  const uint64_t built = s.built;
+  const uint64_t cap = 256 * 1024;
+  use_cache(cap);
+  sweep(&job, got, &s);
+  show("256 KiB budget", &s);
+  assert_memory_equal(got, ref, n * sizeof(ys_cell));
+  assert_true(s.full > 0);
+  assert_true(s.written > 0);
+  assert_int_equal(s.written + s.full, built);
+  const uint64_t used = cache_usage();
+  printf("    the folder takes %llu bytes of a %llu-byte budget\n", (unsigned long long)used,
+         (unsigned long long)cap);
+  assert_true(used <= cap);
+  /* A larger budget: the job's files fit; a smaller one then evicts the
+   * least recently used files when the next slot is opened. */
+  use_cache(64ull << 20);
+  sweep(&job, got, &s);
+  assert_memory_equal(got, ref, n * sizeof(ys_cell));
+  const uint64_t big = cache_usage();
+  use_cache(big / 2);
+  sweep(&job, got, &s);
+  show("half the budget", &s);
+  assert_memory_equal(got, ref, n * sizeof(ys_cell));
+  assert_true(s.evicted > 0);
+  assert_true(cache_usage() <= big / 2);
+  free(ref);
+  free(got);
+  ys_job_free(&job);
+}
+
+static void refused_folders(void **state)
+{
+  (void)state;
+  char why[512], path[256];
+  snprintf(path, sizeof(path), "%s/open", g_dir);
+  assert_int_equal(mkdir(path, 0777), 0);
+  assert_int_equal(chmod(path, 0777), 0);
+  assert_int_equal(ys_table_cache_use(path, 0, why, sizeof(why)), YS_ERR_IO);
+  printf("    %s\n", why);
+  assert_non_null(strstr(why, "writable by other users"));
+  assert_non_null(strstr(why, path));
+  snprintf(path, sizeof(path), "%s/file", g_dir);
+  FILE *f = fopen(path, "w");
+  assert_non_null(f);
+  fclose(f);
+  assert_int_equal(ys_table_cache_use(path, 0, why, sizeof(why)), YS_ERR_IO);
+  printf("    %s\n", why);
+  assert_non_null(strstr(why, "not a directory"));
+  snprintf(path, sizeof(path), "%s/file/below", g_dir);
+  assert_int_equal(ys_table_cache_use(path, 0, why, sizeof(why)), YS_ERR_IO);
+  printf("    %s\n", why);
+  assert_non_null(strstr(why, path));
+  /* missing parents are made */
+  snprintf(path, sizeof(path), "%s/new/parents", g_dir);
+  assert_int_equal(ys_table_cache_use(path, 0, why, sizeof(why)), YS_OK);
+  struct stat sb;
+  assert_int_equal(stat(path, &sb), 0);
+  assert_int_equal(sb.st_mode & 0777, 0700);
+  ys_table_cache_use(NULL, 0, NULL, 0);
+  assert_int_equal(ys_table_cache_use("", 0, why, sizeof(why)), YS_ERR_INVAL);
+  /* the cache stays off after a refusal */
+  char dir[256];
+  assert_int_equal(ys_table_cache_budget(dir, sizeof(dir)), 0);
+  assert_string_equal(dir, "");
+  /* the default folder */
+  setenv("YAWSWEEP_TABLE_CACHE", "/somewhere/else", 1);
+  assert_string_equal(ys_table_cache_default_dir(dir, sizeof(dir)), "/somewhere/else");
+  unsetenv("YAWSWEEP_TABLE_CACHE");
+  char want[64];
+  snprintf(want, sizeof(want), "/dev/shm/yawsweep-%lu", (unsigned long)geteuid());
+  assert_string_equal(ys_table_cache_default_dir(dir, sizeof(dir)), want);
+}
+
+/* Written by one kernel, read by another: the same bits. */
+static void across_kernels(void **state)
+{
+  (void)state;
+  const char *wide = ys_kernel_available("avx512") ? "avx512"
+                     : ys_kernel_available("avx2") ? "avx2"
+                                                   : NULL;
+  if (wide == NULL) {
+    printf("    skipped: this CPU runs the generic kernel only\n");
+    return;
+  }
+  const char *was = ys_kernel_name();
+  ys_job job = job_of("unified");
+  const size_t n = n_cells(&job);
+  ys_cell *ref = calloc(n, sizeof(ys_cell)), *got = calloc(n, sizeof(ys_cell));
+  assert_non_null(ref);
+  assert_non_null(got);
+  ys_table_cache_stats s;
+  ys_table_cache_use(NULL, 0, NULL, 0);
+  assert_int_equal(ys_kernel_use(wide), YS_OK);
+  sweep(&job, ref, &s);
+  use_cache(0);
+  assert_int_equal(ys_kernel_use("generic"), YS_OK);
+  sweep(&job, got, &s);
+  assert_memory_equal(got, ref, n * sizeof(ys_cell));
+  assert_int_equal(ys_kernel_use(wide), YS_OK);
+  memset(got, 0x5a, n * sizeof(ys_cell));
+  sweep(&job, got, &s);
+  show("generic's, read by wide", &s);
+  assert_true(s.read > 0);
+  assert_int_equal(s.built, 0);
+  assert_memory_equal(got, ref, n * sizeof(ys_cell));
+  assert_int_equal(ys_kernel_use(was), YS_OK);
+  free(ref);
+  free(got);
+  ys_job_free(&job);
+}
+
+int main(int argc, char **argv)
+{
+#define T(f) cmocka_unit_test_setup_teardown(f, setup_dir, teardown_dir)
+  const struct CMUnitTest tests[] = {
+      T(modes_unified),       T(modes_normal), T(damaged_records), T(foreign_files),
+      T(concurrent_builders), T(budget),       T(refused_folders), T(across_kernels),
+  };
+#undef T
+  return ys_test_main(tests, sizeof(tests) / sizeof(tests[0]), argc, argv);
+}
