@@ -14,6 +14,12 @@
 #   scripts/bench.sh --winds    the wind-speed axis only (about 2 minutes): a 5-axis table
 #                               with the region-2 solves kept across wind speeds and without
 #                               (yawsweep run --no-speed-reuse), alternating, 2 repeats each
+#   scripts/bench.sh --tables   the root tables shared by a host's workers only (about 6
+#                               minutes): the same 5-axis table with each worker building
+#                               its own (--no-table-cache), sharing a cold cache folder,
+#                               and on the warm folder a cold run left, 2 repeats each
+# Every section but --tables runs with the shared root-table cache off
+# (YAWSWEEP_TABLE_CACHE=off), so that a run never reads what an earlier one left.
 # Everything runs on the loopback Cyclone configuration with private domain ids.
 set -eu
 cd "$(dirname "$0")/.."
@@ -22,14 +28,16 @@ million=0
 service_only=0
 journal_only=0
 winds_only=0
+tables_only=0
 for a in "$@"; do
   case $a in
     --million) million=1 ;;
     --service) service_only=1 ;;
     --journal) journal_only=1 ;;
     --winds) winds_only=1 ;;
+    --tables) tables_only=1 ;;
     *)
-      echo "usage: scripts/bench.sh [--service] [--million] [--journal] [--winds]" >&2
+      echo "usage: scripts/bench.sh [--service] [--million] [--journal] [--winds] [--tables]" >&2
       exit 2
       ;;
   esac
@@ -44,6 +52,8 @@ cfg=$root/deploy/cyclonedds-loopback.xml
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT INT TERM
 domain=$((150 + $$ % 80))
+YAWSWEEP_TABLE_CACHE=off
+export YAWSWEEP_TABLE_CACHE
 
 echo "== machine"
 echo "cpu: $(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2 | sed 's/^ //'), $(nproc) cores," \
@@ -146,6 +156,55 @@ for name, v in a.variables.items():
 print("the two tables: identical (%d variables)" % len(a.variables))
 PY
   awk '{ w[$1] += $3; n[$1]++ } END { printf "kept across wind speeds against solved anew: %.2fx faster (mean wall of %d runs each)\n", (w["anew"] / n["anew"]) / (w["reuse"] / n["reuse"]), n["reuse"] }' "$work/winds.txt"
+  exit 0
+fi
+# ---- the root tables shared by a host's workers ----
+# The wind-speed section's 5-axis table (263,520 points, regions 1.5 to 3,
+# dozens of pitch nodes), default model, yawsweep run on 2 workers: each
+# worker building its own root tables, both sharing a fresh cache folder,
+# and again on the folder the cold run filled. The tables must be identical.
+if [ $tables_only -eq 1 ]; then
+  echo "== root tables shared by the workers: 6 shear x 6 veer x 12 wind speeds x 61 yaws x 10 gains (263,520 points), default model, yawsweep run on $jobs workers"
+  cat >"$work/tables.yaml" <<YAML
+name: tables
+turbine: builtin
+grid:
+  shear: "0:0.3:0.06"
+  veer_deg: "0:25:5"
+  wind_speed: [4, 5, 6, 7, 8, 9, 10, 11, 12, 14, 17, 20]
+  yaw_deg: "-30:30:1"
+  gain: "0.775:1.225:0.05"
+YAML
+  # in /dev/shm as by default (host memory), a folder of the benchmark's own
+  tcache=$(mktemp -d /dev/shm/yawsweep-bench-XXXXXX)
+  trap 'rm -rf "$work" "$tcache"' EXIT INT TERM
+  for rep in 1 2; do
+    rm -rf "$tcache"
+    for mode in own cold warm; do
+      opt="--table-cache $tcache"
+      [ $mode = own ] && opt="--no-table-cache"
+      start=$(date +%s.%N)
+      (cd "$work" && "$ys" run "$work/tables.yaml" --workers "$jobs" --no-progress $opt \
+        --output "$work/tables_$mode.nc" >"$work/tables_${mode}_$rep.log" 2>&1)
+      end=$(date +%s.%N)
+      wall=$(echo "$end - $start" | bc)
+      echo "$mode $rep $wall" >>"$work/tables.txt"
+      printf '%-4s (run %d): wall %.1f s (the whole command); %s\n' "$mode" "$rep" "$wall" \
+        "$(summary "$work/tables_${mode}_$rep.log")"
+    done
+    echo "the cache folder after run $rep: $(du -sm "$tcache" | cut -f1) MB in $(ls "$tcache" | grep -c '\.kt$') slot files"
+  done
+  for m in cold warm; do
+    /usr/bin/python3 - "$work/tables_own.nc" "$work/tables_$m.nc" <<'PY'
+import sys, netCDF4
+a, b = netCDF4.Dataset(sys.argv[1]), netCDF4.Dataset(sys.argv[2])
+for name, v in a.variables.items():
+    if v[:].tobytes() != b.variables[name][:].tobytes():
+        sys.exit("the tables differ in %s" % name)
+print("%s against own: identical (%d variables)" % (sys.argv[2].split("_")[-1], len(a.variables)))
+PY
+  done
+  awk '{ w[$1] += $3; n[$1]++ } END { printf "a cold shared folder against each worker its own: %.2fx faster; a warm folder: %.2fx (mean wall of %d runs each)\n", (w["own"] / n["own"]) / (w["cold"] / n["cold"]), (w["own"] / n["own"]) / (w["warm"] / n["warm"]), n["own"] }' "$work/tables.txt"
   exit 0
 fi
 if [ $service_only -eq 0 ]; then

@@ -244,15 +244,36 @@ static void flip(int fd, off_t at, off_t len, void *arg)
   }
 }
 
-/* Zeroes the first 4 bytes of every record in the extent: "not built" with
- * the payload there, as a writer killed before its last write leaves it. */
-static void unmark(int fd, off_t at, off_t len, void *arg)
+/* Zeroes every mark of the file (the header's marks_bytes, after the
+ * header page): "not written" with the nodes there, as a writer killed
+ * before its last store leaves a chunk. */
+static void unmark_file(int fd, off_t at, off_t len, void *arg)
 {
-  const size_t stride = *(size_t *)arg;
-  const off_t first = 4096 + ((at - 4096 + (off_t)stride - 1) / (off_t)stride) * (off_t)stride;
-  for (off_t o = first; o + 4 <= at + len; o += (off_t)stride) {
-    const uint32_t zero = 0;
-    assert_int_equal(pwrite(fd, &zero, 4, o), 4);
+  (void)at;
+  (void)len;
+  (void)arg;
+  uint64_t marks = 0;
+  assert_int_equal(pread(fd, &marks, 8, 56), 8); /* kc_header.marks_bytes */
+  assert_true(marks > 0 && marks < ((uint64_t)1 << 32));
+  char *zero = calloc(1, (size_t)marks);
+  assert_non_null(zero);
+  assert_int_equal(pwrite(fd, zero, (size_t)marks, 4096), (ssize_t)marks);
+  free(zero);
+}
+
+/* Calls fn once per slot file. */
+static void each_file(void (*fn)(int fd, off_t at, off_t len, void *arg), void *arg)
+{
+  char names[512][64];
+  const size_t n = cache_files(names, 512);
+  assert_true(n > 0);
+  for (size_t i = 0; i < n; i++) {
+    char path[256];
+    snprintf(path, sizeof(path), "%s/%s", g_cache, names[i]);
+    const int fd = open(path, O_RDWR);
+    assert_true(fd >= 0);
+    fn(fd, 0, 0, arg);
+    close(fd);
   }
 }
 
@@ -288,8 +309,7 @@ static void damaged_records(void **state)
   assert_int_equal(s.written, s.built);
 
   /* A writer that died before marking its records: read as missing. */
-  size_t stride = 2176; /* 16 + 64 (4 x 8 + 1) bytes, rounded to 64 */
-  each_extent(unmark, &stride);
+  each_file(unmark_file, NULL);
   memset(got, 0x5a, n * sizeof(ys_cell));
   sweep(&job, got, &s);
   show("unmarked", &s);
@@ -418,9 +438,8 @@ static void concurrent_builders(void **state)
   ys_job_free(&job);
 }
 
-static void budget(void **state)
+static void check_budget(void)
 {
-  (void)state;
   ys_job job = job_of("normal");
   const size_t n = n_cells(&job);
   ys_cell *ref = calloc(n, sizeof(ys_cell)), *got = calloc(n, sizeof(ys_cell));
@@ -430,18 +449,23 @@ static void budget(void **state)
   ys_table_cache_use(NULL, 0, NULL, 0);
   sweep(&job, ref, &s);
   const uint64_t built = s.built;
-  const uint64_t cap = 256 * 1024;
+  const uint64_t cap = 64 * 1024;
   use_cache(cap);
   sweep(&job, got, &s);
-  show("256 KiB budget", &s);
+  show("64 KiB budget", &s);
   assert_memory_equal(got, ref, n * sizeof(ys_cell));
+  /* what does not fit is built in private pages (or without the cache, a
+   * slot whose file does not fit), never written */
   assert_true(s.full > 0);
   assert_true(s.written > 0);
-  assert_int_equal(s.written + s.full, built);
+  assert_true(s.written < built);
+  assert_int_equal(s.built, built);
   const uint64_t used = cache_usage();
   printf("    the folder takes %llu bytes of a %llu-byte budget\n", (unsigned long long)used,
          (unsigned long long)cap);
-  assert_true(used <= cap);
+  /* the pages counted, plus what a disk file system spends on a sparse
+   * file's extents (none on tmpfs) */
+  assert_true(used <= cap + cap / 8);
   /* A larger budget: the job's files fit; a smaller one then evicts the
    * least recently used files when the next slot is opened. */
   use_cache(64ull << 20);
@@ -457,6 +481,29 @@ static void budget(void **state)
   free(ref);
   free(got);
   ys_job_free(&job);
+}
+
+static void budget(void **state)
+{
+  (void)state;
+  check_budget(); /* in /tmp: a disk file system here */
+}
+
+/* The same in /dev/shm (tmpfs, the default place), whose pages the budget
+ * counts exactly. */
+static void budget_tmpfs(void **state)
+{
+  (void)state;
+  char dir[64] = "/dev/shm/ys_kcache_XXXXXX";
+  if (mkdtemp(dir) == NULL) {
+    printf("    skipped: no /dev/shm to make a folder in\n");
+    return;
+  }
+  snprintf(g_cache, sizeof(g_cache), "%s/cache", dir);
+  check_budget();
+  ys_table_cache_use(NULL, 0, NULL, 0);
+  assert_int_equal(nftw(dir, rm_entry, 16, FTW_DEPTH | FTW_PHYS), 0);
+  snprintf(g_cache, sizeof(g_cache), "%s/cache", g_dir);
 }
 
 static void refused_folders(void **state)
@@ -496,6 +543,8 @@ static void refused_folders(void **state)
   /* the default folder */
   setenv("YAWSWEEP_TABLE_CACHE", "/somewhere/else", 1);
   assert_string_equal(ys_table_cache_default_dir(dir, sizeof(dir)), "/somewhere/else");
+  setenv("YAWSWEEP_TABLE_CACHE", "off", 1);
+  assert_null(ys_table_cache_default_dir(dir, sizeof(dir)));
   unsetenv("YAWSWEEP_TABLE_CACHE");
   char want[64];
   snprintf(want, sizeof(want), "/dev/shm/yawsweep-%lu", (unsigned long)geteuid());
@@ -544,8 +593,9 @@ int main(int argc, char **argv)
 {
 #define T(f) cmocka_unit_test_setup_teardown(f, setup_dir, teardown_dir)
   const struct CMUnitTest tests[] = {
-      T(modes_unified),       T(modes_normal), T(damaged_records), T(foreign_files),
-      T(concurrent_builders), T(budget),       T(refused_folders), T(across_kernels),
+      T(modes_unified), T(modes_normal),        T(damaged_records),
+      T(foreign_files), T(concurrent_builders), T(budget),
+      T(budget_tmpfs),  T(refused_folders),     T(across_kernels),
   };
 #undef T
   return ys_test_main(tests, sizeof(tests) / sizeof(tests[0]), argc, argv);

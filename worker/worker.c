@@ -727,7 +727,7 @@ int ys__worker_main(const ys__worker_opts *o)
     char dflt[4096], why[4300];
     const char *dir =
         o->table_cache ? o->table_cache : ys_table_cache_default_dir(dflt, sizeof(dflt));
-    if (ys_table_cache_use(dir, o->table_cache_max, why, sizeof(why)) != YS_OK)
+    if (dir && ys_table_cache_use(dir, o->table_cache_max, why, sizeof(why)) != YS_OK)
       ys__err(WHO, "%s: %s; the root tables are built in this process alone", w.id, why);
   }
   pthread_mutex_init(&w.lock, NULL);

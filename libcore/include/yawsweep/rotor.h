@@ -254,13 +254,14 @@ typedef struct ys_table_cache_stats {
 
 /* Turns the cache on in `dir` (made with its parents, mode 0700, if missing; it must be a
  * directory owned by this user that no one else can write), at most
- * `max_bytes` of files (0: a quarter of the file system, at most 1 GiB);
+ * `max_bytes` of files (0: a quarter of the file system);
  * dir NULL turns it off. Rotor slots made from now on follow the setting.
  * @retval YS_OK, YS_ERR_IO (dir unusable: the cache stays off; why says
  *         why, when why_size > 0), YS_ERR_INVAL */
 int ys_table_cache_use(const char *dir, uint64_t max_bytes, char *why, size_t why_size);
-/* The default folder: $YAWSWEEP_TABLE_CACHE when set, else
- * /dev/shm/yawsweep-UID (host memory, gone at reboot). */
+/* The default folder into buf: $YAWSWEEP_TABLE_CACHE when set, else
+ * /dev/shm/yawsweep-UID (host memory, gone at reboot); NULL when
+ * $YAWSWEEP_TABLE_CACHE is "off" (the programs then leave the cache off). */
 const char *ys_table_cache_default_dir(char *buf, size_t n);
 /* The process's totals since it started. */
 void ys_table_cache_get_stats(ys_table_cache_stats *out);

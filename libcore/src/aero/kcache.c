@@ -2,18 +2,19 @@
  * (ys__kcache.h; docs/performance.md, "Root tables shared by a host's
  * workers").
  *
- * A slot's file: a header page, then one record per (table, chunk) at a
- * fixed stride, sparse until written. Records are read and written with
- * pread/pwrite, never through a mapping, so a full file system fails a
- * write with ENOSPC instead of a SIGBUS, and a hole reads as zeros (not
- * built). A record is written payload first and its "built" word last; a
- * reader takes it only when that word, its node count and its checksum
- * (over the file's key, the record's place and the payload) agree. Two
- * processes writing the same record write the same bytes (a chunk's bits
- * depend only on what the key covers), so they need no lock; a writer that
- * dies leaves a record that is not "built", which the next builder writes.
- * The folder's budget is a counter in a small mapped file, fully written
- * when made (its page exists, so its atomics cannot fault). */
+ * A slot's file (layout below) is mapped shared by every process that uses
+ * the slot, and its tables' arrays are the mapping itself: a chunk another
+ * process wrote is read in place, after its checksum (the chunk's mark) is
+ * verified once per process. A chunk is written in place too, but only to
+ * pages allocated first with fallocate, so that a full file system fails
+ * the allocation (the page then becomes a private copy, mremap'ed over the
+ * shared one) instead of a write faulting with SIGBUS; its mark, set after
+ * the nodes with release order, says the pages exist. Two processes that
+ * build the same chunk write the same bytes (a chunk's bits depend only on
+ * what the file's key covers); a claim (an open file description lock on
+ * the mark, dropped by the kernel when its holder dies) keeps them from
+ * doing so. The folder's budget is a counter in a small mapped file, fully
+ * written when made (its page exists, so its atomics cannot fault). */
 #define _GNU_SOURCE
 #include <dirent.h>
 #include <dlfcn.h>
@@ -30,6 +31,7 @@
 #include <sys/file.h>
 #include <sys/mman.h>
 #include <sys/stat.h>
+#include <sys/statfs.h>
 #include <sys/statvfs.h>
 #include <time.h>
 #include <unistd.h>
@@ -38,11 +40,10 @@
 #include "yawsweep/status.h"
 #include "ys__kcache.h"
 
-#define KC_FORMAT      1u
+#define KC_FORMAT      2u
 #define KC_HEADER      4096u
-#define KC_BUILT       0x21544c42u /* "BLT!" */
 #define KC_BUDGET_MAG  0x544547445542594bull
-#define KC_MAX_DEFAULT ((uint64_t)1 << 30)
+#define KC_MAX_DEFAULT ((uint64_t)1 << 30) /* where the file system's size is unknown */
 #define KC_NN          ((int64_t)2 * YS__KTABLE_N + 1)
 #define KC_CHUNKS      ((KC_NN + YS__KCHUNK - 1) / YS__KCHUNK)
 #define KC_PAGE        4096u
@@ -81,6 +82,8 @@ void ys_table_cache_get_stats(ys_table_cache_stats *o)
 const char *ys_table_cache_default_dir(char *buf, size_t n)
 {
   const char *e = getenv("YAWSWEEP_TABLE_CACHE");
+  if (e && strcmp(e, "off") == 0)
+    return NULL;
   if (e && *e)
     snprintf(buf, n, "%s", e);
   else
@@ -150,12 +153,13 @@ int ys_table_cache_use(const char *dir, uint64_t max_bytes, char *why, size_t wh
   }
   uint64_t cap = max_bytes;
   if (cap == 0) {
+    /* A quarter of the file system (of /dev/shm: an eighth of the host's
+     * memory by default). The workers' tables live in these pages instead
+     * of each worker's own memory, so the budget is not memory on top. */
     struct statvfs vs;
     cap = KC_MAX_DEFAULT;
-    if (statvfs(dir, &vs) == 0) {
-      const uint64_t quarter = (uint64_t)vs.f_blocks * vs.f_frsize / 4;
-      cap = quarter < cap ? quarter : cap;
-    }
+    if (statvfs(dir, &vs) == 0 && vs.f_blocks > 0)
+      cap = (uint64_t)vs.f_blocks * vs.f_frsize / 4;
   }
   pthread_mutex_lock(&g_lock);
   snprintf(g_dir, sizeof(g_dir), "%s", dir);
@@ -286,12 +290,20 @@ static int make_key(const ys__kstation *st, size_t n_st, const ys__kcfg *cfg, in
   return ok ? 0 : -1;
 }
 
-/* ---- the files ---- */
+/* ---- the files ----
+ *
+ * A slot's file: a header page; the marks, one 64-bit word per (table,
+ * chunk), 0 until the chunk is written, then its checksum (with the low bit
+ * set), allocated when the file is made; then one block per station of the
+ * arrays the kernels read, phi, dphi (dphis, dsu: a family's) and ok, each
+ * of YS__KSKEW_N + 1 (a family) or 1 tables of 2 YS__KTABLE_N + 1 nodes,
+ * each array on pages of its own. The blocks are sparse: a page exists once
+ * a process has allocated it (fallocate) to write a chunk there. */
 
 typedef struct kc_header {
   char magic[8];
   uint32_t format, family;
-  uint64_t n_tables, chunks, nn, stride, kchunk;
+  uint64_t n_station, per, chunks, nn, kchunk, marks_bytes, block_bytes;
   unsigned char digest[32];
   uint64_t check; /* FNV-1a of the bytes above */
 } kc_header;
@@ -301,13 +313,24 @@ typedef struct kc_budget {
   _Atomic uint64_t used; /* bytes of the folder's files, counted by pages */
 } kc_budget;
 
+/* A page's state in this process: not looked at, known allocated in the
+ * file (shared), or replaced in this process by a private page (the file
+ * could not take it). */
+enum { KP_UNKNOWN = 0, KP_SHARED = 1, KP_PRIVATE = 2 };
+
 struct ys__kcache {
   int fd;
   int family;
-  size_t n_tables;
-  size_t stride;
-  unsigned char digest[32];
-  uint64_t seed; /* the digest's first 8 bytes: every record's checksum starts there */
+  size_t n_station, per, n_tables;
+  size_t marks_bytes, block_bytes, a8, a1; /* a8, a1: bytes of a double and of the ok array */
+  unsigned char *map;                      /* the whole file, shared */
+  size_t map_bytes;
+  _Atomic uint64_t *marks;
+  unsigned char *data;     /* the first station's block */
+  unsigned char *pstate;   /* KP_* per page of the blocks */
+  pthread_mutex_t pg_lock; /* guards pstate */
+  uint64_t seed;           /* the digest's first 8 bytes: every checksum starts there */
+  int tmpfs;               /* the file is on tmpfs (residency says allocation) */
   kc_budget *budget;
   uint64_t cap;
 };
@@ -320,55 +343,44 @@ static uint64_t fnv(uint64_t h, const void *p, size_t n)
   return h;
 }
 
-/* A record's checksum: 64-bit words, multiply and xor-shift (a record is a
- * few kilobytes, read once per process per chunk). */
-static uint64_t rec_sum(uint64_t seed, size_t table, int32_t chunk, int32_t cnt,
-                        const unsigned char *payload, size_t n)
+static size_t round_page(size_t n)
 {
-  uint64_t h =
-      seed ^ ((uint64_t)table * 0x9e3779b97f4a7c15ULL) ^ ((uint64_t)chunk << 40) ^ (uint64_t)cnt;
-  size_t i = 0;
-  for (; i + 8 <= n; i += 8) {
-    uint64_t w;
-    memcpy(&w, payload + i, 8);
-    h = (h ^ w) * 0xff51afd7ed558ccdULL;
-    h ^= h >> 32;
-  }
-  for (; i < n; i++)
-    h = (h ^ payload[i]) * 0xc4ceb9fe1a85ec53ULL;
-  h ^= h >> 29;
-  return h * 0xbf58476d1ce4e5b9ULL;
+  return (n + KC_PAGE - 1) & ~(size_t)(KC_PAGE - 1);
 }
 
-static size_t payload_bytes(int family, int32_t cnt)
+static void layout(int family, size_t n_station, size_t *per, size_t *marks, size_t *block,
+                   size_t *a8, size_t *a1)
 {
-  return (size_t)cnt * (family ? 4 : 2) * sizeof(double) + (size_t)cnt;
+  *per = family ? (size_t)YS__KSKEW_N + 1 : 1;
+  const size_t len = *per * (size_t)KC_NN;
+  *a8 = round_page(len * sizeof(double));
+  *a1 = round_page(len);
+  *block = (family ? 4 : 2) * *a8 + *a1;
+  *marks = round_page(n_station * *per * (size_t)KC_CHUNKS * sizeof(uint64_t));
 }
 
-static size_t rec_stride(int family)
-{
-  const size_t n = 16 + payload_bytes(family, YS__KCHUNK);
-  return (n + 63) & ~(size_t)63;
-}
-
-static void header_fill(kc_header *h, int family, size_t n_tables, const unsigned char dg[32])
+static void header_fill(kc_header *h, int family, size_t n_station, const unsigned char dg[32])
 {
   memset(h, 0, sizeof(*h));
+  size_t per, marks, block, a8, a1;
+  layout(family, n_station, &per, &marks, &block, &a8, &a1);
   memcpy(h->magic, KC_MAGIC, sizeof(KC_MAGIC));
   h->format = KC_FORMAT;
   h->family = (uint32_t)family;
-  h->n_tables = n_tables;
+  h->n_station = n_station;
+  h->per = per;
   h->chunks = (uint64_t)KC_CHUNKS;
   h->nn = (uint64_t)KC_NN;
-  h->stride = rec_stride(family);
   h->kchunk = YS__KCHUNK;
+  h->marks_bytes = marks;
+  h->block_bytes = block;
   memcpy(h->digest, dg, 32);
   h->check = fnv(14695981039346656037ULL, h, offsetof(kc_header, check));
 }
 
-static int64_t file_bytes(int family, size_t n_tables)
+static int64_t file_bytes(const kc_header *h)
 {
-  return (int64_t)KC_HEADER + (int64_t)n_tables * KC_CHUNKS * (int64_t)rec_stride(family);
+  return (int64_t)KC_HEADER + (int64_t)h->marks_bytes + (int64_t)(h->n_station * h->block_bytes);
 }
 
 /* The folder's budget file, made when missing (its one page written, so the
@@ -505,25 +517,34 @@ static int open_ours(const char *path, const kc_header *want, int64_t size)
   return fd;
 }
 
-/* A new file of the key at a temporary name, then linked (or renamed, over
- * a file that is not ours) to `path`: no reader ever sees a file without
- * its header. @retval fd or -1 */
+/* A new file of the key at a temporary name, its header and marks
+ * allocated and written, then linked (or renamed, over a file that is not
+ * ours) to `path`: no reader ever sees a file without them.
+ * @retval fd, or -1 (another process placed one: open that), -3 (no room) */
 static int create_file(const char *dir, const char *path, const kc_header *h, int64_t size,
-                       int replace)
+                       int replace, kc_budget *bg, uint64_t cap)
 {
   char tmp[4200];
   static _Atomic unsigned seq;
   snprintf(tmp, sizeof(tmp), "%s/.tmp.%ld.%u", dir, (long)getpid(), atomic_fetch_add(&seq, 1));
+  const uint64_t need = KC_HEADER + h->marks_bytes;
+  if (atomic_fetch_add(&bg->used, need) + need > cap) {
+    atomic_fetch_sub(&bg->used, need);
+    return -3;
+  }
   int fd = open(tmp, O_RDWR | O_CREAT | O_EXCL | O_CLOEXEC, 0600);
   if (fd < 0)
-    return -1;
+    return -3;
   unsigned char page[KC_HEADER];
   memset(page, 0, sizeof(page));
   memcpy(page, h, sizeof(*h));
-  if (ftruncate(fd, size) != 0 || pwrite(fd, page, sizeof(page), 0) != (ssize_t)sizeof(page)) {
+  /* the marks' pages exist before anyone maps them: their atomics never
+   * fault on a full file system */
+  if (ftruncate(fd, size) != 0 || fallocate(fd, 0, 0, (off_t)need) != 0 ||
+      pwrite(fd, page, sizeof(page), 0) != (ssize_t)sizeof(page)) {
     close(fd);
     unlink(tmp);
-    return -1;
+    return -3;
   }
   int placed;
   if (replace) {
@@ -538,7 +559,7 @@ static int create_file(const char *dir, const char *path, const kc_header *h, in
     if (replace)
       unlink(tmp);
     close(fd);
-    return -1; /* the caller opens the one another process placed */
+    return -1;
   }
   return fd;
 }
@@ -556,52 +577,76 @@ ys__kcache *ys__kcache_open(const ys__kstation *st, size_t n_station, const ys__
     return NULL;
   unsigned char dg[32];
   ys__kcache *c = NULL;
-  int bfd = -1;
+  int bfd = -1, fd = -1;
   kc_budget *bg = NULL;
   if (make_key(st, n_station, cfg, family, dg) != 0 || (bg = budget_map(dir, &bfd)) == NULL)
     goto refused;
-  const size_t n_tables = n_station * (family ? (size_t)YS__KSKEW_N + 1 : 1);
   kc_header h;
-  header_fill(&h, family, n_tables, dg);
-  const int64_t size = file_bytes(family, n_tables);
+  header_fill(&h, family, n_station, dg);
+  const int64_t size = file_bytes(&h);
   char name[40], path[4200];
   for (int i = 0; i < 16; i++)
     snprintf(name + 2 * i, 3, "%02x", dg[i]);
   snprintf(name + 32, sizeof(name) - 32, ".kt");
   snprintf(path, sizeof(path), "%s/%s", dir, name);
-  int fd = -1;
+  /* Marks the file used now (the budget's order) and counts the folder,
+   * removing the least recently used files if it is near the budget. */
+  if (flock(bfd, LOCK_EX) == 0) {
+    const int old = open(path, O_RDWR | O_CLOEXEC | O_NOFOLLOW);
+    if (old >= 0) {
+      (void)futimens(old, NULL);
+      close(old);
+    }
+    budget_sweep(dir, bg, cap, name);
+    flock(bfd, LOCK_UN);
+  }
   for (int attempt = 0; attempt < 3 && fd < 0; attempt++) {
     fd = open_ours(path, &h, size);
     if (fd == -1)
-      fd = create_file(dir, path, &h, size, 0);
+      fd = create_file(dir, path, &h, size, 0, bg, cap);
     else if (fd == -2)
-      fd = create_file(dir, path, &h, size, 1);
+      fd = create_file(dir, path, &h, size, 1, bg, cap);
+    if (fd == -3) {
+      atomic_fetch_add_explicit(&s_full, 1, memory_order_relaxed);
+      goto refused;
+    }
   }
   if (fd < 0)
     goto refused;
   c = calloc(1, sizeof(*c));
-  if (!c) {
-    close(fd);
+  if (!c)
     goto refused;
-  }
   c->fd = fd;
   c->family = family;
-  c->n_tables = n_tables;
-  c->stride = rec_stride(family);
-  memcpy(c->digest, dg, 32);
+  c->n_station = n_station;
+  layout(family, n_station, &c->per, &c->marks_bytes, &c->block_bytes, &c->a8, &c->a1);
+  c->n_tables = n_station * c->per;
+  c->map_bytes = (size_t)size;
+  void *m = mmap(NULL, c->map_bytes, PROT_READ | PROT_WRITE, MAP_SHARED, fd, 0);
+  const size_t n_pages = n_station * c->block_bytes / KC_PAGE;
+  c->pstate = calloc(n_pages, 1);
+  if (m == MAP_FAILED || c->pstate == NULL || pthread_mutex_init(&c->pg_lock, NULL) != 0) {
+    if (m != MAP_FAILED)
+      munmap(m, c->map_bytes);
+    free(c->pstate);
+    free(c);
+    c = NULL;
+    goto refused;
+  }
+  struct statfs fs;
+  c->tmpfs = fstatfs(fd, &fs) == 0 && fs.f_type == 0x01021994 /* TMPFS_MAGIC */;
+  c->map = m;
+  c->marks = (_Atomic uint64_t *)(void *)(c->map + KC_HEADER);
+  c->data = c->map + KC_HEADER + c->marks_bytes;
   memcpy(&c->seed, dg, sizeof(c->seed));
   c->budget = bg;
   c->cap = cap;
-  /* Marks the file used now (the budget's order), then counts the folder. */
-  (void)futimens(fd, NULL);
-  if (flock(bfd, LOCK_EX) == 0) {
-    budget_sweep(dir, bg, cap, name);
-    flock(bfd, LOCK_UN);
-  }
   close(bfd);
   atomic_fetch_add_explicit(&s_files, 1, memory_order_relaxed);
   return c;
 refused:
+  if (fd >= 0)
+    close(fd);
   if (bg)
     munmap(bg, KC_PAGE);
   if (bfd >= 0)
@@ -614,86 +659,252 @@ void ys__kcache_close(ys__kcache *c)
 {
   if (!c)
     return;
+  munmap(c->map, c->map_bytes);
   close(c->fd);
   munmap(c->budget, KC_PAGE);
+  pthread_mutex_destroy(&c->pg_lock);
+  free(c->pstate);
   free(c);
 }
 
-/* ---- records ---- */
-
-typedef struct kc_rec_head {
-  uint32_t built; /* KC_BUILT once the rest is written */
-  int32_t cnt;
-  uint64_t sum;
-} kc_rec_head;
-
-static off_t rec_offset(const ys__kcache *c, size_t table, int32_t chunk)
+void ys__kcache_arrays(const ys__kcache *c, size_t station, double **phi, double **dphi,
+                       double **dphis, double **dsu, uint8_t **ok)
 {
-  return (off_t)KC_HEADER + ((off_t)table * KC_CHUNKS + chunk) * (off_t)c->stride;
+  unsigned char *b = c->data + station * c->block_bytes;
+  *phi = (double *)(void *)b;
+  *dphi = (double *)(void *)(b + c->a8);
+  if (dphis)
+    *dphis = c->family ? (double *)(void *)(b + 2 * c->a8) : NULL;
+  if (dsu)
+    *dsu = c->family ? (double *)(void *)(b + 3 * c->a8) : NULL;
+  *ok = b + (c->family ? 4 : 2) * c->a8;
 }
 
-static void pack(unsigned char *p, int family, int32_t cnt, const double *phi, const double *dphi,
-                 const double *dphis, const double *dsu, const uint8_t *ok)
+/* ---- chunks ---- */
+
+/* The byte ranges of a chunk: its nodes in each array of its station's
+ * block (offsets from c->data). */
+static int chunk_ranges(const ys__kcache *c, size_t table, int32_t c0, int32_t cnt, size_t *off,
+                        size_t *len)
 {
-  const size_t d = (size_t)cnt * sizeof(double);
-  memcpy(p, phi, d);
-  memcpy(p + d, dphi, d);
-  p += 2 * d;
-  if (family) {
-    memcpy(p, dphis, d);
-    memcpy(p + d, dsu, d);
-    p += 2 * d;
+  const size_t station = table / c->per, node = table % c->per;
+  const size_t at = node * (size_t)KC_NN + (size_t)c0;
+  const size_t b = station * c->block_bytes;
+  const int n8 = c->family ? 4 : 2;
+  for (int i = 0; i < n8; i++) {
+    off[i] = b + (size_t)i * c->a8 + at * sizeof(double);
+    len[i] = (size_t)cnt * sizeof(double);
   }
-  memcpy(p, ok, (size_t)cnt);
+  off[n8] = b + (size_t)n8 * c->a8 + at;
+  len[n8] = (size_t)cnt;
+  return n8 + 1;
 }
 
-int ys__kcache_get(ys__kcache *c, size_t table, int32_t chunk, int32_t c0, int32_t cnt, double *phi,
-                   double *dphi, double *dphis, double *dsu, uint8_t *ok)
+/* The chunk's checksum, with the low bit set (a mark is never 0). */
+static uint64_t chunk_sum(const ys__kcache *c, size_t table, int32_t chunk, int32_t cnt,
+                          const size_t *off, const size_t *len, int n)
 {
-  if (!c || table >= c->n_tables || chunk < 0 || chunk >= KC_CHUNKS || cnt <= 0 || cnt > YS__KCHUNK)
-    return 0;
-  unsigned char buf[16 + 4 * YS__KCHUNK * sizeof(double) + YS__KCHUNK];
-  const size_t pb = payload_bytes(c->family, cnt), nb = 16 + pb;
-  if (pread(c->fd, buf, nb, rec_offset(c, table, chunk)) != (ssize_t)nb)
-    return 0;
-  kc_rec_head rh;
-  memcpy(&rh, buf, sizeof(rh));
-  if (rh.built != KC_BUILT)
-    return 0;
-  const unsigned char *p = buf + 16;
-  if (rh.cnt != cnt || rh.sum != rec_sum(c->seed, table, chunk, cnt, p, pb)) {
-    atomic_fetch_add_explicit(&s_rejected, 1, memory_order_relaxed);
-    return -1;
-  }
-  const size_t d = (size_t)cnt * sizeof(double);
-  memcpy(phi + c0, p, d);
-  memcpy(dphi + c0, p + d, d);
-  p += 2 * d;
-  if (c->family) {
-    memcpy(dphis + c0, p, d);
-    memcpy(dsu + c0, p + d, d);
-    p += 2 * d;
-  }
-  /* ok is 0/1 for every node: anything else is not ours */
-  for (int32_t i = 0; i < cnt; i++)
-    if (p[i] > 1) {
-      atomic_fetch_add_explicit(&s_rejected, 1, memory_order_relaxed);
-      return -1;
+  uint64_t h =
+      c->seed ^ ((uint64_t)table * 0x9e3779b97f4a7c15ULL) ^ ((uint64_t)chunk << 40) ^ (uint64_t)cnt;
+  for (int r = 0; r < n; r++) {
+    const unsigned char *p = c->data + off[r];
+    size_t i = 0;
+    for (; i + 8 <= len[r]; i += 8) {
+      uint64_t w;
+      memcpy(&w, p + i, 8);
+      h = (h ^ w) * 0xff51afd7ed558ccdULL;
+      h ^= h >> 32;
     }
-  memcpy(ok + c0, p, (size_t)cnt);
+    for (; i < len[r]; i++)
+      h = (h ^ p[i]) * 0xc4ceb9fe1a85ec53ULL;
+  }
+  h ^= h >> 29;
+  return (h * 0xbf58476d1ce4e5b9ULL) | 1u;
+}
+
+static int valid(const ys__kcache *c, size_t table, int32_t chunk, int32_t cnt)
+{
+  return c && table < c->n_tables && chunk >= 0 && chunk < KC_CHUNKS && cnt > 0 &&
+         cnt <= YS__KCHUNK && (int64_t)chunk * YS__KCHUNK + cnt <= KC_NN;
+}
+
+static size_t rec_index(const ys__kcache *c, size_t table, int32_t chunk)
+{
+  (void)c;
+  return table * (size_t)KC_CHUNKS + (size_t)chunk;
+}
+
+int ys__kcache_check(ys__kcache *c, size_t table, int32_t chunk, int32_t c0, int32_t cnt)
+{
+  if (!valid(c, table, chunk, cnt))
+    return 0;
+  const uint64_t mark =
+      atomic_load_explicit(&c->marks[rec_index(c, table, chunk)], memory_order_acquire);
+  if (mark == 0)
+    return 0;
+  size_t off[5], len[5];
+  const int n = chunk_ranges(c, table, c0, cnt, off, len);
+  /* a page this process made private does not show what others wrote */
+  pthread_mutex_lock(&c->pg_lock);
+  int priv = 0;
+  for (int r = 0; r < n; r++)
+    priv |= c->pstate[off[r] / KC_PAGE] == KP_PRIVATE;
+  pthread_mutex_unlock(&c->pg_lock);
+  if (priv)
+    return 0;
+  /* The writer allocated the pages before writing and marked the chunk
+   * after: they exist, and reading them cannot fault. */
+  if (chunk_sum(c, table, chunk, cnt, off, len, n) != mark)
+    return -1;
+  /* ok is 0/1 at every node: anything else is not ours */
+  const unsigned char *ok = c->data + off[n - 1];
+  for (int32_t i = 0; i < cnt; i++)
+    if (ok[i] > 1)
+      return -1;
+  pthread_mutex_lock(&c->pg_lock);
+  for (int r = 0; r < n; r++)
+    if (c->pstate[off[r] / KC_PAGE] == KP_UNKNOWN)
+      c->pstate[off[r] / KC_PAGE] = KP_SHARED;
+  pthread_mutex_unlock(&c->pg_lock);
   atomic_fetch_add_explicit(&s_read, 1, memory_order_relaxed);
   return 1;
 }
 
-static int rec_lock(ys__kcache *c, size_t table, int32_t chunk, int type, int cmd)
+void ys__kcache_count_rejected(void)
+{
+  atomic_fetch_add_explicit(&s_rejected, 1, memory_order_relaxed);
+}
+
+/* Replaces the page at offset `off` of the blocks by a private one of the
+ * same content, atomically (mremap over it: a thread reading the page
+ * meanwhile sees the old bytes or the new, which are the same). The content
+ * is read with pread, which reads a hole as zeros without allocating it.
+ * Under pg_lock. @retval 0, -1 */
+static int privatize(ys__kcache *c, size_t off)
+{
+  void *p = mmap(NULL, KC_PAGE, PROT_READ | PROT_WRITE, MAP_PRIVATE | MAP_ANONYMOUS, -1, 0);
+  if (p == MAP_FAILED)
+    return -1;
+  const off_t foff = (off_t)(KC_HEADER + c->marks_bytes + off);
+  if (pread(c->fd, p, KC_PAGE, foff) != (ssize_t)KC_PAGE ||
+      mremap(p, KC_PAGE, KC_PAGE, MREMAP_MAYMOVE | MREMAP_FIXED, c->data + off) == MAP_FAILED) {
+    munmap(p, KC_PAGE);
+    return -1;
+  }
+  c->pstate[off / KC_PAGE] = KP_PRIVATE;
+  return 0;
+}
+
+int ys__kcache_prepare(ys__kcache *c, size_t table, int32_t chunk, int32_t c0, int32_t cnt)
+{
+  if (!valid(c, table, chunk, cnt))
+    return -1;
+  size_t off[5], len[5];
+  const int n = chunk_ranges(c, table, c0, cnt, off, len);
+  int shared = 1, rc = 1;
+  pthread_mutex_lock(&c->pg_lock);
+  for (int r = 0; r < n && rc >= 0; r++) {
+    const size_t pg = off[r] / KC_PAGE, poff = pg * KC_PAGE;
+    if (c->pstate[pg] == KP_SHARED)
+      continue;
+    if (c->pstate[pg] == KP_PRIVATE) {
+      shared = 0;
+      continue;
+    }
+    /* Allocated within the budget (a no-op where another process did:
+     * counted again, so the budget errs on the safe side; residency
+     * (mincore) would not say allocated: a read fault or readahead puts a
+     * hole's zeros in the page cache). If the file system or the budget
+     * cannot take it, the page becomes this process's own. */
+    const off_t foff = (off_t)(KC_HEADER + c->marks_bytes + poff);
+    const int fits = atomic_fetch_add(&c->budget->used, KC_PAGE) + KC_PAGE <= c->cap;
+    if (fits && fallocate(c->fd, 0, foff, KC_PAGE) == 0) {
+      c->pstate[pg] = KP_SHARED;
+      continue;
+    }
+    atomic_fetch_sub(&c->budget->used, KC_PAGE);
+    if (privatize(c, poff) != 0)
+      rc = -1;
+    shared = 0;
+  }
+  pthread_mutex_unlock(&c->pg_lock);
+  if (rc < 0)
+    return -1;
+  if (!shared)
+    atomic_fetch_add_explicit(&s_full, 1, memory_order_relaxed);
+  return shared;
+}
+
+void ys__kcache_prepare_range(ys__kcache *c, size_t table, int32_t c_first, int32_t c_last)
+{
+  if (!c || table >= c->n_tables || c_first < 0 || c_last < c_first || c_last >= KC_CHUNKS)
+    return;
+  const int32_t a = c_first * YS__KCHUNK;
+  const int32_t b = (c_last + 1) * YS__KCHUNK < KC_NN ? (c_last + 1) * YS__KCHUNK : (int32_t)KC_NN;
+  size_t off[5], len[5];
+  const int n = chunk_ranges(c, table, a, b - a, off, len);
+  pthread_mutex_lock(&c->pg_lock);
+  for (int r = 0; r < n; r++) {
+    const size_t p0 = off[r] / KC_PAGE, p1 = (off[r] + len[r] - 1) / KC_PAGE;
+    size_t unknown = 0;
+    for (size_t p = p0; p <= p1; p++)
+      unknown += c->pstate[p] == KP_UNKNOWN;
+    if (unknown == 0)
+      continue;
+    /* The pages not in the file yet, for the budget: on tmpfs a page is
+     * resident exactly when allocated (unless swapped out: then counted
+     * again, on the safe side); elsewhere a hole can be resident (the
+     * zeros of a read or of readahead), so every page not known is
+     * counted. */
+    unsigned char vec[64];
+    size_t fresh = 0;
+    const size_t np = p1 - p0 + 1;
+    if (c->tmpfs && np <= sizeof(vec) && mincore(c->data + p0 * KC_PAGE, np * KC_PAGE, vec) == 0) {
+      for (size_t i = 0; i < np; i++)
+        fresh += c->pstate[p0 + i] == KP_UNKNOWN && !(vec[i] & 1);
+    } else {
+      fresh = unknown;
+    }
+    const uint64_t need = (uint64_t)fresh * KC_PAGE;
+    if (atomic_fetch_add(&c->budget->used, need) + need > c->cap) {
+      atomic_fetch_sub(&c->budget->used, need);
+      continue; /* each chunk's own preparation decides, page by page */
+    }
+    /* Allocated and mapped in one call; a full file system makes it fail
+     * with an error (never SIGBUS). Where it fails (or the kernel has no
+     * MADV_POPULATE_WRITE, Linux < 5.14), each chunk's own preparation
+     * takes the pages one by one. */
+    if (madvise(c->data + p0 * KC_PAGE, np * KC_PAGE, 23 /* MADV_POPULATE_WRITE */) == 0) {
+      for (size_t p = p0; p <= p1; p++)
+        if (c->pstate[p] == KP_UNKNOWN)
+          c->pstate[p] = KP_SHARED;
+    } else {
+      atomic_fetch_sub(&c->budget->used, need);
+    }
+  }
+  pthread_mutex_unlock(&c->pg_lock);
+}
+
+void ys__kcache_publish(ys__kcache *c, size_t table, int32_t chunk, int32_t c0, int32_t cnt)
+{
+  if (!valid(c, table, chunk, cnt))
+    return;
+  size_t off[5], len[5];
+  const int n = chunk_ranges(c, table, c0, cnt, off, len);
+  const uint64_t sum = chunk_sum(c, table, chunk, cnt, off, len, n);
+  atomic_store_explicit(&c->marks[rec_index(c, table, chunk)], sum, memory_order_release);
+  atomic_fetch_add_explicit(&s_written, 1, memory_order_relaxed);
+}
+
+static int rec_lock(ys__kcache *c, size_t table, int32_t chunk, int type)
 {
   struct flock fl;
   memset(&fl, 0, sizeof(fl));
   fl.l_type = (short)type;
   fl.l_whence = SEEK_SET;
-  fl.l_start = rec_offset(c, table, chunk);
-  fl.l_len = (off_t)c->stride;
-  return fcntl(c->fd, cmd, &fl);
+  fl.l_start = (off_t)(KC_HEADER + rec_index(c, table, chunk) * sizeof(uint64_t));
+  fl.l_len = (off_t)sizeof(uint64_t);
+  return fcntl(c->fd, F_OFD_SETLK, &fl);
 }
 
 int ys__kcache_claim(ys__kcache *c, size_t table, int32_t chunk, int wait)
@@ -703,7 +914,7 @@ int ys__kcache_claim(ys__kcache *c, size_t table, int32_t chunk, int wait)
   /* polled, not F_OFD_SETLKW: a builder that is stopped (not dead) must not
    * stop us; a chunk takes tens of microseconds to build */
   for (int i = 0; i < (wait ? 20000 : 1); i++) {
-    if (rec_lock(c, table, chunk, F_WRLCK, F_OFD_SETLK) == 0)
+    if (rec_lock(c, table, chunk, F_WRLCK) == 0)
       return 1;
     if (errno != EAGAIN && errno != EACCES && errno != EINTR)
       return -1; /* no locks here: build without one */
@@ -711,7 +922,7 @@ int ys__kcache_claim(ys__kcache *c, size_t table, int32_t chunk, int wait)
       atomic_fetch_add_explicit(&s_deferred, 1, memory_order_relaxed);
       return 0;
     }
-    const struct timespec ts = {0, 100000};
+    const struct timespec ts = {0, 20000};
     nanosleep(&ts, NULL);
   }
   return -1;
@@ -720,42 +931,5 @@ int ys__kcache_claim(ys__kcache *c, size_t table, int32_t chunk, int wait)
 void ys__kcache_release(ys__kcache *c, size_t table, int32_t chunk)
 {
   if (c)
-    (void)rec_lock(c, table, chunk, F_UNLCK, F_OFD_SETLK);
-}
-
-void ys__kcache_put(ys__kcache *c, size_t table, int32_t chunk, int32_t c0, int32_t cnt,
-                    const double *phi, const double *dphi, const double *dphis, const double *dsu,
-                    const uint8_t *ok)
-{
-  if (!c || table >= c->n_tables || chunk < 0 || chunk >= KC_CHUNKS || cnt <= 0 || cnt > YS__KCHUNK)
-    return;
-  /* Not read again first: ys__kcache_get found it missing a moment ago,
-   * and a record another process wrote since is rewritten with the same
-   * bytes. */
-  const off_t at = rec_offset(c, table, chunk);
-  const size_t pb = payload_bytes(c->family, cnt), nb = 16 + pb;
-  /* the pages the record touches, counted whole: the budget never
-   * undercounts what the file system allocates */
-  const uint64_t pages = (uint64_t)((at + (off_t)nb - 1) / KC_PAGE - at / KC_PAGE + 1);
-  const uint64_t bytes = pages * KC_PAGE;
-  const uint64_t before = atomic_fetch_add(&c->budget->used, bytes);
-  if (before + bytes > c->cap) {
-    atomic_fetch_sub(&c->budget->used, bytes);
-    atomic_fetch_add_explicit(&s_full, 1, memory_order_relaxed);
-    return;
-  }
-  unsigned char buf[16 + 4 * YS__KCHUNK * sizeof(double) + YS__KCHUNK];
-  pack(buf + 16, c->family, cnt, phi + c0, dphi + c0, c->family ? dphis + c0 : NULL,
-       c->family ? dsu + c0 : NULL, ok + c0);
-  kc_rec_head rh = {
-      .built = 0, .cnt = cnt, .sum = rec_sum(c->seed, table, chunk, cnt, buf + 16, pb)};
-  memcpy(buf, &rh, sizeof(rh));
-  const uint32_t mark = KC_BUILT;
-  if (pwrite(c->fd, buf, nb, at) != (ssize_t)nb ||
-      pwrite(c->fd, &mark, sizeof(mark), at) != (ssize_t)sizeof(mark)) {
-    /* ENOSPC or the like: the record stays "not built" */
-    atomic_fetch_add_explicit(&s_full, 1, memory_order_relaxed);
-    return;
-  }
-  atomic_fetch_add_explicit(&s_written, 1, memory_order_relaxed);
+    (void)rec_lock(c, table, chunk, F_UNLCK);
 }

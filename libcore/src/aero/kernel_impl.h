@@ -146,7 +146,7 @@ static inline int64_t KFN(interval)(const ys__ktable *tb, double x, double y)
  * element's interval is computed as phase one will, and the nodes from the
  * least to the greatest (with the old range's, so that the range stays one
  * piece; a margin of two nodes each side) are built. */
-static void KFN(ring_ensure)(const ys__kring *r, const ys__ktable *tb)
+static int KFN(ring_ensure)(const ys__kring *r, const ys__ktable *tb)
 {
   ys__kbounds *bd = r->bounds;
   const int known = bd != NULL && bd->tab_id == tb->id;
@@ -160,7 +160,7 @@ static void KFN(ring_ensure)(const ys__kring *r, const ys__ktable *tb)
       in &= (int64_t)(fin == 0) | ((int64_t)K_MODERATE(x, y) & (int64_t)K_INSIDE(bd, x, y));
     }
     if (in)
-      return;
+      return YS_OK;
   }
   int64_t m_lo = INT64_MAX, m_hi = -1;
   if (known) {
@@ -189,9 +189,9 @@ static void KFN(ring_ensure)(const ys__kring *r, const ys__ktable *tb)
     }
   }
   if (m_hi < 0)
-    return; /* no element in the table's range */
-  ys__ktable_ensure(r->tab, m_lo - 2, m_hi + 3);
-  if (bd && lx == lx) {
+    return YS_OK; /* no element in the table's range */
+  const int rc = ys__ktable_ensure(r->tab, m_lo - 2, m_hi + 3);
+  if (rc == YS_OK && bd && lx == lx) {
     /* the hull of the moderate elements' c, whose nodes are now all built */
     bd->tab_id = tb->id;
     bd->lo_x = lx;
@@ -199,6 +199,7 @@ static void KFN(ring_ensure)(const ys__kring *r, const ys__ktable *tb)
     bd->hi_x = hx;
     bd->hi_y = hy;
   }
+  return rc;
 }
 
 /* A skewed closure's ring: the skew nodes and the nodes in u its elements
@@ -337,8 +338,16 @@ static void KFN(ring_solve)(const ys__kring *r)
   if (r->fam && !r->guess)
     KFN(ring_check_family)(r);
 #endif
+  if (r->tab && !r->fam && !r->guess && r->tab->lazy && KFN(ring_ensure)(r, tb) != YS_OK) {
+    /* a chunk of the table could not be had (out of memory): everything
+     * to the bracketing solver */
+    for (size_t k = 0; k < r->nt; k++) {
+      r->todo[k] = 1;
+      r->iters[k] = 0;
+    }
+    return;
+  }
   if (r->tab && !r->fam && !r->guess && r->tab->lazy) {
-    KFN(ring_ensure)(r, tb);
 #ifndef NDEBUG
     KFN(ring_check_built)(r, tb);
 #endif

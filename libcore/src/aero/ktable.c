@@ -371,37 +371,50 @@ static void kt_build_chunk(const ys__ktable *t, ys__ktable_lazy *z, int32_t c)
   }
 }
 
-/* Chunk c's nodes, under the table's lock: from the host's store when
- * another process built it, else built here and written there (the same
- * bits either way). While another process of the host builds it (its
- * claim on the record), nothing is done unless `wait`: then its record is
- * waited for, for a while, and built here if it does not come.
- * @retval 1 the chunk is filled, 0 left for later */
+/* Chunk c's nodes, under the table's lock. With the host's cache, the
+ * table's arrays are the cache file's mapping: the chunk is there when
+ * another process (or an earlier run) wrote it and it passes its check;
+ * else it is built in place and marked there (the same bits either way).
+ * While another process of the host builds it (its claim), nothing is done
+ * unless `wait`: then its claim is waited for, for a while, and the chunk
+ * built here if it is still not there.
+ * @retval 1 the chunk is filled, 0 left for later, -1 out of memory */
 static int kt_fill_chunk(const ys__ktable *t, ys__ktable_lazy *z, int32_t c, int32_t top, int wait)
 {
+  if (z->cache == NULL) {
+    kt_build_chunk(t, z, c);
+    ys__kcache_count_built();
+    return 1;
+  }
   const int32_t c0 = c * YS__KCHUNK;
   const int32_t cnt = c0 + YS__KCHUNK - 1 < top ? YS__KCHUNK : top + 1 - c0;
   const size_t tb = z->cache_table;
-  int got = ys__kcache_get(z->cache, tb, c, c0, cnt, t->phi, t->dphi, t->dphis, t->dsu, t->ok);
+  int got = ys__kcache_check(z->cache, tb, c, c0, cnt);
   if (got == 1)
     return 1;
-  int claim = -1;
-  if (z->cache && got == 0) {
-    claim = ys__kcache_claim(z->cache, tb, c, wait);
-    if (claim == 0)
-      return 0;
-    if (ys__kcache_get(z->cache, tb, c, c0, cnt, t->phi, t->dphi, t->dphis, t->dsu, t->ok) == 1) {
-      if (claim == 1)
-        ys__kcache_release(z->cache, tb, c);
-      return 1;
-    }
+  /* Not there, or failing its check (maybe torn: being written now): take
+   * the claim, waiting when another process holds it, and look again. */
+  const int claim = ys__kcache_claim(z->cache, tb, c, wait || got < 0);
+  if (claim == 0)
+    return 0;
+  got = ys__kcache_check(z->cache, tb, c, c0, cnt);
+  if (got == 1) {
+    if (claim == 1)
+      ys__kcache_release(z->cache, tb, c);
+    return 1;
   }
-  kt_build_chunk(t, z, c);
-  ys__kcache_count_built();
-  ys__kcache_put(z->cache, tb, c, c0, cnt, t->phi, t->dphi, t->dphis, t->dsu, t->ok);
+  if (got < 0)
+    ys__kcache_count_rejected(); /* damaged: built again over it */
+  const int shared = ys__kcache_prepare(z->cache, tb, c, c0, cnt);
+  if (shared >= 0) {
+    kt_build_chunk(t, z, c);
+    ys__kcache_count_built();
+    if (shared == 1)
+      ys__kcache_publish(z->cache, tb, c, c0, cnt);
+  }
   if (claim == 1)
     ys__kcache_release(z->cache, tb, c);
-  return 1;
+  return shared >= 0 ? 1 : -1;
 }
 
 int ys__ktable_ensure(const ys__ktable *t, int64_t m_lo, int64_t m_hi)
@@ -423,7 +436,9 @@ int ys__ktable_ensure(const ys__ktable *t, int64_t m_lo, int64_t m_hi)
     }
   if (first < 0)
     return YS_OK;
-  {
+  if (z->cache != NULL) {
+    ys__kcache_prepare_range(z->cache, z->cache_table, (int32_t)first, (int32_t)last);
+  } else {
     const int64_t n0 = first * YS__KCHUNK;
     int64_t n1 = (last + 1) * YS__KCHUNK;
     n1 = n1 > top + 1 ? top + 1 : n1;
@@ -440,17 +455,22 @@ int ys__ktable_ensure(const ys__ktable *t, int64_t m_lo, int64_t m_hi)
    * building (those are left for the second pass, by when they are
    * usually in the store), then the rest, waiting a little for their
    * builders. */
+  int rc = YS_OK;
   for (int pass = 0; pass < 2; pass++)
     for (int64_t c = first; c <= last; c++) {
       if (atomic_load_explicit(&z->built[c], memory_order_acquire))
         continue;
       pthread_mutex_lock(&z->lock);
-      if (!atomic_load_explicit(&z->built[c], memory_order_relaxed) &&
-          kt_fill_chunk(t, z, (int32_t)c, (int32_t)top, pass))
-        atomic_store_explicit(&z->built[c], 1, memory_order_release);
+      if (!atomic_load_explicit(&z->built[c], memory_order_relaxed)) {
+        const int f = kt_fill_chunk(t, z, (int32_t)c, (int32_t)top, pass);
+        if (f == 1)
+          atomic_store_explicit(&z->built[c], 1, memory_order_release);
+        else if (f < 0)
+          rc = YS_ERR_NOMEM;
+      }
       pthread_mutex_unlock(&z->lock);
     }
-  return YS_OK;
+  return rc;
 }
 
 /* The storage of one table, ys__ktable_bytes() in all: the build state,
@@ -524,7 +544,13 @@ static int kt_build_at(ys__ktable *t, const ys__kernel_ops *k, const ys__kstatio
 int ys__ktable_build(ys__ktable *t, const ys__kernel_ops *k, const ys__kstation *st,
                      const ys__kcfg *cfg, void *mem, ys__kcache *cache, size_t cache_table)
 {
-  return kt_build_at(t, k, st, cfg, mem, NULL, NULL, NULL, NULL, NULL, cache, cache_table);
+  if (cache == NULL)
+    return kt_build_at(t, k, st, cfg, mem, NULL, NULL, NULL, NULL, NULL, NULL, 0);
+  /* the nodes in the cache file's mapping (station cache_table's block) */
+  double *phi, *dphi;
+  uint8_t *ok;
+  ys__kcache_arrays(cache, cache_table, &phi, &dphi, NULL, NULL, &ok);
+  return kt_build_at(t, k, st, cfg, mem, phi, dphi, NULL, NULL, ok, cache, cache_table);
 }
 
 /* ---- the skew families ---- */
@@ -545,11 +571,16 @@ int ys__kfamily_init(ys__kfamily *f, const ys__kernel_ops *k, const ys__kstation
   f->cache = cache;
   f->cache_table = cache_table;
   f->tab = calloc(nsk, sizeof(*f->tab));
-  f->phi = ys__kpages_alloc(nsk * nn * sizeof(double));
-  f->dphi = ys__kpages_alloc(nsk * nn * sizeof(double));
-  f->dphis = ys__kpages_alloc(nsk * nn * sizeof(double));
-  f->dsu = ys__kpages_alloc(nsk * nn * sizeof(double));
-  f->ok = ys__kpages_alloc(nsk * nn);
+  if (cache) {
+    /* the nodes in the cache file's mapping: station cache_table / nsk's block */
+    ys__kcache_arrays(cache, cache_table / nsk, &f->phi, &f->dphi, &f->dphis, &f->dsu, &f->ok);
+  } else {
+    f->phi = ys__kpages_alloc(nsk * nn * sizeof(double));
+    f->dphi = ys__kpages_alloc(nsk * nn * sizeof(double));
+    f->dphis = ys__kpages_alloc(nsk * nn * sizeof(double));
+    f->dsu = ys__kpages_alloc(nsk * nn * sizeof(double));
+    f->ok = ys__kpages_alloc(nsk * nn);
+  }
   f->lazy_mem = ys__kpages_alloc(nsk * KT_BYTES);
   for (size_t j = 0; j < nsk; j++)
     atomic_init(&f->ready[j], 0);
@@ -573,11 +604,13 @@ void ys__kfamily_free(ys__kfamily *f)
       if (atomic_load(&f->ready[j]))
         ys__ktable_free(&f->tab[j]);
   free(f->tab);
-  ys__kpages_free(f->phi, nsk * nn * sizeof(double));
-  ys__kpages_free(f->dphi, nsk * nn * sizeof(double));
-  ys__kpages_free(f->dphis, nsk * nn * sizeof(double));
-  ys__kpages_free(f->dsu, nsk * nn * sizeof(double));
-  ys__kpages_free(f->ok, nsk * nn);
+  if (f->cache == NULL) { /* else the cache's mapping, unmapped with it */
+    ys__kpages_free(f->phi, nsk * nn * sizeof(double));
+    ys__kpages_free(f->dphi, nsk * nn * sizeof(double));
+    ys__kpages_free(f->dphis, nsk * nn * sizeof(double));
+    ys__kpages_free(f->dsu, nsk * nn * sizeof(double));
+    ys__kpages_free(f->ok, nsk * nn);
+  }
   ys__kpages_free(f->lazy_mem, nsk * KT_BYTES);
   if (f->lock_ok)
     pthread_mutex_destroy(&f->lock);

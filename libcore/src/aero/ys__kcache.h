@@ -24,14 +24,31 @@ ys__kcache *ys__kcache_open(const ys__kstation *st, size_t n_station, const ys__
                             int family);
 void ys__kcache_close(ys__kcache *c);
 
-/* The nodes c0 .. c0 + cnt - 1 of chunk `chunk` of table `table` (station
- * j, or station j's skew node s: j (YS__KSKEW_N + 1) + s) into the arrays
- * (dphis, dsu NULL outside a family). @retval 1 read and checked, 0 not
- * there, -1 there but failing its check (counted; then, as for 0, nothing
- * is written to the arrays) */
-int ys__kcache_get(ys__kcache *c, size_t table, int32_t chunk, int32_t c0, int32_t cnt, double *phi,
-                   double *dphi, double *dphis, double *dsu, uint8_t *ok);
-/* Claims the record for building it: a lock on its bytes (an open file
+/* Station j's arrays in the file's mapping, which its tables use as their
+ * own: phi, dphi (dphis, dsu: a family's, else NULL) and ok, each of
+ * (YS__KSKEW_N + 1) (2 YS__KTABLE_N + 1) nodes for a family (skew node s
+ * at s (2 YS__KTABLE_N + 1)), else 2 YS__KTABLE_N + 1. dphis, dsu may be
+ * NULL pointers when not wanted. */
+void ys__kcache_arrays(const ys__kcache *c, size_t station, double **phi, double **dphi,
+                       double **dphis, double **dsu, uint8_t **ok);
+/* Whether chunk `chunk` (nodes c0 .. c0 + cnt - 1) of table `table`
+ * (station j's, or station j's skew node s: j (YS__KSKEW_N + 1) + s) is in
+ * the arrays, written by a process (this one or another) and checked:
+ * @retval 1 yes (read from the host's cache), 0 not there, -1 there but
+ * failing its check */
+int ys__kcache_check(ys__kcache *c, size_t table, int32_t chunk, int32_t c0, int32_t cnt);
+/* Makes the chunk's pages writable before it is built: allocated in the
+ * file (within the budget), else private to this process.
+ * @retval 1 shared (publish it once built), 0 private (built for this
+ * process only), -1 neither could be had (out of memory: do not build) */
+int ys__kcache_prepare(ys__kcache *c, size_t table, int32_t chunk, int32_t c0, int32_t cnt);
+/* ys__kcache_prepare for the chunks c_first .. c_last at once (one
+ * allocation per array), where the budget and the file system take them;
+ * what it leaves, ys__kcache_prepare does page by page. */
+void ys__kcache_prepare_range(ys__kcache *c, size_t table, int32_t c_first, int32_t c_last);
+/* Marks a chunk built in shared pages: its checksum, with release order. */
+void ys__kcache_publish(ys__kcache *c, size_t table, int32_t chunk, int32_t c0, int32_t cnt);
+/* Claims the chunk for building it: a lock on its mark (an open file
  * description lock, which the kernel drops when the process dies), so that
  * another process of the host needing it builds something else meanwhile.
  * `wait`: waits up to about 2 s for another process's claim to go (then
@@ -39,12 +56,8 @@ int ys__kcache_get(ys__kcache *c, size_t table, int32_t chunk, int32_t c0, int32
  * process holds it (only without wait), -1 no claim (build anyway) */
 int ys__kcache_claim(ys__kcache *c, size_t table, int32_t chunk, int wait);
 void ys__kcache_release(ys__kcache *c, size_t table, int32_t chunk);
-/* Writes a chunk just built (best effort: skipped when the budget or the
- * file system is full, or another process wrote it first). */
-void ys__kcache_put(ys__kcache *c, size_t table, int32_t chunk, int32_t c0, int32_t cnt,
-                    const double *phi, const double *dphi, const double *dphis, const double *dsu,
-                    const uint8_t *ok);
-
+/* Counts a chunk that failed its check (ys_table_cache_stats.rejected). */
+void ys__kcache_count_rejected(void);
 /* Counts a chunk built in this process (ys_table_cache_stats.built). */
 void ys__kcache_count_built(void);
 
