@@ -9,11 +9,13 @@
 #include <dirent.h>
 #include <fcntl.h>
 #include <ftw.h>
+#include <sched.h>
 #include <signal.h>
 #include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/mount.h>
 #include <sys/stat.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -406,12 +408,14 @@ static void concurrent_builders(void **state)
       char name[32];
       snprintf(name, sizeof(name), "cells%d", k);
       FILE *f = fopen(name, "wb");
-      const int ok = f && fwrite(got, sizeof(ys_cell), n, f) == n && fclose(f) == 0;
+      const int ok = f && fwrite(got, sizeof(ys_cell), n, f) == n &&
+                     fwrite(&cs, sizeof(cs), 1, f) == 1 && fclose(f) == 0;
       _exit(ok ? 0 : 3);
     }
   }
   usleep(150 * 1000);
   kill(pid[2], SIGKILL);
+  uint64_t built_by_two = 0;
   for (int k = 0; k < 3; k++) {
     int st = 0;
     assert_int_equal(waitpid(pid[k], &st, 0), pid[k]);
@@ -422,11 +426,22 @@ static void concurrent_builders(void **state)
       FILE *f = fopen(name, "rb");
       assert_non_null(f);
       memset(got, 0x5a, n * sizeof(ys_cell));
+      ys_table_cache_stats cs;
       assert_int_equal(fread(got, sizeof(ys_cell), n, f), n);
+      assert_int_equal(fread(&cs, sizeof(cs), 1, f), 1);
       fclose(f);
       assert_memory_equal(got, ref, n * sizeof(ys_cell));
+      printf("    builder %d: built %llu, read %llu, deferred %llu\n", k,
+             (unsigned long long)cs.built, (unsigned long long)cs.read,
+             (unsigned long long)cs.deferred);
+      built_by_two += cs.built;
+    } else {
+      printf("    builder 2: %s\n", WIFSIGNALED(st) ? "killed part way" : "done before the kill");
     }
   }
+  /* each chunk built once on the host (a claim given up under load aside):
+   * the two that finished built at most what one alone builds, plus 5 % */
+  assert_true(built_by_two <= built + built / 20);
   memset(got, 0x5a, n * sizeof(ys_cell));
   sweep(&job, got, &s);
   show("after the builders", &s);
@@ -504,6 +519,139 @@ static void budget_tmpfs(void **state)
   ys_table_cache_use(NULL, 0, NULL, 0);
   assert_int_equal(nftw(dir, rm_entry, 16, FTW_DEPTH | FTW_PHYS), 0);
   snprintf(g_cache, sizeof(g_cache), "%s/cache", g_dir);
+}
+
+/* A skewed closure's slots on a budget that cannot hold them: the slot
+ * becomes the process's own part way (its private copy), the same cells. */
+static void budget_family(void **state)
+{
+  (void)state;
+  ys_job job = job_of("unified");
+  const size_t n = n_cells(&job);
+  ys_cell *ref = calloc(n, sizeof(ys_cell)), *got = calloc(n, sizeof(ys_cell));
+  assert_non_null(ref);
+  assert_non_null(got);
+  ys_table_cache_stats s;
+  ys_table_cache_use(NULL, 0, NULL, 0);
+  sweep(&job, ref, &s);
+  const uint64_t built = s.built;
+  use_cache(3u << 20); /* two files' marks and a few of their pages */
+  sweep(&job, got, &s);
+  show("3 MiB budget, families", &s);
+  assert_memory_equal(got, ref, n * sizeof(ys_cell));
+  assert_true(s.full > 0);
+  assert_true(s.written > 0 && s.written < built);
+  assert_int_equal(s.built, built);
+  assert_true(cache_usage() <= (3u << 20) + (3u << 17));
+  free(ref);
+  free(got);
+  ys_job_free(&job);
+}
+
+/* A file system that fills up (a 4 MiB tmpfs of a mount namespace of the
+ * test's own: root only): no SIGBUS, the same cells, the slots that do not
+ * fit built in the process. */
+static void full_file_system(void **state)
+{
+  (void)state;
+  if (geteuid() != 0) {
+    printf("    skipped: mounting a small tmpfs needs root\n");
+    return;
+  }
+  ys_job job = job_of("unified");
+  const size_t n = n_cells(&job);
+  ys_cell *ref = calloc(n, sizeof(ys_cell)), *got = calloc(n, sizeof(ys_cell));
+  assert_non_null(ref);
+  assert_non_null(got);
+  ys_table_cache_stats s;
+  ys_table_cache_use(NULL, 0, NULL, 0);
+  sweep(&job, ref, &s);
+  char mnt[256];
+  snprintf(mnt, sizeof(mnt), "%s/small", g_dir);
+  assert_int_equal(mkdir(mnt, 0700), 0);
+  const pid_t pid = fork();
+  assert_true(pid >= 0);
+  if (pid == 0) {
+    if (unshare(CLONE_NEWNS) != 0 || mount(NULL, "/", NULL, MS_REC | MS_PRIVATE, NULL) != 0 ||
+        mount("ys-kcache", mnt, "tmpfs", 0, "size=4m,mode=0700") != 0)
+      _exit(77);
+    char dir[300], why[512];
+    snprintf(dir, sizeof(dir), "%s/cache", mnt);
+    if (ys_table_cache_use(dir, (uint64_t)1 << 40, why, sizeof(why)) != YS_OK)
+      _exit(4);
+    ys_table_cache_stats cs;
+    sweep(&job, got, &cs);
+    printf("    in 4 MiB: built %llu, read %llu, written %llu, full %llu, refused %llu\n",
+           (unsigned long long)cs.built, (unsigned long long)cs.read,
+           (unsigned long long)cs.written, (unsigned long long)cs.full,
+           (unsigned long long)cs.refused);
+    fflush(stdout);
+    if (memcmp(got, ref, n * sizeof(ys_cell)) != 0)
+      _exit(5);
+    _exit(cs.full > 0 && cs.written > 0 ? 0 : 6);
+  }
+  int st = 0;
+  assert_int_equal(waitpid(pid, &st, 0), pid);
+  if (WIFEXITED(st) && WEXITSTATUS(st) == 77) {
+    printf("    skipped: no mount namespace or tmpfs here\n");
+  } else {
+    if (WIFSIGNALED(st))
+      fail_msg("the process on a full tmpfs died of signal %d", WTERMSIG(st));
+    assert_true(WIFEXITED(st));
+    if (WEXITSTATUS(st) != 0)
+      fail_msg("the process on a full tmpfs exited %d (5: other cells, 6: the file system "
+               "never filled)",
+               WEXITSTATUS(st));
+  }
+  free(ref);
+  free(got);
+  ys_job_free(&job);
+}
+
+/* A file in use (a rotor of this process holds its slot) is never evicted;
+ * once its rotor is gone it can be. */
+static void in_use_not_evicted(void **state)
+{
+  (void)state;
+  ys_job a = job_of("normal"), b = job_of("heck");
+  use_cache(0);
+  ys_rotor *ra;
+  assert_int_equal(ys_rotor_create(&a.turbine, a.model.n_radial, a.model.n_azimuth, &ra), YS_OK);
+  const size_t per = a.yaw.n * a.gain.n;
+  ys_cell *cells = calloc(n_cells(&a) + n_cells(&b), sizeof(ys_cell));
+  assert_non_null(cells);
+  for (size_t p = 0; p < ys_job_pairs(&a); p++) {
+    ys_cell ref;
+    assert_int_equal(ys_sweep_pair(ra, &a, p, cells + p * per, &ref), YS_OK);
+  }
+  char names[512][64];
+  const size_t na = cache_files(names, 512);
+  assert_true(na > 0);
+  /* a budget below what a's files take: b's slots evict all they can */
+  use_cache(cache_usage() / 4);
+  ys_table_cache_stats s;
+  sweep(&b, cells, &s);
+  show("b, a's rotor alive", &s);
+  for (size_t i = 0; i < na; i++) {
+    char path[256];
+    snprintf(path, sizeof(path), "%s/%s", g_cache, names[i]);
+    if (access(path, F_OK) != 0)
+      fail_msg("%s was evicted while a rotor used it", names[i]);
+  }
+  ys_rotor_destroy(ra);
+  sweep(&b, cells, &s);
+  show("b, a's rotor gone", &s);
+  size_t left = 0;
+  for (size_t i = 0; i < na; i++) {
+    char path[256];
+    snprintf(path, sizeof(path), "%s/%s", g_cache, names[i]);
+    left += access(path, F_OK) == 0;
+  }
+  printf("    %zu of a's %zu files left\n", left, na);
+  assert_true(left < na);
+  free(cells);
+  ys_job_free(&a);
+  ys_job_free(&b);
 }
 
 static void refused_folders(void **state)
@@ -593,9 +741,10 @@ int main(int argc, char **argv)
 {
 #define T(f) cmocka_unit_test_setup_teardown(f, setup_dir, teardown_dir)
   const struct CMUnitTest tests[] = {
-      T(modes_unified), T(modes_normal),        T(damaged_records),
-      T(foreign_files), T(concurrent_builders), T(budget),
-      T(budget_tmpfs),  T(refused_folders),     T(across_kernels),
+      T(modes_unified),      T(modes_normal),        T(damaged_records),
+      T(foreign_files),      T(concurrent_builders), T(budget),
+      T(budget_tmpfs),       T(budget_family),       T(full_file_system),
+      T(in_use_not_evicted), T(refused_folders),     T(across_kernels),
   };
 #undef T
   return ys_test_main(tests, sizeof(tests) / sizeof(tests[0]), argc, argv);

@@ -5,7 +5,7 @@
 # in-process one bit for bit, and between them they build each chunk once
 # (what one worker alone builds). Two new workers on the warm folder build
 # nothing (every chunk read). A worker with --no-table-cache, and
-# `yawsweep run` with a budget too small for the job, make the same table;
+# `yawsweep run` with a budget too small for the job (4 MiB), make the same table;
 # a worker given a folder it must refuse says why and computes anyway.
 # ctest-timeout: 150
 . "$(dirname "$0")/common.sh"
@@ -93,11 +93,13 @@ run_workers open 1 --table-cache "$YS_WORK/open-dir"
 expect_line open-w1.log "table cache folder '$YS_WORK/open-dir': writable by other users"
 [ "$READ" -eq 0 ] || fail "a refused folder was read"
 
-# yawsweep run: the options reach its workers; a 64 KiB budget
+# yawsweep run: the options reach its workers; a 4 MiB budget (two slot files' marks)
 "$YS_EXE" run tc.yaml -n 2 --output run.nc --no-progress --table-cache "$YS_WORK/run-cache" \
-  --table-cache-max 64K $DDS >run.log 2>&1 || fail "yawsweep run failed: $(tail -5 run.log)"
+  --table-cache-max 4M $DDS >run.log 2>&1 || fail "yawsweep run failed: $(tail -5 run.log)"
 same_table local.nc run.nc
-USED=$(du -sk --apparent-size "$YS_WORK/run-cache" >/dev/null; du -sk "$YS_WORK/run-cache" | cut -f1)
-echo "yawsweep run with a 64 KiB budget: the folder takes $USED KiB"
-[ "$USED" -le 72 ] || fail "the folder takes $USED KiB of a 64 KiB budget"
+# the files' allocated blocks (du counts the folder itself too, and a disk
+# file system's extent blocks: an eighth more allowed)
+USED=$(find "$YS_WORK/run-cache" -type f -exec stat -c %b {} + | awk '{s += $1} END {print int(s / 2)}')
+echo "yawsweep run with a 4 MiB budget: the files take $USED KiB"
+[ "$USED" -gt 0 ] && [ "$USED" -le 4608 ] || fail "the files take $USED KiB of a 4 MiB budget"
 echo "ok"

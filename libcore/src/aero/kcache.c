@@ -20,6 +20,7 @@
 #include <dlfcn.h>
 #include <errno.h>
 #include <fcntl.h>
+#include <fenv.h>
 #include <link.h>
 #include <openssl/evp.h>
 #include <pthread.h>
@@ -35,10 +36,14 @@
 #include <sys/statvfs.h>
 #include <time.h>
 #include <unistd.h>
+#if defined(__SSE__) || defined(__x86_64__)
+#include <xmmintrin.h>
+#endif
 
 #include "yawsweep/rotor.h"
 #include "yawsweep/status.h"
 #include "ys__kcache.h"
+#include "ys__kmom.h"
 
 #define KC_FORMAT      2u
 #define KC_HEADER      4096u
@@ -56,6 +61,7 @@ static pthread_mutex_t g_lock = PTHREAD_MUTEX_INITIALIZER;
 static char g_dir[4096];
 static uint64_t g_cap;
 static int g_on;
+static int g_dirfd = -1; /* the folder, opened once (O_NOFOLLOW): every file is opened in it */
 
 static _Atomic uint64_t s_built, s_read, s_written, s_rejected, s_full, s_files, s_replaced,
     s_evicted, s_refused, s_deferred;
@@ -120,6 +126,9 @@ int ys_table_cache_use(const char *dir, uint64_t max_bytes, char *why, size_t wh
     pthread_mutex_lock(&g_lock);
     g_on = 0;
     g_dir[0] = '\0';
+    if (g_dirfd >= 0)
+      close(g_dirfd);
+    g_dirfd = -1;
     pthread_mutex_unlock(&g_lock);
     return YS_OK;
   }
@@ -131,13 +140,15 @@ int ys_table_cache_use(const char *dir, uint64_t max_bytes, char *why, size_t wh
     why_set(why, why_size, "table cache folder '%s': %s", dir, strerror(errno));
     return YS_ERR_IO;
   }
+  /* Opened once, not followed if a link: the files are then opened in
+   * this folder, whatever happens to its path later. */
+  const int dfd = open(dir, O_RDONLY | O_DIRECTORY | O_NOFOLLOW | O_CLOEXEC);
   struct stat sb;
-  if (lstat(dir, &sb) != 0) {
-    why_set(why, why_size, "table cache folder '%s': %s", dir, strerror(errno));
-    return YS_ERR_IO;
-  }
-  if (!S_ISDIR(sb.st_mode)) {
-    why_set(why, why_size, "table cache folder '%s': %s", dir, "not a directory");
+  if (dfd < 0 || fstat(dfd, &sb) != 0) {
+    why_set(why, why_size, "table cache folder '%s': %s", dir,
+            errno == ENOTDIR || errno == ELOOP ? "not a directory" : strerror(errno));
+    if (dfd >= 0)
+      close(dfd);
     return YS_ERR_IO;
   }
   if (sb.st_uid != geteuid() || (sb.st_mode & 022) != 0) {
@@ -145,10 +156,12 @@ int ys_table_cache_use(const char *dir, uint64_t max_bytes, char *why, size_t wh
      * hold anything, and ours would be theirs to change. */
     why_set(why, why_size, "table cache folder '%s': %s", dir,
             sb.st_uid != geteuid() ? "owned by another user" : "writable by other users");
+    close(dfd);
     return YS_ERR_IO;
   }
-  if (access(dir, R_OK | W_OK | X_OK) != 0) {
+  if (faccessat(dfd, ".", R_OK | W_OK | X_OK, 0) != 0) {
     why_set(why, why_size, "table cache folder '%s': %s", dir, strerror(errno));
+    close(dfd);
     return YS_ERR_IO;
   }
   uint64_t cap = max_bytes;
@@ -158,13 +171,16 @@ int ys_table_cache_use(const char *dir, uint64_t max_bytes, char *why, size_t wh
      * of each worker's own memory, so the budget is not memory on top. */
     struct statvfs vs;
     cap = KC_MAX_DEFAULT;
-    if (statvfs(dir, &vs) == 0 && vs.f_blocks > 0)
+    if (fstatvfs(dfd, &vs) == 0 && vs.f_blocks > 0)
       cap = (uint64_t)vs.f_blocks * vs.f_frsize / 4;
   }
   pthread_mutex_lock(&g_lock);
   snprintf(g_dir, sizeof(g_dir), "%s", dir);
   g_cap = cap;
   g_on = 1;
+  if (g_dirfd >= 0)
+    close(g_dirfd);
+  g_dirfd = dfd;
   pthread_mutex_unlock(&g_lock);
   return YS_OK;
 }
@@ -241,6 +257,36 @@ static int binary_identity(kc_buf *b)
   return 0;
 }
 
+/* The SHA-256 of closure mom's table, once per process. */
+static int umm_digest(int mom, unsigned char out[32])
+{
+  static pthread_mutex_t lock = PTHREAD_MUTEX_INITIALIZER;
+  static unsigned char dg[2][32];
+  static int have[2];
+  const int w = mom == YS_MOMENTUM_GLAUERT;
+  pthread_mutex_lock(&lock);
+  int rc = 0;
+  if (!have[w]) {
+    const ys__umm_table *u = ys__kclosure_table(mom);
+    const size_t n = (size_t)(YS__UMM_NT + 1) * (YS__UMM_NS + 1) * sizeof(double);
+    EVP_MD_CTX *ctx = EVP_MD_CTX_new();
+    unsigned int len = 0;
+    rc = -1;
+    if (u && ctx && EVP_DigestInit_ex(ctx, EVP_sha256(), NULL) &&
+        EVP_DigestUpdate(ctx, &u->inv_dt, sizeof(u->inv_dt)) && EVP_DigestUpdate(ctx, u->d, n) &&
+        EVP_DigestUpdate(ctx, u->dd, n) && EVP_DigestUpdate(ctx, u->ds, n) &&
+        EVP_DigestUpdate(ctx, u->dts, n) && EVP_DigestFinal_ex(ctx, dg[w], &len) && len == 32) {
+      have[w] = 1;
+      rc = 0;
+    }
+    EVP_MD_CTX_free(ctx);
+  }
+  if (rc == 0)
+    memcpy(out, dg[w], 32);
+  pthread_mutex_unlock(&lock);
+  return rc;
+}
+
 static int make_key(const ys__kstation *st, size_t n_st, const ys__kcfg *cfg, int family,
                     unsigned char digest[32])
 {
@@ -253,6 +299,22 @@ static int make_key(const ys__kstation *st, size_t n_st, const ys__kcfg *cfg, in
   }
   const double one = 1.0;
   kb_put(&b, &one, sizeof(one)); /* the byte order */
+  /* the floating-point environment the nodes are computed in (rounding;
+   * on x86 also flush-to-zero and denormals-are-zero) */
+  kb_u64(&b, (uint64_t)fegetround());
+#if defined(__SSE__) || defined(__x86_64__)
+  kb_u64(&b, (uint64_t)(_mm_getcsr() & ~0x3fu)); /* the control bits, not the flags */
+#endif
+  /* the closure's own table (built at run time with GSL and libm, which
+   * the binary's identity does not cover) */
+  if (cfg->momentum == YS_MOMENTUM_UNIFIED || cfg->momentum == YS_MOMENTUM_GLAUERT) {
+    unsigned char ud[32];
+    if (umm_digest(cfg->momentum, ud) != 0) {
+      free(b.p);
+      return -1;
+    }
+    kb_put(&b, ud, sizeof(ud));
+  }
   kb_u64(&b, YS__KTABLE_N);
   kb_u64(&b, YS__KCHUNK);
   kb_u64(&b, YS__KSKEW_N);
@@ -331,6 +393,11 @@ struct ys__kcache {
   pthread_mutex_t pg_lock; /* guards pstate */
   uint64_t seed;           /* the digest's first 8 bytes: every checksum starts there */
   int tmpfs;               /* the file is on tmpfs (residency says allocation) */
+  /* Held for reading while a chunk is written in shared pages, for
+   * writing while the blocks are replaced by private memory (once: then
+   * `private_mode`, and the slot neither reads nor writes the file). */
+  pthread_rwlock_t build_lock;
+  _Atomic int private_mode;
   kc_budget *budget;
   uint64_t cap;
 };
@@ -383,47 +450,54 @@ static int64_t file_bytes(const kc_header *h)
   return (int64_t)KC_HEADER + (int64_t)h->marks_bytes + (int64_t)(h->n_station * h->block_bytes);
 }
 
-/* The folder's budget file, made when missing (its one page written, so the
- * mapping never faults on a full file system). */
-static kc_budget *budget_map(const char *dir, int *fd_out)
+/* Whether fd is a regular file of this user that no one else can use. */
+static int ours(int fd, struct stat *sb)
 {
-  char path[4200];
-  snprintf(path, sizeof(path), "%s/budget", dir);
-  int fd = open(path, O_RDWR | O_CLOEXEC | O_NOFOLLOW);
-  if (fd < 0 && errno == ENOENT) {
-    char tmp[4200];
-    snprintf(tmp, sizeof(tmp), "%s/.budget.%ld", dir, (long)getpid());
-    const int t = open(tmp, O_RDWR | O_CREAT | O_EXCL | O_CLOEXEC, 0600);
-    if (t >= 0) {
-      unsigned char page[KC_PAGE];
-      memset(page, 0, sizeof(page));
-      const uint64_t mag = KC_BUDGET_MAG;
-      memcpy(page, &mag, sizeof(mag));
-      const int w = pwrite(t, page, sizeof(page), 0) == (ssize_t)sizeof(page);
-      close(t);
-      if (!w || link(tmp, path) != 0) {
-        /* another process made it first, or the file system is full */
+  return fstat(fd, sb) == 0 && S_ISREG(sb->st_mode) && sb->st_uid == geteuid() &&
+         (sb->st_mode & 077) == 0;
+}
+
+/* The folder's budget file (its one page written when made, so that the
+ * mapping never faults on a full file system; a damaged one is replaced). */
+static kc_budget *budget_map(int dfd, int *fd_out)
+{
+  for (int attempt = 0; attempt < 2; attempt++) {
+    int fd = openat(dfd, "budget", O_RDWR | O_CLOEXEC | O_NOFOLLOW);
+    struct stat sb;
+    uint64_t mag = 0;
+    if (fd >= 0 && ours(fd, &sb) && sb.st_size == KC_PAGE &&
+        pread(fd, &mag, sizeof(mag), 0) == (ssize_t)sizeof(mag) && mag == KC_BUDGET_MAG) {
+      void *m = mmap(NULL, KC_PAGE, PROT_READ | PROT_WRITE, MAP_SHARED, fd, 0);
+      if (m == MAP_FAILED) {
+        close(fd);
+        return NULL;
       }
-      unlink(tmp);
+      *fd_out = fd;
+      return m;
     }
-    fd = open(path, O_RDWR | O_CLOEXEC | O_NOFOLLOW);
+    if (fd >= 0)
+      close(fd);
+    if (fd < 0 && errno != ENOENT && errno != ELOOP)
+      return NULL;
+    /* missing or not ours: a new one, renamed over (its counter is
+     * recounted from the files at the next open) */
+    char tmp[64];
+    snprintf(tmp, sizeof(tmp), ".budget.%ld", (long)getpid());
+    const int t = openat(dfd, tmp, O_RDWR | O_CREAT | O_EXCL | O_CLOEXEC, 0600);
+    if (t < 0)
+      return NULL;
+    unsigned char page[KC_PAGE];
+    memset(page, 0, sizeof(page));
+    mag = KC_BUDGET_MAG;
+    memcpy(page, &mag, sizeof(mag));
+    const int w = pwrite(t, page, sizeof(page), 0) == (ssize_t)sizeof(page);
+    close(t);
+    if (!w || renameat(dfd, tmp, dfd, "budget") != 0) {
+      unlinkat(dfd, tmp, 0);
+      return NULL;
+    }
   }
-  if (fd < 0)
-    return NULL;
-  struct stat sb;
-  uint64_t mag = 0;
-  if (fstat(fd, &sb) != 0 || !S_ISREG(sb.st_mode) || sb.st_size != KC_PAGE ||
-      pread(fd, &mag, sizeof(mag), 0) != (ssize_t)sizeof(mag) || mag != KC_BUDGET_MAG) {
-    close(fd);
-    return NULL;
-  }
-  void *m = mmap(NULL, KC_PAGE, PROT_READ | PROT_WRITE, MAP_SHARED, fd, 0);
-  if (m == MAP_FAILED) {
-    close(fd);
-    return NULL;
-  }
-  *fd_out = fd;
-  return m;
+  return NULL;
 }
 
 typedef struct kc_entry {
@@ -445,22 +519,27 @@ static int is_cache_name(const char *n)
 }
 
 /* Under the budget file's lock: the folder's usage counted from its
- * files, and the least recently opened files removed (never `keep`) while
- * it is above three quarters of the cap, down to half of it. Left-over
- * temporary files older than a minute go too. */
-static void budget_sweep(const char *dir, kc_budget *bg, uint64_t cap, const char *keep)
+ * files, and the least recently used files that no process has open (a
+ * process holds a shared flock on every slot file it uses) removed while
+ * the usage is above three quarters of the cap, down to half of it.
+ * Left-over temporary files older than a minute go too. */
+static void budget_sweep(int dfd, kc_budget *bg, uint64_t cap)
 {
-  DIR *d = opendir(dir);
-  if (!d)
+  const int d2 = dup(dfd);
+  DIR *d = d2 >= 0 ? fdopendir(d2) : NULL;
+  if (!d) {
+    if (d2 >= 0)
+      close(d2);
     return;
+  }
+  rewinddir(d);
   kc_entry *v = NULL;
   size_t n = 0, cap_v = 0;
   uint64_t used = KC_PAGE;
   const time_t now = time(NULL);
-  const int dfd = dirfd(d);
   for (struct dirent *e; (e = readdir(d)) != NULL;) {
     struct stat sb;
-    if (strncmp(e->d_name, ".tmp.", 5) == 0) {
+    if (strncmp(e->d_name, ".tmp.", 5) == 0 || strncmp(e->d_name, ".budget.", 8) == 0) {
       if (fstatat(dfd, e->d_name, &sb, AT_SYMLINK_NOFOLLOW) == 0 && S_ISREG(sb.st_mode) &&
           now - sb.st_mtime > 60)
         unlinkat(dfd, e->d_name, 0);
@@ -487,12 +566,15 @@ static void budget_sweep(const char *dir, kc_budget *bg, uint64_t cap, const cha
   if (used > cap / 4 * 3 && n > 0) {
     qsort(v, n, sizeof(*v), entry_cmp);
     for (size_t i = 0; i < n && used > cap / 2; i++) {
-      if (strcmp(v[i].name, keep) == 0)
+      const int fd = openat(dfd, v[i].name, O_RDONLY | O_CLOEXEC | O_NOFOLLOW);
+      if (fd < 0)
         continue;
-      if (unlinkat(dfd, v[i].name, 0) == 0) {
+      /* in use (a shared lock): kept, and counted */
+      if (flock(fd, LOCK_EX | LOCK_NB) == 0 && unlinkat(dfd, v[i].name, 0) == 0) {
         used -= v[i].bytes;
         atomic_fetch_add_explicit(&s_evicted, 1, memory_order_relaxed);
       }
+      close(fd);
     }
   }
   closedir(d);
@@ -500,65 +582,77 @@ static void budget_sweep(const char *dir, kc_budget *bg, uint64_t cap, const cha
   atomic_store(&bg->used, used);
 }
 
-/* Opens `path` when it is our file: a regular file of the size and header
- * of this key. @retval fd, -1 missing, -2 there but not ours */
-static int open_ours(const char *path, const kc_header *want, int64_t size)
+/* Opens `name` when it is our file: a regular file of this user, only
+ * its, of the size and header of this key, and takes a shared flock on it
+ * (in use: the sweep leaves it). @retval fd, -1 missing, -2 there but not
+ * ours, -4 being removed (try again) */
+static int open_ours(int dfd, const char *name, const kc_header *want, int64_t size)
 {
-  const int fd = open(path, O_RDWR | O_CLOEXEC | O_NOFOLLOW);
+  const int fd = openat(dfd, name, O_RDWR | O_CLOEXEC | O_NOFOLLOW);
   if (fd < 0)
     return errno == ENOENT ? -1 : -2;
   struct stat sb;
   kc_header h;
-  if (fstat(fd, &sb) != 0 || !S_ISREG(sb.st_mode) || sb.st_size != size ||
-      pread(fd, &h, sizeof(h), 0) != (ssize_t)sizeof(h) || memcmp(&h, want, sizeof(h)) != 0) {
+  if (!ours(fd, &sb) || sb.st_size != size || pread(fd, &h, sizeof(h), 0) != (ssize_t)sizeof(h) ||
+      memcmp(&h, want, sizeof(h)) != 0) {
     close(fd);
     return -2;
+  }
+  if (flock(fd, LOCK_SH | LOCK_NB) != 0) {
+    close(fd);
+    return -4;
   }
   return fd;
 }
 
 /* A new file of the key at a temporary name, its header and marks
  * allocated and written, then linked (or renamed, over a file that is not
- * ours) to `path`: no reader ever sees a file without them.
- * @retval fd, or -1 (another process placed one: open that), -3 (no room) */
-static int create_file(const char *dir, const char *path, const kc_header *h, int64_t size,
-                       int replace, kc_budget *bg, uint64_t cap)
+ * ours) to `name`: no reader ever sees a file without them.
+ * @retval fd (with its shared flock), -1 another process placed one first
+ *         (open that), -3 no room */
+static int create_file(int dfd, const char *name, const kc_header *h, int64_t size, int replace,
+                       kc_budget *bg, uint64_t cap)
 {
-  char tmp[4200];
+  char tmp[64];
   static _Atomic unsigned seq;
-  snprintf(tmp, sizeof(tmp), "%s/.tmp.%ld.%u", dir, (long)getpid(), atomic_fetch_add(&seq, 1));
+  snprintf(tmp, sizeof(tmp), ".tmp.%ld.%u", (long)getpid(), atomic_fetch_add(&seq, 1));
   const uint64_t need = KC_HEADER + h->marks_bytes;
   if (atomic_fetch_add(&bg->used, need) + need > cap) {
     atomic_fetch_sub(&bg->used, need);
     return -3;
   }
-  int fd = open(tmp, O_RDWR | O_CREAT | O_EXCL | O_CLOEXEC, 0600);
-  if (fd < 0)
+  int fd = openat(dfd, tmp, O_RDWR | O_CREAT | O_EXCL | O_CLOEXEC, 0600);
+  if (fd < 0) {
+    atomic_fetch_sub(&bg->used, need);
     return -3;
+  }
   unsigned char page[KC_HEADER];
   memset(page, 0, sizeof(page));
   memcpy(page, h, sizeof(*h));
   /* the marks' pages exist before anyone maps them: their atomics never
    * fault on a full file system */
   if (ftruncate(fd, size) != 0 || fallocate(fd, 0, 0, (off_t)need) != 0 ||
-      pwrite(fd, page, sizeof(page), 0) != (ssize_t)sizeof(page)) {
+      pwrite(fd, page, sizeof(page), 0) != (ssize_t)sizeof(page) ||
+      flock(fd, LOCK_SH | LOCK_NB) != 0) {
     close(fd);
-    unlink(tmp);
+    unlinkat(dfd, tmp, 0);
+    atomic_fetch_sub(&bg->used, need);
     return -3;
   }
   int placed;
   if (replace) {
-    placed = rename(tmp, path) == 0;
+    placed = renameat(dfd, tmp, dfd, name) == 0;
     if (placed)
       atomic_fetch_add_explicit(&s_replaced, 1, memory_order_relaxed);
+    else
+      unlinkat(dfd, tmp, 0);
   } else {
-    placed = link(tmp, path) == 0;
-    unlink(tmp);
+    placed = linkat(dfd, tmp, dfd, name, 0) == 0;
+    unlinkat(dfd, tmp, 0);
   }
   if (!placed) {
-    if (replace)
-      unlink(tmp);
     close(fd);
+    atomic_fetch_sub(&bg->used, need);
     return -1;
   }
   return fd;
@@ -567,50 +661,63 @@ static int create_file(const char *dir, const char *path, const kc_header *h, in
 ys__kcache *ys__kcache_open(const ys__kstation *st, size_t n_station, const ys__kcfg *cfg,
                             int family)
 {
-  char dir[4096];
   pthread_mutex_lock(&g_lock);
   const int on = g_on;
   const uint64_t cap = g_cap;
-  snprintf(dir, sizeof(dir), "%s", g_dir);
+  const int dfd = on && g_dirfd >= 0 ? fcntl(g_dirfd, F_DUPFD_CLOEXEC, 0) : -1;
   pthread_mutex_unlock(&g_lock);
-  if (!on || n_station == 0)
+  if (!on || n_station == 0) {
+    if (dfd >= 0)
+      close(dfd);
     return NULL;
+  }
   unsigned char dg[32];
   ys__kcache *c = NULL;
-  int bfd = -1, fd = -1;
+  int bfd = -1, fd = -1, locked = 0;
   kc_budget *bg = NULL;
-  if (make_key(st, n_station, cfg, family, dg) != 0 || (bg = budget_map(dir, &bfd)) == NULL)
+  if (dfd < 0 || make_key(st, n_station, cfg, family, dg) != 0 ||
+      (bg = budget_map(dfd, &bfd)) == NULL)
     goto refused;
   kc_header h;
   header_fill(&h, family, n_station, dg);
   const int64_t size = file_bytes(&h);
-  char name[40], path[4200];
+  char name[40];
   for (int i = 0; i < 16; i++)
     snprintf(name + 2 * i, 3, "%02x", dg[i]);
   snprintf(name + 32, sizeof(name) - 32, ".kt");
-  snprintf(path, sizeof(path), "%s/%s", dir, name);
-  /* Marks the file used now (the budget's order) and counts the folder,
-   * removing the least recently used files if it is near the budget. */
-  if (flock(bfd, LOCK_EX) == 0) {
-    const int old = open(path, O_RDWR | O_CLOEXEC | O_NOFOLLOW);
+  /* Under the budget's lock, if it can be had within about 0.2 s (a
+   * stopped process holding it must not stop us): the file marked used
+   * now (the budget's order), the folder counted and swept, and the file
+   * opened or made, so that two processes do not both replace a foreign
+   * one. */
+  for (int i = 0; i < 200 && !locked; i++) {
+    locked = flock(bfd, LOCK_EX | LOCK_NB) == 0;
+    if (!locked) {
+      const struct timespec ts = {0, 1000000};
+      nanosleep(&ts, NULL);
+    }
+  }
+  if (locked) {
+    const int old = openat(dfd, name, O_RDONLY | O_CLOEXEC | O_NOFOLLOW);
     if (old >= 0) {
       (void)futimens(old, NULL);
       close(old);
     }
-    budget_sweep(dir, bg, cap, name);
-    flock(bfd, LOCK_UN);
+    budget_sweep(dfd, bg, cap);
   }
-  for (int attempt = 0; attempt < 3 && fd < 0; attempt++) {
-    fd = open_ours(path, &h, size);
+  for (int attempt = 0; attempt < 4 && fd < 0; attempt++) {
+    fd = open_ours(dfd, name, &h, size);
     if (fd == -1)
-      fd = create_file(dir, path, &h, size, 0, bg, cap);
+      fd = create_file(dfd, name, &h, size, 0, bg, cap);
     else if (fd == -2)
-      fd = create_file(dir, path, &h, size, 1, bg, cap);
+      fd = create_file(dfd, name, &h, size, 1, bg, cap);
     if (fd == -3) {
       atomic_fetch_add_explicit(&s_full, 1, memory_order_relaxed);
-      goto refused;
+      break;
     }
   }
+  if (locked)
+    flock(bfd, LOCK_UN);
   if (fd < 0)
     goto refused;
   c = calloc(1, sizeof(*c));
@@ -625,9 +732,21 @@ ys__kcache *ys__kcache_open(const ys__kstation *st, size_t n_station, const ys__
   void *m = mmap(NULL, c->map_bytes, PROT_READ | PROT_WRITE, MAP_SHARED, fd, 0);
   const size_t n_pages = n_station * c->block_bytes / KC_PAGE;
   c->pstate = calloc(n_pages, 1);
-  if (m == MAP_FAILED || c->pstate == NULL || pthread_mutex_init(&c->pg_lock, NULL) != 0) {
+  pthread_rwlockattr_t ra;
+  int rw = pthread_rwlockattr_init(&ra) == 0;
+  if (rw) {
+    pthread_rwlockattr_setkind_np(&ra, PTHREAD_RWLOCK_PREFER_WRITER_NONRECURSIVE_NP);
+    rw = pthread_rwlock_init(&c->build_lock, &ra) == 0;
+    pthread_rwlockattr_destroy(&ra);
+  }
+  const int mx = pthread_mutex_init(&c->pg_lock, NULL) == 0;
+  if (m == MAP_FAILED || c->pstate == NULL || !rw || !mx) {
     if (m != MAP_FAILED)
       munmap(m, c->map_bytes);
+    if (rw)
+      pthread_rwlock_destroy(&c->build_lock);
+    if (mx)
+      pthread_mutex_destroy(&c->pg_lock);
     free(c->pstate);
     free(c);
     c = NULL;
@@ -638,10 +757,12 @@ ys__kcache *ys__kcache_open(const ys__kstation *st, size_t n_station, const ys__
   c->map = m;
   c->marks = (_Atomic uint64_t *)(void *)(c->map + KC_HEADER);
   c->data = c->map + KC_HEADER + c->marks_bytes;
+  atomic_init(&c->private_mode, 0);
   memcpy(&c->seed, dg, sizeof(c->seed));
   c->budget = bg;
   c->cap = cap;
   close(bfd);
+  close(dfd);
   atomic_fetch_add_explicit(&s_files, 1, memory_order_relaxed);
   return c;
 refused:
@@ -651,6 +772,8 @@ refused:
     munmap(bg, KC_PAGE);
   if (bfd >= 0)
     close(bfd);
+  if (dfd >= 0)
+    close(dfd);
   atomic_fetch_add_explicit(&s_refused, 1, memory_order_relaxed);
   return NULL;
 }
@@ -660,8 +783,9 @@ void ys__kcache_close(ys__kcache *c)
   if (!c)
     return;
   munmap(c->map, c->map_bytes);
-  close(c->fd);
+  close(c->fd); /* and with it the flock and any claim */
   munmap(c->budget, KC_PAGE);
+  pthread_rwlock_destroy(&c->build_lock);
   pthread_mutex_destroy(&c->pg_lock);
   free(c->pstate);
   free(c);
@@ -683,7 +807,8 @@ void ys__kcache_arrays(const ys__kcache *c, size_t station, double **phi, double
 /* ---- chunks ---- */
 
 /* The byte ranges of a chunk: its nodes in each array of its station's
- * block (offsets from c->data). */
+ * block (offsets from c->data). A range can cross a page (a family's skew
+ * nodes are not page-aligned). */
 static int chunk_ranges(const ys__kcache *c, size_t table, int32_t c0, int32_t cnt, size_t *off,
                         size_t *len)
 {
@@ -736,7 +861,7 @@ static size_t rec_index(const ys__kcache *c, size_t table, int32_t chunk)
 
 int ys__kcache_check(ys__kcache *c, size_t table, int32_t chunk, int32_t c0, int32_t cnt)
 {
-  if (!valid(c, table, chunk, cnt))
+  if (!valid(c, table, chunk, cnt) || atomic_load(&c->private_mode))
     return 0;
   const uint64_t mark =
       atomic_load_explicit(&c->marks[rec_index(c, table, chunk)], memory_order_acquire);
@@ -744,16 +869,8 @@ int ys__kcache_check(ys__kcache *c, size_t table, int32_t chunk, int32_t c0, int
     return 0;
   size_t off[5], len[5];
   const int n = chunk_ranges(c, table, c0, cnt, off, len);
-  /* a page this process made private does not show what others wrote */
-  pthread_mutex_lock(&c->pg_lock);
-  int priv = 0;
-  for (int r = 0; r < n; r++)
-    priv |= c->pstate[off[r] / KC_PAGE] == KP_PRIVATE;
-  pthread_mutex_unlock(&c->pg_lock);
-  if (priv)
-    return 0;
-  /* The writer allocated the pages before writing and marked the chunk
-   * after: they exist, and reading them cannot fault. */
+  /* The writer allocated every page of the chunk before writing and
+   * marked it after: they exist, and reading them cannot fault. */
   if (chunk_sum(c, table, chunk, cnt, off, len, n) != mark)
     return -1;
   /* ok is 0/1 at every node: anything else is not ours */
@@ -763,8 +880,9 @@ int ys__kcache_check(ys__kcache *c, size_t table, int32_t chunk, int32_t c0, int
       return -1;
   pthread_mutex_lock(&c->pg_lock);
   for (int r = 0; r < n; r++)
-    if (c->pstate[off[r] / KC_PAGE] == KP_UNKNOWN)
-      c->pstate[off[r] / KC_PAGE] = KP_SHARED;
+    for (size_t pg = off[r] / KC_PAGE; pg <= (off[r] + len[r] - 1) / KC_PAGE; pg++)
+      if (c->pstate[pg] == KP_UNKNOWN)
+        c->pstate[pg] = KP_SHARED;
   pthread_mutex_unlock(&c->pg_lock);
   atomic_fetch_add_explicit(&s_read, 1, memory_order_relaxed);
   return 1;
@@ -775,76 +893,93 @@ void ys__kcache_count_rejected(void)
   atomic_fetch_add_explicit(&s_rejected, 1, memory_order_relaxed);
 }
 
-/* Replaces the page at offset `off` of the blocks by a private one of the
- * same content, atomically (mremap over it: a thread reading the page
- * meanwhile sees the old bytes or the new, which are the same). The content
- * is read with pread, which reads a hole as zeros without allocating it.
- * Under pg_lock. @retval 0, -1 */
-static int privatize(ys__kcache *c, size_t off)
+/* The file cannot take more pages (its file system or the budget is
+ * full): the slot's blocks become this process's own memory, once, in
+ * one piece. A private copy of the pages the process uses (those it wrote
+ * or read: the others it never looked at) is made aside, then mremap'ed
+ * over the blocks, which replaces them atomically for the threads reading
+ * them (the same bytes before and after); no chunk is being written
+ * meanwhile (the build lock). From then on the slot is built in the
+ * process as without the cache. @retval 0, -1 (out of memory) */
+static int privatize_all(ys__kcache *c)
 {
-  void *p = mmap(NULL, KC_PAGE, PROT_READ | PROT_WRITE, MAP_PRIVATE | MAP_ANONYMOUS, -1, 0);
-  if (p == MAP_FAILED)
-    return -1;
-  const off_t foff = (off_t)(KC_HEADER + c->marks_bytes + off);
-  if (pread(c->fd, p, KC_PAGE, foff) != (ssize_t)KC_PAGE ||
-      mremap(p, KC_PAGE, KC_PAGE, MREMAP_MAYMOVE | MREMAP_FIXED, c->data + off) == MAP_FAILED) {
-    munmap(p, KC_PAGE);
-    return -1;
+  pthread_rwlock_wrlock(&c->build_lock);
+  int rc = 0;
+  if (!atomic_load(&c->private_mode)) {
+    const size_t bytes = c->n_station * c->block_bytes;
+    unsigned char *p = mmap(NULL, bytes, PROT_READ | PROT_WRITE,
+                            MAP_PRIVATE | MAP_ANONYMOUS | MAP_NORESERVE, -1, 0);
+    if (p == MAP_FAILED) {
+      rc = -1;
+    } else {
+      pthread_mutex_lock(&c->pg_lock);
+      const size_t n_pages = bytes / KC_PAGE;
+      for (size_t pg = 0; pg < n_pages; pg++)
+        if (c->pstate[pg] == KP_SHARED)
+          memcpy(p + pg * KC_PAGE, c->data + pg * KC_PAGE, KC_PAGE);
+      if (mremap(p, bytes, bytes, MREMAP_MAYMOVE | MREMAP_FIXED, c->data) == MAP_FAILED) {
+        munmap(p, bytes);
+        rc = -1;
+      } else {
+        memset(c->pstate, KP_PRIVATE, n_pages);
+        atomic_store(&c->private_mode, 1);
+      }
+      pthread_mutex_unlock(&c->pg_lock);
+    }
   }
-  c->pstate[off / KC_PAGE] = KP_PRIVATE;
-  return 0;
+  pthread_rwlock_unlock(&c->build_lock);
+  return rc;
 }
 
 int ys__kcache_prepare(ys__kcache *c, size_t table, int32_t chunk, int32_t c0, int32_t cnt)
 {
   if (!valid(c, table, chunk, cnt))
     return -1;
+  if (atomic_load(&c->private_mode))
+    return 0;
   size_t off[5], len[5];
   const int n = chunk_ranges(c, table, c0, cnt, off, len);
-  int shared = 1, rc = 1;
-  pthread_mutex_lock(&c->pg_lock);
-  for (int r = 0; r < n && rc >= 0; r++) {
-    const size_t pg = off[r] / KC_PAGE, poff = pg * KC_PAGE;
-    if (c->pstate[pg] == KP_SHARED)
-      continue;
-    if (c->pstate[pg] == KP_PRIVATE) {
-      shared = 0;
-      continue;
-    }
-    /* Allocated within the budget (a no-op where another process did:
-     * counted again, so the budget errs on the safe side; residency
-     * (mincore) would not say allocated: a read fault or readahead puts a
-     * hole's zeros in the page cache). If the file system or the budget
-     * cannot take it, the page becomes this process's own. */
-    const off_t foff = (off_t)(KC_HEADER + c->marks_bytes + poff);
-    const int fits = atomic_fetch_add(&c->budget->used, KC_PAGE) + KC_PAGE <= c->cap;
-    if (fits && fallocate(c->fd, 0, foff, KC_PAGE) == 0) {
-      c->pstate[pg] = KP_SHARED;
-      continue;
-    }
-    atomic_fetch_sub(&c->budget->used, KC_PAGE);
-    if (privatize(c, poff) != 0)
-      rc = -1;
-    shared = 0;
+  pthread_rwlock_rdlock(&c->build_lock);
+  if (atomic_load(&c->private_mode)) {
+    pthread_rwlock_unlock(&c->build_lock);
+    return 0;
   }
+  int fail = 0;
+  pthread_mutex_lock(&c->pg_lock);
+  for (int r = 0; r < n && !fail; r++)
+    for (size_t pg = off[r] / KC_PAGE; pg <= (off[r] + len[r] - 1) / KC_PAGE; pg++) {
+      if (c->pstate[pg] == KP_SHARED || fail)
+        continue;
+      /* Allocated within the budget (a no-op where another process did:
+       * counted again, so the budget errs on the safe side). */
+      const off_t foff = (off_t)(KC_HEADER + c->marks_bytes + pg * KC_PAGE);
+      if (atomic_fetch_add(&c->budget->used, KC_PAGE) + KC_PAGE <= c->cap &&
+          fallocate(c->fd, 0, foff, KC_PAGE) == 0) {
+        c->pstate[pg] = KP_SHARED;
+      } else {
+        atomic_fetch_sub(&c->budget->used, KC_PAGE);
+        fail = 1;
+      }
+    }
   pthread_mutex_unlock(&c->pg_lock);
-  if (rc < 0)
-    return -1;
-  if (!shared)
-    atomic_fetch_add_explicit(&s_full, 1, memory_order_relaxed);
-  return shared;
+  if (!fail)
+    return 1; /* holding the build lock: ys__kcache_built */
+  pthread_rwlock_unlock(&c->build_lock);
+  atomic_fetch_add_explicit(&s_full, 1, memory_order_relaxed);
+  return privatize_all(c) == 0 ? 0 : -1;
 }
 
 void ys__kcache_prepare_range(ys__kcache *c, size_t table, int32_t c_first, int32_t c_last)
 {
-  if (!c || table >= c->n_tables || c_first < 0 || c_last < c_first || c_last >= KC_CHUNKS)
+  if (!c || table >= c->n_tables || c_first < 0 || c_last < c_first || c_last >= KC_CHUNKS ||
+      atomic_load(&c->private_mode))
     return;
   const int32_t a = c_first * YS__KCHUNK;
   const int32_t b = (c_last + 1) * YS__KCHUNK < KC_NN ? (c_last + 1) * YS__KCHUNK : (int32_t)KC_NN;
   size_t off[5], len[5];
   const int n = chunk_ranges(c, table, a, b - a, off, len);
   pthread_mutex_lock(&c->pg_lock);
-  for (int r = 0; r < n; r++) {
+  for (int r = 0; r < n && !atomic_load(&c->private_mode); r++) {
     const size_t p0 = off[r] / KC_PAGE, p1 = (off[r] + len[r] - 1) / KC_PAGE;
     size_t unknown = 0;
     for (size_t p = p0; p <= p1; p++)
@@ -868,7 +1003,7 @@ void ys__kcache_prepare_range(ys__kcache *c, size_t table, int32_t c_first, int3
     const uint64_t need = (uint64_t)fresh * KC_PAGE;
     if (atomic_fetch_add(&c->budget->used, need) + need > c->cap) {
       atomic_fetch_sub(&c->budget->used, need);
-      continue; /* each chunk's own preparation decides, page by page */
+      continue; /* each chunk's own preparation decides */
     }
     /* Allocated and mapped in one call; a full file system makes it fail
      * with an error (never SIGBUS). Where it fails (or the kernel has no
@@ -885,14 +1020,16 @@ void ys__kcache_prepare_range(ys__kcache *c, size_t table, int32_t c_first, int3
   pthread_mutex_unlock(&c->pg_lock);
 }
 
-void ys__kcache_publish(ys__kcache *c, size_t table, int32_t chunk, int32_t c0, int32_t cnt)
+void ys__kcache_built(ys__kcache *c, size_t table, int32_t chunk, int32_t c0, int32_t cnt,
+                      int shared)
 {
-  if (!valid(c, table, chunk, cnt))
+  if (shared != 1 || !valid(c, table, chunk, cnt))
     return;
   size_t off[5], len[5];
   const int n = chunk_ranges(c, table, c0, cnt, off, len);
   const uint64_t sum = chunk_sum(c, table, chunk, cnt, off, len, n);
   atomic_store_explicit(&c->marks[rec_index(c, table, chunk)], sum, memory_order_release);
+  pthread_rwlock_unlock(&c->build_lock);
   atomic_fetch_add_explicit(&s_written, 1, memory_order_relaxed);
 }
 
@@ -909,7 +1046,8 @@ static int rec_lock(ys__kcache *c, size_t table, int32_t chunk, int type)
 
 int ys__kcache_claim(ys__kcache *c, size_t table, int32_t chunk, int wait)
 {
-  if (!c || table >= c->n_tables || chunk < 0 || chunk >= KC_CHUNKS)
+  if (!c || table >= c->n_tables || chunk < 0 || chunk >= KC_CHUNKS ||
+      atomic_load(&c->private_mode))
     return -1;
   /* polled, not F_OFD_SETLKW: a builder that is stopped (not dead) must not
    * stop us; a chunk takes tens of microseconds to build */

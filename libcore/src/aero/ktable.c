@@ -409,8 +409,7 @@ static int kt_fill_chunk(const ys__ktable *t, ys__ktable_lazy *z, int32_t c, int
   if (shared >= 0) {
     kt_build_chunk(t, z, c);
     ys__kcache_count_built();
-    if (shared == 1)
-      ys__kcache_publish(z->cache, tb, c, c0, cnt);
+    ys__kcache_built(z->cache, tb, c, c0, cnt, shared);
   }
   if (claim == 1)
     ys__kcache_release(z->cache, tb, c);
@@ -538,7 +537,10 @@ static int kt_build_at(ys__ktable *t, const ys__kernel_ops *k, const ys__kstatio
   t->lazy = z;
   /* The nodes at u = pi/4 now: elements with a non-finite or non-positive
    * V_x read them (without using them). The rest when elements need them. */
-  return ys__ktable_ensure(t, (int64_t)n / 2 - 1, (int64_t)n / 2 + 2);
+  /* (out of memory there is not the table's failure: those chunks are
+   * tried again when read) */
+  (void)ys__ktable_ensure(t, (int64_t)n / 2 - 1, (int64_t)n / 2 + 2);
+  return YS_OK;
 }
 
 int ys__ktable_build(ys__ktable *t, const ys__kernel_ops *k, const ys__kstation *st,

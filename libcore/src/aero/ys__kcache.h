@@ -18,8 +18,8 @@ typedef struct ys__kcache ys__kcache;
 /* The open file of one slot: the n_station stations' constants at its
  * pitch, the options (cfg->s2 unused), `family` when each station has
  * YS__KSKEW_N + 1 tables (a skewed closure). NULL when the cache is off
- * or cannot be used (the reason counted and, once, logged): the tables
- * are then built in the process as without it. */
+ * or cannot be used (counted in ys_table_cache_stats.refused): the
+ * tables are then built in the process as without it. */
 ys__kcache *ys__kcache_open(const ys__kstation *st, size_t n_station, const ys__kcfg *cfg,
                             int family);
 void ys__kcache_close(ys__kcache *c);
@@ -38,16 +38,21 @@ void ys__kcache_arrays(const ys__kcache *c, size_t station, double **phi, double
  * failing its check */
 int ys__kcache_check(ys__kcache *c, size_t table, int32_t chunk, int32_t c0, int32_t cnt);
 /* Makes the chunk's pages writable before it is built: allocated in the
- * file (within the budget), else private to this process.
- * @retval 1 shared (publish it once built), 0 private (built for this
- * process only), -1 neither could be had (out of memory: do not build) */
+ * file (within the budget); when the file or the budget cannot take them,
+ * the slot's blocks become this process's own (once, for the rest of the
+ * slot's life: the chunks it has are kept, nothing more is read from or
+ * written to the file). @retval 1 shared (then ys__kcache_built, which
+ * marks the chunk), 0 private (built for this process only), -1 out of
+ * memory (do not build) */
 int ys__kcache_prepare(ys__kcache *c, size_t table, int32_t chunk, int32_t c0, int32_t cnt);
 /* ys__kcache_prepare for the chunks c_first .. c_last at once (one
  * allocation per array), where the budget and the file system take them;
  * what it leaves, ys__kcache_prepare does page by page. */
 void ys__kcache_prepare_range(ys__kcache *c, size_t table, int32_t c_first, int32_t c_last);
-/* Marks a chunk built in shared pages: its checksum, with release order. */
-void ys__kcache_publish(ys__kcache *c, size_t table, int32_t chunk, int32_t c0, int32_t cnt);
+/* After building a chunk that ys__kcache_prepare made `shared` (its value):
+ * when 1, marks it (its checksum, with release order). */
+void ys__kcache_built(ys__kcache *c, size_t table, int32_t chunk, int32_t c0, int32_t cnt,
+                      int shared);
 /* Claims the chunk for building it: a lock on its mark (an open file
  * description lock, which the kernel drops when the process dies), so that
  * another process of the host needing it builds something else meanwhile.
