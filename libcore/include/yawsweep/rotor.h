@@ -232,9 +232,11 @@ const char *ys_kernel_refused(void);
  * process of the host, or an earlier run, built, from one file per slot in
  * `dir`, and writes those it builds. A file is named by the SHA-256 of
  * everything the chunks' bits depend on (the stations' constants and
- * polars, the options, the table's layout and this library's binary); its
- * header and every chunk's checksum are verified before use, so a stale,
- * foreign or damaged file is never read into a table. The tables are the
+ * polars, the options, the closure's table, the floating-point
+ * environment, the table's layout and this library's binary); its header
+ * is verified when it is opened and every chunk's checksum when the
+ * process first uses it, so a stale, foreign or damaged file is not used.
+ * The tables are the arrays of the files' shared mappings; they are the
  * same bits with and without the cache. */
 
 /* What the cache did in this process (every field counts chunks of
