@@ -110,6 +110,7 @@ static void sweep(const ys_job *job, ys_cell *cells, ys_table_cache_stats *delta
   delta->evicted = b.evicted - a.evicted;
   delta->refused = b.refused - a.refused;
   delta->deferred = b.deferred - a.deferred;
+  delta->privatized = b.privatized - a.privatized;
 }
 
 static void show(const char *what, const ys_table_cache_stats *s)
@@ -472,6 +473,7 @@ static void check_budget(void)
   /* what does not fit is built in private pages (or without the cache, a
    * slot whose file does not fit), never written */
   assert_true(s.full > 0);
+  assert_true(s.privatized > 0);
   assert_true(s.written > 0);
   assert_true(s.written < built);
   assert_int_equal(s.built, built);
@@ -540,6 +542,7 @@ static void budget_family(void **state)
   show("3 MiB budget, families", &s);
   assert_memory_equal(got, ref, n * sizeof(ys_cell));
   assert_true(s.full > 0);
+  assert_true(s.privatized > 0); /* a slot went private part way */
   assert_true(s.written > 0 && s.written < built);
   assert_int_equal(s.built, built);
   assert_true(cache_usage() <= (3u << 20) + (3u << 17));
@@ -548,16 +551,22 @@ static void budget_family(void **state)
   ys_job_free(&job);
 }
 
-/* A file system that fills up (a 4 MiB tmpfs of a mount namespace of the
- * test's own: root only): no SIGBUS, the same cells, the slots that do not
- * fit built in the process. */
+static int write_file(const char *path, const char *text)
+{
+  FILE *f = fopen(path, "w");
+  if (!f)
+    return 0;
+  const int ok = fputs(text, f) >= 0;
+  return fclose(f) == 0 && ok;
+}
+
+/* A file system that fills up (a 4 MiB tmpfs in a mount namespace of the
+ * test's own): no SIGBUS, the same cells, a slot that stops fitting
+ * becomes the process's own part way, the slots that do not fit at all
+ * are built in the process. */
 static void full_file_system(void **state)
 {
   (void)state;
-  if (geteuid() != 0) {
-    printf("    skipped: mounting a small tmpfs needs root\n");
-    return;
-  }
   ys_job job = job_of("unified");
   const size_t n = n_cells(&job);
   ys_cell *ref = calloc(n, sizeof(ys_cell)), *got = calloc(n, sizeof(ys_cell));
@@ -572,7 +581,22 @@ static void full_file_system(void **state)
   const pid_t pid = fork();
   assert_true(pid >= 0);
   if (pid == 0) {
-    if (unshare(CLONE_NEWNS) != 0 || mount(NULL, "/", NULL, MS_REC | MS_PRIVATE, NULL) != 0 ||
+    /* root: a mount namespace; else a user namespace too, where an
+     * ordinary user may mount a tmpfs */
+    const uid_t uid = geteuid();
+    const gid_t gid = getegid();
+    if (unshare(uid == 0 ? CLONE_NEWNS : CLONE_NEWUSER | CLONE_NEWNS) != 0)
+      _exit(77);
+    if (uid != 0) { /* this user is root of the namespace */
+      char map[64];
+      snprintf(map, sizeof(map), "0 %lu 1", (unsigned long)uid);
+      if (!write_file("/proc/self/setgroups", "deny") || !write_file("/proc/self/uid_map", map))
+        _exit(77);
+      snprintf(map, sizeof(map), "0 %lu 1", (unsigned long)gid);
+      if (!write_file("/proc/self/gid_map", map))
+        _exit(77);
+    }
+    if (mount(NULL, "/", NULL, MS_REC | MS_PRIVATE, NULL) != 0 ||
         mount("ys-kcache", mnt, "tmpfs", 0, "size=4m,mode=0700") != 0)
       _exit(77);
     char dir[300], why[512];
@@ -581,14 +605,14 @@ static void full_file_system(void **state)
       _exit(4);
     ys_table_cache_stats cs;
     sweep(&job, got, &cs);
-    printf("    in 4 MiB: built %llu, read %llu, written %llu, full %llu, refused %llu\n",
-           (unsigned long long)cs.built, (unsigned long long)cs.read,
-           (unsigned long long)cs.written, (unsigned long long)cs.full,
+    printf("    in 4 MiB: built %llu, written %llu, full %llu, slots private %llu, refused %llu\n",
+           (unsigned long long)cs.built, (unsigned long long)cs.written,
+           (unsigned long long)cs.full, (unsigned long long)cs.privatized,
            (unsigned long long)cs.refused);
     fflush(stdout);
     if (memcmp(got, ref, n * sizeof(ys_cell)) != 0)
       _exit(5);
-    _exit(cs.full > 0 && cs.written > 0 ? 0 : 6);
+    _exit(cs.privatized > 0 && cs.written > 0 ? 0 : 6);
   }
   int st = 0;
   assert_int_equal(waitpid(pid, &st, 0), pid);

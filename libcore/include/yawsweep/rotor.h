@@ -242,16 +242,17 @@ const char *ys_kernel_refused(void);
 /* What the cache did in this process (every field counts chunks of
  * YS__KCHUNK nodes of one station's table, unless said). */
 typedef struct ys_table_cache_stats {
-  uint64_t built;    /* chunks this process built (with the cache on or off) */
-  uint64_t read;     /* chunks read from the cache instead */
-  uint64_t written;  /* chunks built here and written to the cache */
-  uint64_t rejected; /* chunks there that failed their check (then built) */
-  uint64_t full;     /* chunks not written: the budget or the file system is full */
-  uint64_t files;    /* slot files opened */
-  uint64_t replaced; /* slot files found stale or foreign, replaced */
-  uint64_t evicted;  /* slot files removed to stay within the budget */
-  uint64_t refused;  /* slots built without the cache (a file could not be used) */
-  uint64_t deferred; /* chunks left for later: another process was building them */
+  uint64_t built;      /* chunks this process built (with the cache on or off) */
+  uint64_t read;       /* chunks read from the cache instead */
+  uint64_t written;    /* chunks built here and written to the cache */
+  uint64_t rejected;   /* chunks there that failed their check (then built) */
+  uint64_t full;       /* chunks not written: the budget or the file system is full */
+  uint64_t files;      /* slot files opened */
+  uint64_t replaced;   /* slot files found stale or foreign, replaced */
+  uint64_t evicted;    /* slot files removed to stay within the budget */
+  uint64_t refused;    /* slots built without the cache (a file could not be used) */
+  uint64_t deferred;   /* chunks left for later: another process was building them */
+  uint64_t privatized; /* slots that became this process's own (the file or budget full) */
 } ys_table_cache_stats;
 
 /* Turns the cache on in `dir` (made with its parents, mode 0700, if missing; it must be a

@@ -64,7 +64,7 @@ static int g_on;
 static int g_dirfd = -1; /* the folder, opened once (O_NOFOLLOW): every file is opened in it */
 
 static _Atomic uint64_t s_built, s_read, s_written, s_rejected, s_full, s_files, s_replaced,
-    s_evicted, s_refused, s_deferred;
+    s_evicted, s_refused, s_deferred, s_privatized;
 
 void ys__kcache_count_built(void)
 {
@@ -83,6 +83,7 @@ void ys_table_cache_get_stats(ys_table_cache_stats *o)
   o->evicted = atomic_load(&s_evicted);
   o->refused = atomic_load(&s_refused);
   o->deferred = atomic_load(&s_deferred);
+  o->privatized = atomic_load(&s_privatized);
 }
 
 const char *ys_table_cache_default_dir(char *buf, size_t n)
@@ -482,7 +483,8 @@ static kc_budget *budget_map(int dfd, int *fd_out)
     /* missing or not ours: a new one, renamed over (its counter is
      * recounted from the files at the next open) */
     char tmp[64];
-    snprintf(tmp, sizeof(tmp), ".budget.%ld", (long)getpid());
+    static _Atomic unsigned bseq;
+    snprintf(tmp, sizeof(tmp), ".budget.%ld.%u", (long)getpid(), atomic_fetch_add(&bseq, 1));
     const int t = openat(dfd, tmp, O_RDWR | O_CREAT | O_EXCL | O_CLOEXEC, 0600);
     if (t < 0)
       return NULL;
@@ -523,7 +525,7 @@ static int is_cache_name(const char *n)
  * process holds a shared flock on every slot file it uses) removed while
  * the usage is above three quarters of the cap, down to half of it.
  * Left-over temporary files older than a minute go too. */
-static void budget_sweep(int dfd, kc_budget *bg, uint64_t cap)
+static void budget_sweep(int dfd, kc_budget *bg, uint64_t cap, const char *keep)
 {
   const int d2 = dup(dfd);
   DIR *d = d2 >= 0 ? fdopendir(d2) : NULL;
@@ -566,6 +568,8 @@ static void budget_sweep(int dfd, kc_budget *bg, uint64_t cap)
   if (used > cap / 4 * 3 && n > 0) {
     qsort(v, n, sizeof(*v), entry_cmp);
     for (size_t i = 0; i < n && used > cap / 2; i++) {
+      if (strcmp(v[i].name, keep) == 0)
+        continue; /* the one being opened */
       const int fd = openat(dfd, v[i].name, O_RDONLY | O_CLOEXEC | O_NOFOLLOW);
       if (fd < 0)
         continue;
@@ -585,7 +589,7 @@ static void budget_sweep(int dfd, kc_budget *bg, uint64_t cap)
 /* Opens `name` when it is our file: a regular file of this user, only
  * its, of the size and header of this key, and takes a shared flock on it
  * (in use: the sweep leaves it). @retval fd, -1 missing, -2 there but not
- * ours, -4 being removed (try again) */
+ * ours, -4 being removed (try again), -5 no room for its marks */
 static int open_ours(int dfd, const char *name, const kc_header *want, int64_t size)
 {
   const int fd = openat(dfd, name, O_RDWR | O_CLOEXEC | O_NOFOLLOW);
@@ -598,9 +602,17 @@ static int open_ours(int dfd, const char *name, const kc_header *want, int64_t s
     close(fd);
     return -2;
   }
-  if (flock(fd, LOCK_SH | LOCK_NB) != 0) {
+  /* A sweep may have removed it between our open and our lock: then it
+   * is no longer the folder's (and not counted): look again. */
+  if (flock(fd, LOCK_SH | LOCK_NB) != 0 || fstat(fd, &sb) != 0 || sb.st_nlink == 0) {
     close(fd);
     return -4;
+  }
+  /* the marks' pages exist (a damaged file could have holes there, which
+   * the atomics would fault on): allocated again, a no-op when they are */
+  if (fallocate(fd, 0, 0, (off_t)(KC_HEADER + want->marks_bytes)) != 0) {
+    close(fd);
+    return -5;
   }
   return fd;
 }
@@ -703,7 +715,7 @@ ys__kcache *ys__kcache_open(const ys__kstation *st, size_t n_station, const ys__
       (void)futimens(old, NULL);
       close(old);
     }
-    budget_sweep(dfd, bg, cap);
+    budget_sweep(dfd, bg, cap, name);
   }
   for (int attempt = 0; attempt < 4 && fd < 0; attempt++) {
     fd = open_ours(dfd, name, &h, size);
@@ -711,7 +723,7 @@ ys__kcache *ys__kcache_open(const ys__kstation *st, size_t n_station, const ys__
       fd = create_file(dfd, name, &h, size, 0, bg, cap);
     else if (fd == -2)
       fd = create_file(dfd, name, &h, size, 1, bg, cap);
-    if (fd == -3) {
+    if (fd == -3 || fd == -5) {
       atomic_fetch_add_explicit(&s_full, 1, memory_order_relaxed);
       break;
     }
@@ -869,8 +881,27 @@ int ys__kcache_check(ys__kcache *c, size_t table, int32_t chunk, int32_t c0, int
     return 0;
   size_t off[5], len[5];
   const int n = chunk_ranges(c, table, c0, cnt, off, len);
-  /* The writer allocated every page of the chunk before writing and
-   * marked it after: they exist, and reading them cannot fault. */
+  /* The pages this process has not looked at yet are mapped for reading
+   * first: a marked chunk's pages exist (its writer allocated them before
+   * writing), but a damaged mark could name holes, and a read fault on a
+   * hole of a full tmpfs is a SIGBUS where MADV_POPULATE_READ reports an
+   * error. Once the pages are known, privatize_all copies them, so the
+   * bytes read below stay what they are if the slot goes private. */
+  pthread_mutex_lock(&c->pg_lock);
+  int ok_pages = !atomic_load(&c->private_mode);
+  for (int r = 0; r < n && ok_pages; r++)
+    for (size_t pg = off[r] / KC_PAGE; pg <= (off[r] + len[r] - 1) / KC_PAGE && ok_pages; pg++) {
+      if (c->pstate[pg] == KP_SHARED)
+        continue;
+      if (c->pstate[pg] == KP_UNKNOWN &&
+          madvise(c->data + pg * KC_PAGE, KC_PAGE, 22 /* MADV_POPULATE_READ */) == 0)
+        c->pstate[pg] = KP_SHARED;
+      else
+        ok_pages = 0;
+    }
+  pthread_mutex_unlock(&c->pg_lock);
+  if (!ok_pages)
+    return 0;
   if (chunk_sum(c, table, chunk, cnt, off, len, n) != mark)
     return -1;
   /* ok is 0/1 at every node: anything else is not ours */
@@ -878,12 +909,6 @@ int ys__kcache_check(ys__kcache *c, size_t table, int32_t chunk, int32_t c0, int
   for (int32_t i = 0; i < cnt; i++)
     if (ok[i] > 1)
       return -1;
-  pthread_mutex_lock(&c->pg_lock);
-  for (int r = 0; r < n; r++)
-    for (size_t pg = off[r] / KC_PAGE; pg <= (off[r] + len[r] - 1) / KC_PAGE; pg++)
-      if (c->pstate[pg] == KP_UNKNOWN)
-        c->pstate[pg] = KP_SHARED;
-  pthread_mutex_unlock(&c->pg_lock);
   atomic_fetch_add_explicit(&s_read, 1, memory_order_relaxed);
   return 1;
 }
@@ -919,10 +944,16 @@ static int privatize_all(ys__kcache *c)
           memcpy(p + pg * KC_PAGE, c->data + pg * KC_PAGE, KC_PAGE);
       if (mremap(p, bytes, bytes, MREMAP_MAYMOVE | MREMAP_FIXED, c->data) == MAP_FAILED) {
         munmap(p, bytes);
+        /* a late failure can leave the range unmapped: the file mapped
+         * there again (the same bytes) */
+        const off_t at = (off_t)(KC_HEADER + c->marks_bytes);
+        (void)mmap(c->data, bytes, PROT_READ | PROT_WRITE, MAP_SHARED | MAP_FIXED, c->fd, at);
         rc = -1;
       } else {
         memset(c->pstate, KP_PRIVATE, n_pages);
         atomic_store(&c->private_mode, 1);
+        atomic_fetch_add_explicit(&s_privatized, 1, memory_order_relaxed);
+        (void)flock(c->fd, LOCK_UN); /* no longer used: the sweep may remove it */
       }
       pthread_mutex_unlock(&c->pg_lock);
     }
@@ -950,14 +981,19 @@ int ys__kcache_prepare(ys__kcache *c, size_t table, int32_t chunk, int32_t c0, i
     for (size_t pg = off[r] / KC_PAGE; pg <= (off[r] + len[r] - 1) / KC_PAGE; pg++) {
       if (c->pstate[pg] == KP_SHARED || fail)
         continue;
-      /* Allocated within the budget (a no-op where another process did:
-       * counted again, so the budget errs on the safe side). */
+      /* Allocated within the budget (a no-op where another process did;
+       * counted only when not resident on tmpfs, where residency is
+       * allocation, and always elsewhere: on the safe side). */
       const off_t foff = (off_t)(KC_HEADER + c->marks_bytes + pg * KC_PAGE);
-      if (atomic_fetch_add(&c->budget->used, KC_PAGE) + KC_PAGE <= c->cap &&
+      unsigned char vec = 0;
+      const uint64_t need =
+          c->tmpfs && mincore(c->data + pg * KC_PAGE, KC_PAGE, &vec) == 0 && (vec & 1) ? 0
+                                                                                       : KC_PAGE;
+      if (atomic_fetch_add(&c->budget->used, need) + need <= c->cap &&
           fallocate(c->fd, 0, foff, KC_PAGE) == 0) {
         c->pstate[pg] = KP_SHARED;
       } else {
-        atomic_fetch_sub(&c->budget->used, KC_PAGE);
+        atomic_fetch_sub(&c->budget->used, need);
         fail = 1;
       }
     }

@@ -220,8 +220,11 @@ static int KFN(ring_ensure_family)(const ys__kring *r)
       const double x = r->vx[k], y = r->vy[k], s2 = r->s2[k];
       const double ay = y < 0.0 ? -y : y;
       const int64_t fin = (x > 0.0) & (x < 1e300) & (ay < 1e300);
-      in &= (int64_t)(fin == 0) | ((int64_t)K_MODERATE(x, y) & (int64_t)K_INSIDE(bd, x, y) &
-                                   (int64_t)(s2 >= bd->s2_lo) & (int64_t)(s2 <= bd->s2_hi));
+      /* an element outside the tables (V_x <= 0 or not finite) still
+       * reads its skew nodes at u = pi/4: its skew must be made too */
+      const int64_t s_in = (int64_t)(s2 >= bd->s2_lo) & (int64_t)(s2 <= bd->s2_hi);
+      in &= ((int64_t)(fin == 0) & s_in) |
+            ((int64_t)K_MODERATE(x, y) & (int64_t)K_INSIDE(bd, x, y) & s_in);
     }
     if (in)
       return YS_OK;
@@ -238,8 +241,13 @@ static int KFN(ring_ensure_family)(const ys__kring *r)
   }
   for (size_t k = 0; k < r->nt; k++) {
     const double x = r->vx[k], y = r->vy[k];
-    if (!(x > 0.0 && x < 1e300 && y < 1e300 && y > -1e300))
+    if (!(x > 0.0 && x < 1e300 && y < 1e300 && y > -1e300)) {
+      /* its skew nodes' node at u = pi/4 (built when a node is made) */
+      const double s2 = r->s2[k];
+      s_lo = s2 < s_lo ? s2 : s_lo;
+      s_hi = s2 > s_hi ? s2 : s_hi;
       continue;
+    }
     const ys__kidx m0 = (ys__kidx)(km_atan2(x, y) * fm->inv_du);
     const int64_t m = m0 < m_top ? m0 : m_top;
     m_lo = m < m_lo ? m : m_lo;
@@ -258,11 +266,18 @@ static int KFN(ring_ensure_family)(const ys__kring *r)
       hy = y;
     }
   }
-  if (m_hi < 0)
-    return YS_OK;
+  if (!(s_lo <= s_hi))
+    return YS_OK; /* no element with a skew (all NaN) */
   double xi;
   const ys__kidx j_lo = ys__kskew_at(s_lo, &xi), j_hi = ys__kskew_at(s_hi, &xi);
-  const int rc = ys__kfamily_ensure(fm, (int32_t)j_lo, (int32_t)j_hi + 1, m_lo - 2, m_hi + 3);
+  /* with no element in the tables' range, only the skew nodes (and their
+   * nodes at u = pi/4, which making a node builds) */
+  const int64_t n2 = (int64_t)fm->n / 2;
+  const int rc = m_hi < 0
+                     ? ys__kfamily_ensure(fm, (int32_t)j_lo, (int32_t)j_hi + 1, n2, n2)
+                     : ys__kfamily_ensure(fm, (int32_t)j_lo, (int32_t)j_hi + 1, m_lo - 2, m_hi + 3);
+  if (m_hi < 0)
+    return rc;
   if (rc == YS_OK && bd && lx == lx) {
     bd->tab_id = fm->id;
     bd->lo_x = lx;

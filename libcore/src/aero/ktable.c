@@ -537,10 +537,13 @@ static int kt_build_at(ys__ktable *t, const ys__kernel_ops *k, const ys__kstatio
   t->lazy = z;
   /* The nodes at u = pi/4 now: elements with a non-finite or non-positive
    * V_x read them (without using them). The rest when elements need them. */
-  /* (out of memory there is not the table's failure: those chunks are
-   * tried again when read) */
-  (void)ys__ktable_ensure(t, (int64_t)n / 2 - 1, (int64_t)n / 2 + 2);
-  return YS_OK;
+  const int rc = ys__ktable_ensure(t, (int64_t)n / 2 - 1, (int64_t)n / 2 + 2);
+  if (rc != YS_OK) {
+    /* (out of memory) the table is not made: a family tries again later */
+    pthread_mutex_destroy(&z->lock);
+    t->lazy = NULL;
+  }
+  return rc;
 }
 
 int ys__ktable_build(ys__ktable *t, const ys__kernel_ops *k, const ys__kstation *st,
