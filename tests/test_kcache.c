@@ -139,7 +139,7 @@ static size_t cache_files(char names[][64], size_t max)
   size_t n = 0;
   for (struct dirent *e; (e = readdir(d)) != NULL;)
     if (strlen(e->d_name) == 35 && strcmp(e->d_name + 32, ".kt") == 0 && n < max)
-      snprintf(names[n++], 64, "%s", e->d_name);
+      memcpy(names[n++], e->d_name, 36); /* 32 hex digits, ".kt" and the NUL */
   closedir(d);
   return n;
 }

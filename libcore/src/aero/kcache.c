@@ -11,9 +11,9 @@
  * shared one) instead of a write faulting with SIGBUS; its mark, set after
  * the nodes with release order, says the pages exist. Two processes that
  * build the same chunk write the same bytes (a chunk's bits depend only on
- * what the file's key covers); a claim (an open file description lock on
- * the mark, dropped by the kernel when its holder dies) keeps them from
- * doing so. The folder's budget is a counter in a small mapped file, fully
+ * what the file's key covers); a claim (the builder's pid and the time,
+ * swapped into the mark; taken over when the pid is gone or the claim is
+ * stale) keeps them from doing so. The folder's budget is a counter in a small mapped file, fully
  * written when made (its page exists, so its atomics cannot fault). */
 #define _GNU_SOURCE
 #include <dirent.h>
@@ -24,6 +24,7 @@
 #include <link.h>
 #include <openssl/evp.h>
 #include <pthread.h>
+#include <signal.h>
 #include <stdatomic.h>
 #include <stdint.h>
 #include <stdio.h>
@@ -503,7 +504,7 @@ static kc_budget *budget_map(int dfd, int *fd_out)
 }
 
 typedef struct kc_entry {
-  char name[80];
+  char name[256]; /* a dirent's d_name */
   int64_t mtime_ns;
   uint64_t bytes;
 } kc_entry;
@@ -877,8 +878,8 @@ int ys__kcache_check(ys__kcache *c, size_t table, int32_t chunk, int32_t c0, int
     return 0;
   const uint64_t mark =
       atomic_load_explicit(&c->marks[rec_index(c, table, chunk)], memory_order_acquire);
-  if (mark == 0)
-    return 0;
+  if ((mark & 1) == 0)
+    return 0; /* 0, or another builder's claim */
   size_t off[5], len[5];
   const int n = chunk_ranges(c, table, c0, cnt, off, len);
   /* The pages this process has not looked at yet are mapped for reading
@@ -1069,29 +1070,48 @@ void ys__kcache_built(ys__kcache *c, size_t table, int32_t chunk, int32_t c0, in
   atomic_fetch_add_explicit(&s_written, 1, memory_order_relaxed);
 }
 
-static int rec_lock(ys__kcache *c, size_t table, int32_t chunk, int type)
+/* A claim is a mark that is even and not 0: the claimant's pid (times 2)
+ * and the CLOCK_MONOTONIC second it claimed at (times 2^32). A builder
+ * takes a chunk's mark from 0 to its claim, and its checksum (odd)
+ * replaces the claim when it is written. A claim whose pid is gone, or
+ * older than KC_CLAIM_S (a chunk takes tens of microseconds: its builder
+ * died with the pid reused, or is stopped), is taken over. */
+#define KC_CLAIM_S 2
+
+static uint64_t claim_word(void)
 {
-  struct flock fl;
-  memset(&fl, 0, sizeof(fl));
-  fl.l_type = (short)type;
-  fl.l_whence = SEEK_SET;
-  fl.l_start = (off_t)(KC_HEADER + rec_index(c, table, chunk) * sizeof(uint64_t));
-  fl.l_len = (off_t)sizeof(uint64_t);
-  return fcntl(c->fd, F_OFD_SETLK, &fl);
+  struct timespec ts;
+  clock_gettime(CLOCK_MONOTONIC, &ts);
+  return ((uint64_t)(uint32_t)ts.tv_sec << 32) |
+         ((uint64_t)((uint32_t)getpid() & 0x7fffffffu) << 1);
 }
 
-int ys__kcache_claim(ys__kcache *c, size_t table, int32_t chunk, int wait)
+static int claim_stale(uint64_t m, uint64_t now)
+{
+  const uint32_t t = (uint32_t)(m >> 32), t_now = (uint32_t)(now >> 32);
+  const pid_t pid = (pid_t)((m >> 1) & 0x7fffffffu);
+  return (uint32_t)(t_now - t) > KC_CLAIM_S || (kill(pid, 0) != 0 && errno == ESRCH);
+}
+
+int ys__kcache_claim(ys__kcache *c, size_t table, int32_t chunk, int wait, uint64_t *token)
 {
   if (!c || table >= c->n_tables || chunk < 0 || chunk >= KC_CHUNKS ||
       atomic_load(&c->private_mode))
     return -1;
-  /* polled, not F_OFD_SETLKW: a builder that is stopped (not dead) must not
-   * stop us; a chunk takes tens of microseconds to build */
-  for (int i = 0; i < (wait ? 20000 : 1); i++) {
-    if (rec_lock(c, table, chunk, F_WRLCK) == 0)
-      return 1;
-    if (errno != EAGAIN && errno != EACCES && errno != EINTR)
-      return -1; /* no locks here: build without one */
+  _Atomic uint64_t *mk = &c->marks[rec_index(c, table, chunk)];
+  /* polled: a chunk takes tens of microseconds to build */
+  for (int i = 0; i < 200000; i++) {
+    uint64_t m = atomic_load_explicit(mk, memory_order_acquire);
+    if (m & 1)
+      return 2; /* written meanwhile (or damaged): look again */
+    const uint64_t mine = claim_word();
+    if (m == 0 || claim_stale(m, mine)) {
+      if (atomic_compare_exchange_strong(mk, &m, mine)) {
+        *token = mine;
+        return 1;
+      }
+      continue; /* it changed: look again */
+    }
     if (!wait) {
       atomic_fetch_add_explicit(&s_deferred, 1, memory_order_relaxed);
       return 0;
@@ -1102,8 +1122,9 @@ int ys__kcache_claim(ys__kcache *c, size_t table, int32_t chunk, int wait)
   return -1;
 }
 
-void ys__kcache_release(ys__kcache *c, size_t table, int32_t chunk)
+void ys__kcache_release(ys__kcache *c, size_t table, int32_t chunk, uint64_t token)
 {
-  if (c)
-    (void)rec_lock(c, table, chunk, F_UNLCK);
+  /* back to 0 unless the chunk's checksum replaced the claim */
+  if (c && table < c->n_tables && chunk >= 0 && chunk < KC_CHUNKS)
+    atomic_compare_exchange_strong(&c->marks[rec_index(c, table, chunk)], &token, 0);
 }

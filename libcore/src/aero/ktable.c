@@ -392,16 +392,19 @@ static int kt_fill_chunk(const ys__ktable *t, ys__ktable_lazy *z, int32_t c, int
   int got = ys__kcache_check(z->cache, tb, c, c0, cnt);
   if (got == 1)
     return 1;
-  /* Not there, or failing its check (maybe torn: being written now): take
-   * the claim, waiting when another process holds it, and look again. */
-  const int claim = ys__kcache_claim(z->cache, tb, c, wait || got < 0);
+  /* Not there, or failing its check: take the claim (waiting when another
+   * process holds it, in the second pass) and look again. */
+  uint64_t token = 0;
+  const int claim = got < 0 ? -1 : ys__kcache_claim(z->cache, tb, c, wait, &token);
   if (claim == 0)
     return 0;
-  got = ys__kcache_check(z->cache, tb, c, c0, cnt);
-  if (got == 1) {
-    if (claim == 1)
-      ys__kcache_release(z->cache, tb, c);
-    return 1;
+  if (claim >= 1) {
+    got = ys__kcache_check(z->cache, tb, c, c0, cnt);
+    if (got == 1) {
+      if (claim == 1)
+        ys__kcache_release(z->cache, tb, c, token);
+      return 1;
+    }
   }
   if (got < 0)
     ys__kcache_count_rejected(); /* damaged: built again over it */
@@ -412,7 +415,7 @@ static int kt_fill_chunk(const ys__ktable *t, ys__ktable_lazy *z, int32_t c, int
     ys__kcache_built(z->cache, tb, c, c0, cnt, shared);
   }
   if (claim == 1)
-    ys__kcache_release(z->cache, tb, c);
+    ys__kcache_release(z->cache, tb, c, token);
   return shared >= 0 ? 1 : -1;
 }
 

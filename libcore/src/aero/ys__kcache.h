@@ -53,14 +53,18 @@ void ys__kcache_prepare_range(ys__kcache *c, size_t table, int32_t c_first, int3
  * when 1, marks it (its checksum, with release order). */
 void ys__kcache_built(ys__kcache *c, size_t table, int32_t chunk, int32_t c0, int32_t cnt,
                       int shared);
-/* Claims the chunk for building it: a lock on its mark (an open file
- * description lock, which the kernel drops when the process dies), so that
- * another process of the host needing it builds something else meanwhile.
- * `wait`: waits up to about 2 s for another process's claim to go (then
- * builds without one). @retval 1 claimed (ys__kcache_release), 0 another
- * process holds it (only without wait), -1 no claim (build anyway) */
-int ys__kcache_claim(ys__kcache *c, size_t table, int32_t chunk, int wait);
-void ys__kcache_release(ys__kcache *c, size_t table, int32_t chunk);
+/* Claims the chunk for building it: its mark from 0 to this process's
+ * claim (pid and time, by compare-and-swap: no system call), so that
+ * another process of the host needing it builds something else meanwhile;
+ * a claim whose process is gone, or older than 2 s, is taken over.
+ * `wait`: waits for another process's claim to go (up to about 4 s, then
+ * builds without one). @retval 1 claimed (ys__kcache_release with
+ * *token), 2 the chunk was written meanwhile (or its mark is damaged):
+ * check it again, 0 another process holds it (only without wait), -1 no
+ * claim (build anyway) */
+int ys__kcache_claim(ys__kcache *c, size_t table, int32_t chunk, int wait, uint64_t *token);
+/* Gives the claim back unless the chunk's mark replaced it. */
+void ys__kcache_release(ys__kcache *c, size_t table, int32_t chunk, uint64_t token);
 /* Counts a chunk that failed its check (ys_table_cache_stats.rejected). */
 void ys__kcache_count_rejected(void);
 /* Counts a chunk built in this process (ys_table_cache_stats.built). */
