@@ -114,16 +114,12 @@ if [ $journal_only -eq 1 ]; then
   exit 0
 fi
 
-# ---- the wind-speed axis: region-2 solves kept across wind speeds ----
-# 36 profiles x 12 wind speeds (regions 1.5 to 3 of the built-in turbine)
-# x 61 yaws x 10 gains = 263,520 points, default model, on 2 workers: items
-# of one profile at every wind speed, the region-2 points solved once (at the
-# canonical 8 m/s) and scaled, against every wind speed solved anew. The
-# tables must be identical.
-if [ $winds_only -eq 1 ]; then
-  echo "== the wind-speed axis: 6 shear x 6 veer x 12 wind speeds x 61 yaws x 10 gains (263,520 points), default model, yawsweep run on $jobs workers"
-  cat >"$work/winds.yaml" <<YAML
-name: winds
+# ---- the 5-axis table of the --winds and --tables sections ----
+# five_axis_job FILE NAME: 6 shear x 6 veer x 12 wind speeds (regions 1.5 to
+# 3 of the built-in turbine) x 61 yaws x 10 gains = 263,520 points.
+five_axis_job() {
+  cat >"$1" <<YAML
+name: $2
 turbine: builtin
 grid:
   shear: "0:0.3:0.06"
@@ -132,78 +128,69 @@ grid:
   yaw_deg: "-30:30:1"
   gain: "0.775:1.225:0.05"
 YAML
-  for rep in 1 2; do
-    for mode in reuse anew; do
-      opt=""
-      [ $mode = anew ] && opt="--no-speed-reuse"
-      start=$(date +%s.%N)
-      (cd "$work" && "$ys" run "$work/winds.yaml" --workers "$jobs" --no-progress $opt \
-        --output "$work/winds_$mode.nc" >"$work/winds_${mode}_$rep.log" 2>&1)
-      end=$(date +%s.%N)
-      wall=$(echo "$end - $start" | bc)
-      echo "$mode $rep $wall" >>"$work/winds.txt"
-      printf '%-5s (run %d): wall %.1f s (the whole command); %s\n' "$mode" "$rep" "$wall" \
-        "$(summary "$work/winds_${mode}_$rep.log")"
-    done
-  done
-  /usr/bin/python3 - "$work/winds_reuse.nc" "$work/winds_anew.nc" <<'PY'
-import sys, netCDF4
+}
+# timed_run NAME MODE REP OPTIONS...: `yawsweep run` of $work/NAME.yaml on
+# $jobs workers into $work/NAME_MODE.nc; its wall time into $work/NAME.txt
+timed_run() {
+  _name=$1 _mode=$2 _rep=$3
+  shift 3
+  _start=$(date +%s.%N)
+  (cd "$work" && "$ys" run "$work/$_name.yaml" --workers "$jobs" --no-progress "$@" \
+    --output "$work/${_name}_$_mode.nc" >"$work/${_name}_${_mode}_$_rep.log" 2>&1)
+  _wall=$(echo "$(date +%s.%N) - $_start" | bc)
+  echo "$_mode $_rep $_wall" >>"$work/$_name.txt"
+  printf '%-5s (run %d): wall %.1f s (the whole command); %s\n' "$_mode" "$_rep" "$_wall" \
+    "$(summary "$work/${_name}_${_mode}_$_rep.log")"
+}
+# same_tables A B: every variable of the two NetCDF tables bit for bit equal
+same_tables() {
+  /usr/bin/python3 - "$1" "$2" <<'PY'
+import os, sys, netCDF4
 a, b = netCDF4.Dataset(sys.argv[1]), netCDF4.Dataset(sys.argv[2])
 for name, v in a.variables.items():
-    x, y = v[:], b.variables[name][:]
-    if x.tobytes() != y.tobytes():
-        sys.exit("the tables differ in %s" % name)
-print("the two tables: identical (%d variables)" % len(a.variables))
+    if v[:].tobytes() != b.variables[name][:].tobytes():
+        sys.exit("%s and %s differ in %s" % (sys.argv[1], sys.argv[2], name))
+print("%s and %s: identical (%d variables)" % (os.path.basename(sys.argv[1]),
+                                               os.path.basename(sys.argv[2]), len(a.variables)))
 PY
+}
+
+# ---- the wind-speed axis: region-2 solves kept across wind speeds ----
+# The 5-axis table, default model, on 2 workers: items of one profile at
+# every wind speed, the region-2 points solved once (at the canonical 8 m/s)
+# and scaled, against every wind speed solved anew. The tables must be
+# identical.
+if [ $winds_only -eq 1 ]; then
+  echo "== the wind-speed axis: 6 shear x 6 veer x 12 wind speeds x 61 yaws x 10 gains (263,520 points), default model, yawsweep run on $jobs workers"
+  five_axis_job "$work/winds.yaml" winds
+  for rep in 1 2; do
+    timed_run winds reuse $rep
+    timed_run winds anew $rep --no-speed-reuse
+  done
+  same_tables "$work/winds_reuse.nc" "$work/winds_anew.nc"
   awk '{ w[$1] += $3; n[$1]++ } END { printf "kept across wind speeds against solved anew: %.2fx faster (mean wall of %d runs each)\n", (w["anew"] / n["anew"]) / (w["reuse"] / n["reuse"]), n["reuse"] }' "$work/winds.txt"
   exit 0
 fi
 # ---- the root tables shared by a host's workers ----
-# The wind-speed section's 5-axis table (263,520 points, regions 1.5 to 3,
-# dozens of pitch nodes), default model, yawsweep run on 2 workers: each
-# worker building its own root tables, both sharing a fresh cache folder,
-# and again on the folder the cold run filled. The tables must be identical.
+# The same 5-axis table (dozens of pitch nodes), default model, yawsweep run
+# on 2 workers: each worker building its own root tables, both sharing a
+# fresh cache folder, and again on the folder the cold run filled. The
+# tables must be identical.
 if [ $tables_only -eq 1 ]; then
   echo "== root tables shared by the workers: 6 shear x 6 veer x 12 wind speeds x 61 yaws x 10 gains (263,520 points), default model, yawsweep run on $jobs workers"
-  cat >"$work/tables.yaml" <<YAML
-name: tables
-turbine: builtin
-grid:
-  shear: "0:0.3:0.06"
-  veer_deg: "0:25:5"
-  wind_speed: [4, 5, 6, 7, 8, 9, 10, 11, 12, 14, 17, 20]
-  yaw_deg: "-30:30:1"
-  gain: "0.775:1.225:0.05"
-YAML
+  five_axis_job "$work/tables.yaml" tables
   # in /dev/shm as by default (host memory), a folder of the benchmark's own
   tcache=$(mktemp -d /dev/shm/yawsweep-bench-XXXXXX)
   trap 'rm -rf "$work" "$tcache"' EXIT INT TERM
   for rep in 1 2; do
     rm -rf "$tcache"
-    for mode in own cold warm; do
-      opt="--table-cache $tcache"
-      [ $mode = own ] && opt="--no-table-cache"
-      start=$(date +%s.%N)
-      (cd "$work" && "$ys" run "$work/tables.yaml" --workers "$jobs" --no-progress $opt \
-        --output "$work/tables_$mode.nc" >"$work/tables_${mode}_$rep.log" 2>&1)
-      end=$(date +%s.%N)
-      wall=$(echo "$end - $start" | bc)
-      echo "$mode $rep $wall" >>"$work/tables.txt"
-      printf '%-4s (run %d): wall %.1f s (the whole command); %s\n' "$mode" "$rep" "$wall" \
-        "$(summary "$work/tables_${mode}_$rep.log")"
-    done
+    timed_run tables own $rep --no-table-cache
+    timed_run tables cold $rep --table-cache "$tcache"
+    timed_run tables warm $rep --table-cache "$tcache"
     echo "the cache folder after run $rep: $(du -sm "$tcache" | cut -f1) MB in $(ls "$tcache" | grep -c '\.kt$') slot files"
   done
-  for m in cold warm; do
-    /usr/bin/python3 - "$work/tables_own.nc" "$work/tables_$m.nc" <<'PY'
-import sys, netCDF4
-a, b = netCDF4.Dataset(sys.argv[1]), netCDF4.Dataset(sys.argv[2])
-for name, v in a.variables.items():
-    if v[:].tobytes() != b.variables[name][:].tobytes():
-        sys.exit("the tables differ in %s" % name)
-print("%s against own: identical (%d variables)" % (sys.argv[2].split("_")[-1], len(a.variables)))
-PY
-  done
+  same_tables "$work/tables_own.nc" "$work/tables_cold.nc"
+  same_tables "$work/tables_own.nc" "$work/tables_warm.nc"
   awk '{ w[$1] += $3; n[$1]++ } END { printf "a cold shared folder against each worker its own: %.2fx faster; a warm folder: %.2fx (mean wall of %d runs each)\n", (w["own"] / n["own"]) / (w["cold"] / n["cold"]), (w["own"] / n["own"]) / (w["warm"] / n["warm"]), n["own"] }' "$work/tables.txt"
   exit 0
 fi

@@ -186,22 +186,47 @@ static void each_extent(void (*fn)(int fd, off_t at, off_t len, void *arg), void
 
 /* ---- the cases ---- */
 
+/* A case's job, its cells without the cache (ref, and got for the case's
+ * own), and what that reference sweep did (*off). */
+typedef struct kc_case {
+  ys_job job;
+  size_t n;
+  ys_cell *ref, *got;
+} kc_case;
+
+static void reference(kc_case *k, const char *momentum, ys_table_cache_stats *off)
+{
+  k->job = job_of(momentum);
+  k->n = n_cells(&k->job);
+  k->ref = calloc(k->n, sizeof(ys_cell));
+  k->got = calloc(k->n, sizeof(ys_cell));
+  assert_non_null(k->ref);
+  assert_non_null(k->got);
+  ys_table_cache_use(NULL, 0, NULL, 0);
+  sweep(&k->job, k->ref, off);
+}
+
+static void case_free(kc_case *k)
+{
+  free(k->ref);
+  free(k->got);
+  ys_job_free(&k->job);
+}
+
 static void check_modes(const char *momentum)
 {
-  ys_job job = job_of(momentum);
-  const size_t n = n_cells(&job);
-  ys_cell *ref = calloc(n, sizeof(ys_cell)), *got = calloc(n, sizeof(ys_cell));
-  assert_non_null(ref);
-  assert_non_null(got);
+  kc_case k;
   ys_table_cache_stats s;
-  ys_table_cache_use(NULL, 0, NULL, 0);
-  sweep(&job, ref, &s);
+  reference(&k, momentum, &s);
+  ys_job *job = &k.job;
+  const size_t n = k.n;
+  ys_cell *ref = k.ref, *got = k.got;
   show("off", &s);
   assert_true(s.built > 0);
   assert_int_equal(s.files + s.read + s.written, 0);
 
   use_cache(0);
-  sweep(&job, got, &s);
+  sweep(job, got, &s);
   show("cold", &s);
   assert_memory_equal(got, ref, n * sizeof(ys_cell));
   assert_true(s.files > 0);
@@ -210,15 +235,13 @@ static void check_modes(const char *momentum)
   const uint64_t built_cold = s.built;
 
   memset(got, 0x5a, n * sizeof(ys_cell));
-  sweep(&job, got, &s);
+  sweep(job, got, &s);
   show("warm", &s);
   assert_memory_equal(got, ref, n * sizeof(ys_cell));
   assert_int_equal(s.built, 0); /* everything read */
   assert_int_equal(s.read, built_cold);
   assert_int_equal(s.rejected + s.replaced, 0);
-  free(ref);
-  free(got);
-  ys_job_free(&job);
+  case_free(&k);
 }
 
 static void modes_unified(void **state)
@@ -283,16 +306,14 @@ static void each_file(void (*fn)(int fd, off_t at, off_t len, void *arg), void *
 static void damaged_records(void **state)
 {
   (void)state;
-  ys_job job = job_of("unified");
-  const size_t n = n_cells(&job);
-  ys_cell *ref = calloc(n, sizeof(ys_cell)), *got = calloc(n, sizeof(ys_cell));
-  assert_non_null(ref);
-  assert_non_null(got);
+  kc_case k;
   ys_table_cache_stats s;
-  ys_table_cache_use(NULL, 0, NULL, 0);
-  sweep(&job, ref, &s);
+  reference(&k, "unified", &s);
+  ys_job *job = &k.job;
+  const size_t n = k.n;
+  ys_cell *ref = k.ref, *got = k.got;
   use_cache(0);
-  sweep(&job, got, &s);
+  sweep(job, got, &s);
   const uint64_t built = s.built;
   assert_memory_equal(got, ref, n * sizeof(ys_cell));
 
@@ -300,7 +321,7 @@ static void damaged_records(void **state)
   each_extent(flip, &flipped);
   printf("    %zu bytes flipped\n", flipped);
   memset(got, 0x5a, n * sizeof(ys_cell));
-  sweep(&job, got, &s);
+  sweep(job, got, &s);
   show("corrupted", &s);
   assert_memory_equal(got, ref, n * sizeof(ys_cell));
   assert_true(s.rejected > 0);
@@ -314,7 +335,7 @@ static void damaged_records(void **state)
   /* A writer that died before marking its records: read as missing. */
   each_file(unmark_file, NULL);
   memset(got, 0x5a, n * sizeof(ys_cell));
-  sweep(&job, got, &s);
+  sweep(job, got, &s);
   show("unmarked", &s);
   assert_memory_equal(got, ref, n * sizeof(ys_cell));
   assert_int_equal(s.read, 0);
@@ -322,27 +343,23 @@ static void damaged_records(void **state)
   assert_int_equal(s.built, built);
   assert_int_equal(s.written, built);
   /* and written again: the next run reads everything */
-  sweep(&job, got, &s);
+  sweep(job, got, &s);
   assert_memory_equal(got, ref, n * sizeof(ys_cell));
   assert_int_equal(s.read, built);
-  free(ref);
-  free(got);
-  ys_job_free(&job);
+  case_free(&k);
 }
 
 static void foreign_files(void **state)
 {
   (void)state;
-  ys_job job = job_of("normal");
-  const size_t n = n_cells(&job);
-  ys_cell *ref = calloc(n, sizeof(ys_cell)), *got = calloc(n, sizeof(ys_cell));
-  assert_non_null(ref);
-  assert_non_null(got);
+  kc_case k;
   ys_table_cache_stats s;
-  ys_table_cache_use(NULL, 0, NULL, 0);
-  sweep(&job, ref, &s);
+  reference(&k, "normal", &s);
+  ys_job *job = &k.job;
+  const size_t n = k.n;
+  ys_cell *ref = k.ref, *got = k.got;
   use_cache(0);
-  sweep(&job, got, &s);
+  sweep(job, got, &s);
   const uint64_t files = s.files, built = s.built;
   char names[512][64];
   const size_t nf = cache_files(names, 512);
@@ -366,7 +383,7 @@ static void foreign_files(void **state)
   assert_int_equal(stat(target, &before), 0);
 
   memset(got, 0x5a, n * sizeof(ys_cell));
-  sweep(&job, got, &s);
+  sweep(job, got, &s);
   show("foreign", &s);
   assert_memory_equal(got, ref, n * sizeof(ys_cell));
   assert_int_equal(s.replaced, 3);
@@ -379,9 +396,7 @@ static void foreign_files(void **state)
   assert_int_equal(after.st_mtim.tv_nsec, before.st_mtim.tv_nsec);
   assert_int_equal(lstat(path, &link_st), 0);
   assert_true(S_ISREG(link_st.st_mode)); /* the link replaced, not followed */
-  free(ref);
-  free(got);
-  ys_job_free(&job);
+  case_free(&k);
 }
 
 /* Processes building the same slots at once, one killed part way: every
@@ -389,14 +404,12 @@ static void foreign_files(void **state)
 static void concurrent_builders(void **state)
 {
   (void)state;
-  ys_job job = job_of("unified");
-  const size_t n = n_cells(&job);
-  ys_cell *ref = calloc(n, sizeof(ys_cell)), *got = calloc(n, sizeof(ys_cell));
-  assert_non_null(ref);
-  assert_non_null(got);
+  kc_case k;
   ys_table_cache_stats s;
-  ys_table_cache_use(NULL, 0, NULL, 0);
-  sweep(&job, ref, &s);
+  reference(&k, "unified", &s);
+  ys_job *job = &k.job;
+  const size_t n = k.n;
+  ys_cell *ref = k.ref, *got = k.got;
   const uint64_t built = s.built;
   use_cache(0);
   pid_t pid[3];
@@ -405,7 +418,7 @@ static void concurrent_builders(void **state)
     assert_true(pid[k] >= 0);
     if (pid[k] == 0) {
       ys_table_cache_stats cs;
-      sweep(&job, got, &cs);
+      sweep(job, got, &cs);
       char name[32];
       snprintf(name, sizeof(name), "cells%d", k);
       FILE *f = fopen(name, "wb");
@@ -444,30 +457,26 @@ static void concurrent_builders(void **state)
    * the two that finished built at most what one alone builds, plus 5 % */
   assert_true(built_by_two <= built + built / 20);
   memset(got, 0x5a, n * sizeof(ys_cell));
-  sweep(&job, got, &s);
+  sweep(job, got, &s);
   show("after the builders", &s);
   assert_memory_equal(got, ref, n * sizeof(ys_cell));
   assert_int_equal(s.read, built);
   assert_int_equal(s.rejected, 0);
-  free(ref);
-  free(got);
-  ys_job_free(&job);
+  case_free(&k);
 }
 
 static void check_budget(void)
 {
-  ys_job job = job_of("normal");
-  const size_t n = n_cells(&job);
-  ys_cell *ref = calloc(n, sizeof(ys_cell)), *got = calloc(n, sizeof(ys_cell));
-  assert_non_null(ref);
-  assert_non_null(got);
+  kc_case k;
   ys_table_cache_stats s;
-  ys_table_cache_use(NULL, 0, NULL, 0);
-  sweep(&job, ref, &s);
+  reference(&k, "normal", &s);
+  ys_job *job = &k.job;
+  const size_t n = k.n;
+  ys_cell *ref = k.ref, *got = k.got;
   const uint64_t built = s.built;
   const uint64_t cap = 64 * 1024;
   use_cache(cap);
-  sweep(&job, got, &s);
+  sweep(job, got, &s);
   show("64 KiB budget", &s);
   assert_memory_equal(got, ref, n * sizeof(ys_cell));
   /* what does not fit is built in private pages (or without the cache, a
@@ -486,18 +495,16 @@ static void check_budget(void)
   /* A larger budget: the job's files fit; a smaller one then evicts the
    * least recently used files when the next slot is opened. */
   use_cache(64ull << 20);
-  sweep(&job, got, &s);
+  sweep(job, got, &s);
   assert_memory_equal(got, ref, n * sizeof(ys_cell));
   const uint64_t big = cache_usage();
   use_cache(big / 2);
-  sweep(&job, got, &s);
+  sweep(job, got, &s);
   show("half the budget", &s);
   assert_memory_equal(got, ref, n * sizeof(ys_cell));
   assert_true(s.evicted > 0);
   assert_true(cache_usage() <= big / 2);
-  free(ref);
-  free(got);
-  ys_job_free(&job);
+  case_free(&k);
 }
 
 static void budget(void **state)
@@ -528,17 +535,15 @@ static void budget_tmpfs(void **state)
 static void budget_family(void **state)
 {
   (void)state;
-  ys_job job = job_of("unified");
-  const size_t n = n_cells(&job);
-  ys_cell *ref = calloc(n, sizeof(ys_cell)), *got = calloc(n, sizeof(ys_cell));
-  assert_non_null(ref);
-  assert_non_null(got);
+  kc_case k;
   ys_table_cache_stats s;
-  ys_table_cache_use(NULL, 0, NULL, 0);
-  sweep(&job, ref, &s);
+  reference(&k, "unified", &s);
+  ys_job *job = &k.job;
+  const size_t n = k.n;
+  ys_cell *ref = k.ref, *got = k.got;
   const uint64_t built = s.built;
   use_cache(3u << 20); /* two files' marks and a few of their pages */
-  sweep(&job, got, &s);
+  sweep(job, got, &s);
   show("3 MiB budget, families", &s);
   assert_memory_equal(got, ref, n * sizeof(ys_cell));
   assert_true(s.full > 0);
@@ -546,9 +551,7 @@ static void budget_family(void **state)
   assert_true(s.written > 0 && s.written < built);
   assert_int_equal(s.built, built);
   assert_true(cache_usage() <= (3u << 20) + (3u << 17));
-  free(ref);
-  free(got);
-  ys_job_free(&job);
+  case_free(&k);
 }
 
 static int write_file(const char *path, const char *text)
@@ -567,14 +570,12 @@ static int write_file(const char *path, const char *text)
 static void full_file_system(void **state)
 {
   (void)state;
-  ys_job job = job_of("unified");
-  const size_t n = n_cells(&job);
-  ys_cell *ref = calloc(n, sizeof(ys_cell)), *got = calloc(n, sizeof(ys_cell));
-  assert_non_null(ref);
-  assert_non_null(got);
+  kc_case k;
   ys_table_cache_stats s;
-  ys_table_cache_use(NULL, 0, NULL, 0);
-  sweep(&job, ref, &s);
+  reference(&k, "unified", &s);
+  ys_job *job = &k.job;
+  const size_t n = k.n;
+  ys_cell *ref = k.ref, *got = k.got;
   char mnt[256];
   snprintf(mnt, sizeof(mnt), "%s/small", g_dir);
   assert_int_equal(mkdir(mnt, 0700), 0);
@@ -604,7 +605,7 @@ static void full_file_system(void **state)
     if (ys_table_cache_use(dir, (uint64_t)1 << 40, why, sizeof(why)) != YS_OK)
       _exit(4);
     ys_table_cache_stats cs;
-    sweep(&job, got, &cs);
+    sweep(job, got, &cs);
     printf("    in 4 MiB: built %llu, written %llu, full %llu, slots private %llu, refused %llu\n",
            (unsigned long long)cs.built, (unsigned long long)cs.written,
            (unsigned long long)cs.full, (unsigned long long)cs.privatized,
@@ -627,9 +628,7 @@ static void full_file_system(void **state)
                "never filled)",
                WEXITSTATUS(st));
   }
-  free(ref);
-  free(got);
-  ys_job_free(&job);
+  case_free(&k);
 }
 
 /* A file in use (a rotor of this process holds its slot) is never evicted;
@@ -735,30 +734,26 @@ static void across_kernels(void **state)
     return;
   }
   const char *was = ys_kernel_name();
-  ys_job job = job_of("unified");
-  const size_t n = n_cells(&job);
-  ys_cell *ref = calloc(n, sizeof(ys_cell)), *got = calloc(n, sizeof(ys_cell));
-  assert_non_null(ref);
-  assert_non_null(got);
-  ys_table_cache_stats s;
-  ys_table_cache_use(NULL, 0, NULL, 0);
   assert_int_equal(ys_kernel_use(wide), YS_OK);
-  sweep(&job, ref, &s);
+  kc_case k;
+  ys_table_cache_stats s;
+  reference(&k, "unified", &s);
+  ys_job *job = &k.job;
+  const size_t n = k.n;
+  ys_cell *ref = k.ref, *got = k.got;
   use_cache(0);
   assert_int_equal(ys_kernel_use("generic"), YS_OK);
-  sweep(&job, got, &s);
+  sweep(job, got, &s);
   assert_memory_equal(got, ref, n * sizeof(ys_cell));
   assert_int_equal(ys_kernel_use(wide), YS_OK);
   memset(got, 0x5a, n * sizeof(ys_cell));
-  sweep(&job, got, &s);
+  sweep(job, got, &s);
   show("generic's, read by wide", &s);
   assert_true(s.read > 0);
   assert_int_equal(s.built, 0);
   assert_memory_equal(got, ref, n * sizeof(ys_cell));
   assert_int_equal(ys_kernel_use(was), YS_OK);
-  free(ref);
-  free(got);
-  ys_job_free(&job);
+  case_free(&k);
 }
 
 int main(int argc, char **argv)

@@ -289,8 +289,30 @@ static int umm_digest(int mom, unsigned char out[32])
   return rc;
 }
 
+/* The SHA-256 of the stations' polar lookup tables (the same at every
+ * pitch: once per rotor, not per slot). @retval 0, -1 */
+static int polars_digest(const ys__kstation *st, size_t n_st, unsigned char out[32])
+{
+  EVP_MD_CTX *ctx = EVP_MD_CTX_new();
+  int ok = ctx && EVP_DigestInit_ex(ctx, EVP_sha256(), NULL);
+  for (size_t j = 0; j < n_st && ok; j++) {
+    const ys__kpolar *p = st[j].pol;
+    const int32_t ints[3] = {p->n, p->n_bins, p->scan};
+    const double lims[3] = {p->a0, p->a1, p->inv_h};
+    const size_t nb = (size_t)p->n_bins + 1;
+    ok = p->split && p->coef && EVP_DigestUpdate(ctx, ints, sizeof(ints)) &&
+         EVP_DigestUpdate(ctx, lims, sizeof(lims)) &&
+         EVP_DigestUpdate(ctx, p->split, nb * sizeof(double)) &&
+         EVP_DigestUpdate(ctx, p->coef, 8 * nb * sizeof(double));
+  }
+  unsigned int len = 0;
+  ok = ok && EVP_DigestFinal_ex(ctx, out, &len) && len == 32;
+  EVP_MD_CTX_free(ctx);
+  return ok ? 0 : -1;
+}
+
 static int make_key(const ys__kstation *st, size_t n_st, const ys__kcfg *cfg, int family,
-                    unsigned char digest[32])
+                    const unsigned char polars[32], unsigned char digest[32])
 {
   kc_buf b = {0};
   kb_put(&b, KC_MAGIC, sizeof(KC_MAGIC));
@@ -328,26 +350,12 @@ static int make_key(const ys__kstation *st, size_t n_st, const ys__kcfg *cfg, in
   kb_u64(&b, (uint64_t)cfg->momentum);
   kb_u64(&b, (uint64_t)n_st);
   for (size_t j = 0; j < n_st; j++) {
-    const ys__kstation *s = &st[j];
-    const ys__kpolar *p = s->pol;
-    kb_f64(&b, s->psi);
-    kb_f64(&b, s->sigma);
-    kb_f64(&b, s->f_tip);
-    kb_f64(&b, s->f_hub);
-    kb_u64(&b, (uint64_t)p->n);
-    kb_u64(&b, (uint64_t)p->n_bins);
-    kb_u64(&b, (uint64_t)p->scan);
-    kb_f64(&b, p->a0);
-    kb_f64(&b, p->a1);
-    kb_f64(&b, p->inv_h);
-    const size_t nb = (size_t)p->n_bins + 1;
-    if (p->split == NULL || p->coef == NULL) {
-      b.bad = 1;
-      break;
-    }
-    kb_put(&b, p->split, nb * sizeof(double));
-    kb_put(&b, p->coef, 8 * nb * sizeof(double));
+    kb_f64(&b, st[j].psi);
+    kb_f64(&b, st[j].sigma);
+    kb_f64(&b, st[j].f_tip);
+    kb_f64(&b, st[j].f_hub);
   }
+  kb_put(&b, polars, 32);
   unsigned int len = 0;
   const int ok = !b.bad && EVP_Digest(b.p, b.n, digest, &len, EVP_sha256(), NULL) && len == 32;
   free(b.p);
@@ -672,7 +680,7 @@ static int create_file(int dfd, const char *name, const kc_header *h, int64_t si
 }
 
 ys__kcache *ys__kcache_open(const ys__kstation *st, size_t n_station, const ys__kcfg *cfg,
-                            int family)
+                            int family, ys__kpolar_key *polars)
 {
   pthread_mutex_lock(&g_lock);
   const int on = g_on;
@@ -688,7 +696,9 @@ ys__kcache *ys__kcache_open(const ys__kstation *st, size_t n_station, const ys__
   ys__kcache *c = NULL;
   int bfd = -1, fd = -1, locked = 0;
   kc_budget *bg = NULL;
-  if (dfd < 0 || make_key(st, n_station, cfg, family, dg) != 0 ||
+  if (dfd >= 0 && polars->state == 0)
+    polars->state = polars_digest(st, n_station, polars->d) == 0 ? 1 : -1;
+  if (dfd < 0 || polars->state != 1 || make_key(st, n_station, cfg, family, polars->d, dg) != 0 ||
       (bg = budget_map(dfd, &bfd)) == NULL)
     goto refused;
   kc_header h;
@@ -866,9 +876,8 @@ static int valid(const ys__kcache *c, size_t table, int32_t chunk, int32_t cnt)
          cnt <= YS__KCHUNK && (int64_t)chunk * YS__KCHUNK + cnt <= KC_NN;
 }
 
-static size_t rec_index(const ys__kcache *c, size_t table, int32_t chunk)
+static size_t rec_index(size_t table, int32_t chunk)
 {
-  (void)c;
   return table * (size_t)KC_CHUNKS + (size_t)chunk;
 }
 
@@ -877,7 +886,7 @@ int ys__kcache_check(ys__kcache *c, size_t table, int32_t chunk, int32_t c0, int
   if (!valid(c, table, chunk, cnt) || atomic_load(&c->private_mode))
     return 0;
   const uint64_t mark =
-      atomic_load_explicit(&c->marks[rec_index(c, table, chunk)], memory_order_acquire);
+      atomic_load_explicit(&c->marks[rec_index(table, chunk)], memory_order_acquire);
   if ((mark & 1) == 0)
     return 0; /* 0, or another builder's claim */
   size_t off[5], len[5];
@@ -1065,7 +1074,7 @@ void ys__kcache_built(ys__kcache *c, size_t table, int32_t chunk, int32_t c0, in
   size_t off[5], len[5];
   const int n = chunk_ranges(c, table, c0, cnt, off, len);
   const uint64_t sum = chunk_sum(c, table, chunk, cnt, off, len, n);
-  atomic_store_explicit(&c->marks[rec_index(c, table, chunk)], sum, memory_order_release);
+  atomic_store_explicit(&c->marks[rec_index(table, chunk)], sum, memory_order_release);
   pthread_rwlock_unlock(&c->build_lock);
   atomic_fetch_add_explicit(&s_written, 1, memory_order_relaxed);
 }
@@ -1098,7 +1107,7 @@ int ys__kcache_claim(ys__kcache *c, size_t table, int32_t chunk, int wait, uint6
   if (!c || table >= c->n_tables || chunk < 0 || chunk >= KC_CHUNKS ||
       atomic_load(&c->private_mode))
     return -1;
-  _Atomic uint64_t *mk = &c->marks[rec_index(c, table, chunk)];
+  _Atomic uint64_t *mk = &c->marks[rec_index(table, chunk)];
   /* polled: a chunk takes tens of microseconds to build */
   for (int i = 0; i < 200000; i++) {
     uint64_t m = atomic_load_explicit(mk, memory_order_acquire);
@@ -1126,5 +1135,5 @@ void ys__kcache_release(ys__kcache *c, size_t table, int32_t chunk, uint64_t tok
 {
   /* back to 0 unless the chunk's checksum replaced the claim */
   if (c && table < c->n_tables && chunk >= 0 && chunk < KC_CHUNKS)
-    atomic_compare_exchange_strong(&c->marks[rec_index(c, table, chunk)], &token, 0);
+    atomic_compare_exchange_strong(&c->marks[rec_index(table, chunk)], &token, 0);
 }

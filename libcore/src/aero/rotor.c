@@ -55,7 +55,7 @@ static const ys__rotor_tables *slot_get(ys_rotor *rt, double pitch, const ys__kc
     if (ks) {
       for (size_t j = 0; j < rt->n_radial; j++)
         ys__station_kernel(&rt->st[j], pitch, &ks[j]);
-      slot.cache = ys__kcache_open(ks, rt->n_radial, &c, family);
+      slot.cache = ys__kcache_open(ks, rt->n_radial, &c, family, &rt->polar_key);
       free(ks);
     }
   }

@@ -15,13 +15,22 @@
 
 typedef struct ys__kcache ys__kcache;
 
+/* The digest of a rotor's polar tables, for the keys of all its slots:
+ * state 0 not computed yet (ys__kcache_open does, once), 1 d holds it, -1
+ * it could not be computed. Owned by the rotor, used under its lock. */
+typedef struct ys__kpolar_key {
+  int state;
+  unsigned char d[32];
+} ys__kpolar_key;
+
 /* The open file of one slot: the n_station stations' constants at its
  * pitch, the options (cfg->s2 unused), `family` when each station has
- * YS__KSKEW_N + 1 tables (a skewed closure). NULL when the cache is off
+ * YS__KSKEW_N + 1 tables (a skewed closure), `polars` the rotor's digest
+ * of their polars. NULL when the cache is off
  * or cannot be used (counted in ys_table_cache_stats.refused): the
  * tables are then built in the process as without it. */
 ys__kcache *ys__kcache_open(const ys__kstation *st, size_t n_station, const ys__kcfg *cfg,
-                            int family);
+                            int family, ys__kpolar_key *polars);
 void ys__kcache_close(ys__kcache *c);
 
 /* Station j's arrays in the file's mapping, which its tables use as their

@@ -6,6 +6,7 @@
 #include <pthread.h>
 
 #include "yawsweep/rotor.h"
+#include "ys__kcache.h"
 #include "ys__kernel.h"
 
 /* One radial station: midpoint of an element of width dr. C_L and C_D are the
@@ -87,6 +88,9 @@ struct ys_rotor {
   int lock_ok;
   ys__rotor_tables tables[YS__ROTOR_TABLE_SLOTS];
   size_t n_tables;
+  /* the digest of the stations' polars for the root-table cache's keys
+   * (ys__kcache.h), under the lock */
+  ys__kpolar_key polar_key;
 };
 
 /* The station's kernel constants for a pitch. */
