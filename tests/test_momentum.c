@@ -156,6 +156,32 @@ static void kf_solve(const kf_setup *k, size_t j, const ys__kstation *ks, const 
   kop->ring_solve(&ring);
 }
 
+/* Element k of ring g solved alone (a ring of one) by kernel kop: its
+ * root, inductions, fallback flag and iteration count. */
+static void kf_solve_alone(const kf_setup *k, size_t j, const ys__kstation *ks,
+                           const ys__kernel_ops *kop, const kf_ring *g, size_t e, double *phi,
+                           double *a, double *ap, int32_t *todo, int32_t *it)
+{
+  ys__kring_state st[1];
+  const ys__kring ring = {.st = ks,
+                          .fam = &k->fams[j],
+                          .km = &g->km[e],
+                          .s2 = &g->s2[e],
+                          .umm = k->bcfg.umm,
+                          .cfg = &k->cfg,
+                          .tol = YS__KTOL,
+                          .nt = 1,
+                          .vx = &g->vx[e],
+                          .vy = &g->vy[e],
+                          .phi = phi,
+                          .a = a,
+                          .ap = ap,
+                          .todo = todo,
+                          .iters = it,
+                          .state = st};
+  kop->ring_solve(&ring);
+}
+
 /* The skewed closures' families of root tables (one table per skew node,
  * docs/model.md 5.1): for every skewed closure, random rings of random skews
  * (V_x/V_y over both flow regions, s2 in [0, 0.6]) on every station give
@@ -164,14 +190,17 @@ static void kf_solve(const kf_setup *k, size_t j, const ys__kstation *ks, const 
  *  - the generic kernel's bits on every kernel this CPU runs (odd ring sizes,
  *    so that blocks are padded),
  *  - the same roots, inductions and iteration counts with a ring's bounds
- *    kept across calls as without. */
+ *    kept across calls as without,
+ *  - and for each element alone (a ring of one) as in its ring, where the
+ *    elements left after the first iteration share the lanes of phase two
+ *    (which lane takes an element, and when, changes none of its bits). */
 static void check_kfamily(which_turbine wt, int mom)
 {
   kf_setup K;
   kf_setup_init(&K, wt, mom);
   static const char *const names[] = {"generic", "avx2", "avx512"};
   unsigned seed = 2718u + 17u * (unsigned)mom;
-  size_t compared = 0;
+  size_t compared = 0, n_alone = 0;
   kf_tally tl = {0};
   for (size_t j = 0; j < ys_rotor_n_radial(K.f.rotor); j += 3) {
     const ys__station *sj = &K.f.rotor->st[j];
@@ -199,14 +228,33 @@ static void check_kfamily(which_turbine wt, int mom)
         assert_memory_equal(it[v], it[0], sizeof(it[0]));
         compared++;
       }
+      /* alone, on each kernel in turn */
+      const char *an = names[call % 3];
+      const ys__kernel_ops *alone = ys_kernel_available(an) ? ys__kernel_by_name(an) : NULL;
+      if (!alone)
+        alone = ys__kernel_by_name("generic");
+      for (size_t e = 0; e < KF_NT; e++) {
+        double p1, a1, ap1;
+        int32_t t1, i1;
+        kf_solve_alone(&K, j, &ks, alone, &g, e, &p1, &a1, &ap1, &t1, &i1);
+        assert_memory_equal(&p1, &phi[0][e], sizeof(p1));
+        assert_memory_equal(&a1, &a[0][e], sizeof(a1));
+        assert_memory_equal(&ap1, &ap[0][e], sizeof(ap1));
+        assert_int_equal(t1, todo[0][e]);
+        assert_int_equal(i1, it[0][e]);
+        n_alone += it[0][e] > 1;
+      }
       kf_against_brent(K.f.rotor, j, &K.bcfg, &K.bs, &g, phi[0], a[0], todo[0], it[0], &tl);
     }
   }
   print_message("%s: the kernel solved %zu of %zu elements at tip-speed ratios 2-15 (the rest by "
                 "bracketing) and %zu of %zu propeller-brake roots, worst |dphi| %.1e; %zu rings "
-                "compared across kernels and bounds\n",
+                "compared across kernels and bounds; %zu elements of phase two solved alone as "
+                "in their rings\n",
                 ys_momentum_name(mom), tl.solved, tl.n, tl.solved_brake, tl.n_brake, tl.worst,
-                compared);
+                compared, n_alone);
+  /* phase two was exercised: many elements took more than one iteration */
+  assert_true(n_alone >= 50);
   /* Of a running rotor's elements all but a few in a thousand; the rest of
    * the random set (tip-speed ratios up to 30, where Glauert's continuation
    * puts many roots into the propeller brake, and below 2) may go to the

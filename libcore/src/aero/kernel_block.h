@@ -307,42 +307,71 @@ static void KB(phase1)(const ys__kring *r, const ys__kstation *st_in, const ys__
   }
 }
 
-/* Phase two for queued elements q0 .. q0 + nl - 1: iterate to the
- * tolerance or K_MAX_ITER. */
+/* Lane l of a phase-two block takes queued element s. */
+YS__INLINE void KB(lane_take)(const ys__kring *r, KB(kblock) * b, int l, const ys__kring_state *s,
+                              int mom)
+{
+  b->phi[l] = s->phi;
+  b->prev[l] = s->prev;
+  b->rprev[l] = s->rprev;
+  b->lo[l] = s->lo;
+  b->hi[l] = s->hi;
+  b->drho[l] = s->drho;
+  b->rho[l] = s->rho;
+  b->sg[l] = s->sg;
+  b->a[l] = b->ap[l] = 0.0;
+  b->live[l] = 1;
+  b->it[l] = 1;
+  if (mom != YS_MOMENTUM_NORMAL)
+    KB(kmom_put)(b, l, &r->km[s->e]);
+}
+
+/* Phase two for the n queued elements: KW lanes iterate them to the
+ * tolerance or K_MAX_ITER, each lane taking the next queued element as
+ * soon as its own is done, so that no lane idles while the slowest of its
+ * block goes on (before, a block of KW ran until all of them were done: a
+ * third of the lane steps of Glauert's closure did nothing). A lane's
+ * arithmetic depends on its own element only, so which lane takes an
+ * element, and when, changes none of its bits. */
 __attribute__((unused)) static void KB(phase2)(const ys__kring *r, const ys__kstation *st_in,
                                                int drag, int tang, int tip, int hub, int mom,
-                                               size_t q0, size_t nl)
+                                               size_t n)
 {
   K_LOCAL_STATION(st_in);
   const ys__kring_state *q = r->state;
   KB(kblock) b;
-  _Pragma("GCC unroll 1") for (int l = 0; l < KW; l++)
-  {
-    const ys__kring_state *s = &q[q0 + ((size_t)l < nl ? (size_t)l : nl - 1)];
-    b.phi[l] = s->phi;
-    b.prev[l] = s->prev;
-    b.rprev[l] = s->rprev;
-    b.lo[l] = s->lo;
-    b.hi[l] = s->hi;
-    b.drho[l] = s->drho;
-    b.rho[l] = s->rho;
-    b.sg[l] = s->sg;
-    b.a[l] = b.ap[l] = 0.0;
-    b.live[l] = 1;
-    b.it[l] = 1;
-    if (mom != YS_MOMENTUM_NORMAL)
-      KB(kmom_put)(&b, l, &r->km[s->e]);
+  size_t el[KW], next = 0;
+  int busy[KW], n_busy = 0;
+  for (int l = 0; l < KW; l++) {
+    /* an idle lane holds a copy of the last element, not live */
+    busy[l] = next < n;
+    el[l] = busy[l] ? next++ : n - 1;
+    KB(lane_take)(r, &b, l, &q[el[l]], mom);
+    b.live[l] = busy[l];
+    n_busy += busy[l];
   }
-  for (int it = 1; it < K_MAX_ITER; it++)
-    if (KB(step_sw)(st, drag, tang, tip, hub, mom, r->umm, r->tol, r->secant_only, &b) == 0)
-      break;
-  for (size_t l = 0; l < nl; l++) {
-    const size_t e = q[q0 + l].e;
-    r->todo[e] = (int32_t)b.live[l];
-    r->iters[e] = (int32_t)b.it[l];
-    r->phi[e] = b.phi[l];
-    r->a[e] = ys__kclamp(b.a[l], YS__A_MIN, YS__A_MAX);
-    r->ap[e] = ys__kclamp(b.ap[l], YS__AP_MIN, YS__AP_MAX);
+  while (n_busy > 0) {
+    (void)KB(step_sw)(st, drag, tang, tip, hub, mom, r->umm, r->tol, r->secant_only, &b);
+    for (int l = 0; l < KW; l++) {
+      if (!busy[l] || (b.live[l] && b.it[l] < K_MAX_ITER))
+        continue;
+      /* done (converged, or still live after K_MAX_ITER iterations: to the
+       * bracketing solver) */
+      const size_t e = q[el[l]].e;
+      r->todo[e] = (int32_t)b.live[l];
+      r->iters[e] = (int32_t)b.it[l];
+      r->phi[e] = b.phi[l];
+      r->a[e] = ys__kclamp(b.a[l], YS__A_MIN, YS__A_MAX);
+      r->ap[e] = ys__kclamp(b.ap[l], YS__AP_MIN, YS__AP_MAX);
+      if (next < n) {
+        el[l] = next++;
+        KB(lane_take)(r, &b, l, &q[el[l]], mom);
+      } else {
+        busy[l] = 0;
+        b.live[l] = 0;
+        n_busy--;
+      }
+    }
   }
 }
 

@@ -370,10 +370,8 @@ static void KFN(ring_solve)(const ys__kring *r)
   K_BLOCKS(r->nt, KBN(phase1, 24)(r, st, tb, drag, tang, tip, hub, mom, k0, nl, &n_queue),
            KBN(phase1, 16)(r, st, tb, drag, tang, tip, hub, mom, k0, nl, &n_queue),
            KBN(phase1, 8)(r, st, tb, drag, tang, tip, hub, mom, k0, nl, &n_queue));
-  for (size_t q0 = 0; q0 < n_queue; q0 += 8) {
-    const size_t nl = n_queue - q0 < 8 ? n_queue - q0 : 8;
-    KBN(phase2, 8)(r, st, drag, tang, tip, hub, mom, q0, nl);
-  }
+  if (n_queue > 0)
+    KBN(phase2, 8)(r, st, drag, tang, tip, hub, mom, n_queue);
 }
 
 static void KFN(ring_loads)(const ys__kloads *p)
