@@ -430,7 +430,8 @@ static void kfamily_order(void **s)
  *    and a from a direct fixed-point solution of their three equations (in
  *    Python, 20000 damped sweeps) to 1e-12; no skew: the normal closure;
  *  - glauert: C_T = 4 a cos sqrt(cos^2 (1 - a)^2 + sin^2) below a_c, and the
- *    tabulated root within 1e-8 of the exact one;
+ *    elements' four Newton steps within 1e-15 of the root solved to
+ *    convergence, over yaw 0-85 deg and every loading up to the branch;
  *  - unified: the tabulated form within 2e-6 of the five equations over
  *    C_T' 0.1-12 and yaw 0-40 deg; the equations' solution within 1e-3 of an
  *    independent one (the reference code's algorithm in Python, which reads
@@ -461,8 +462,22 @@ static void momentum_disk(void **s)
       gworst = fmax(gworst, fabs(a - ae));
     }
   }
-  print_message("glauert: the elements' table within %.2e of the exact root\n", gworst);
-  assert_true(gworst < 1e-8);
+  /* the elements' form over the whole skew range, to the branch */
+  size_t n_g = 0;
+  for (double g = 0.0; g <= 85.0; g += 5.0)
+    for (double ctp = 0.01; ctp <= 6.0; ctp *= 1.15) {
+      double ae, ce;
+      assert_int_equal(ys_momentum_disk(YS_MOMENTUM_GLAUERT, ctp, g * deg, 1, &ae, &ce), YS_OK);
+      assert_int_equal(ys_momentum_disk(YS_MOMENTUM_GLAUERT, ctp, g * deg, 0, &a, &ct), YS_OK);
+      if (ae > 0.4)
+        continue;
+      gworst = fmax(gworst, fabs(a - ae));
+      n_g++;
+    }
+  print_message("glauert: the elements' Newton steps within %.2e of the exact root (%zu disks)\n",
+                gworst, n_g);
+  assert_true(n_g > 300);
+  assert_true(gworst <= 1e-15);
   static const struct {
     double ctp, yaw, a;
   } heck[] = {{2.0, 30.0, 0.279112997163762},

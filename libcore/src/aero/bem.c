@@ -312,8 +312,7 @@ int ys__rotor_bem_g(const ys_rotor *rt, const ys__geom *g, double tsr, double pi
   /* no skew: the closures' constants of s2 = 0 */
   ys__kmom_prep(0.0, &cfg.km);
   int rc = YS_OK;
-  if ((cfg.momentum == YS_MOMENTUM_UNIFIED || cfg.momentum == YS_MOMENTUM_GLAUERT) &&
-      (cfg.umm = ys__kclosure_table(cfg.momentum)) == NULL)
+  if (cfg.momentum == YS_MOMENTUM_UNIFIED && (cfg.umm = ys__kclosure_table(cfg.momentum)) == NULL)
     rc = YS_ERR_SOLVER;
   /* A curved blade on the full geometry: each element's own speeds, the
    * wind along its leaning normal and the rotation's part of it, V_x / U =

@@ -259,17 +259,16 @@ static int binary_identity(kc_buf *b)
   return 0;
 }
 
-/* The SHA-256 of closure mom's table, once per process. */
-static int umm_digest(int mom, unsigned char out[32])
+/* The SHA-256 of the unified closure's table, once per process. */
+static int umm_digest(unsigned char out[32])
 {
   static pthread_mutex_t lock = PTHREAD_MUTEX_INITIALIZER;
-  static unsigned char dg[2][32];
-  static int have[2];
-  const int w = mom == YS_MOMENTUM_GLAUERT;
+  static unsigned char dg[32];
+  static int have;
   pthread_mutex_lock(&lock);
   int rc = 0;
-  if (!have[w]) {
-    const ys__umm_table *u = ys__kclosure_table(mom);
+  if (!have) {
+    const ys__umm_table *u = ys__kclosure_table(YS_MOMENTUM_UNIFIED);
     const size_t n = (size_t)(YS__UMM_NT + 1) * (YS__UMM_NS + 1) * sizeof(double);
     EVP_MD_CTX *ctx = EVP_MD_CTX_new();
     unsigned int len = 0;
@@ -277,14 +276,14 @@ static int umm_digest(int mom, unsigned char out[32])
     if (u && ctx && EVP_DigestInit_ex(ctx, EVP_sha256(), NULL) &&
         EVP_DigestUpdate(ctx, &u->inv_dt, sizeof(u->inv_dt)) && EVP_DigestUpdate(ctx, u->d, n) &&
         EVP_DigestUpdate(ctx, u->dd, n) && EVP_DigestUpdate(ctx, u->ds, n) &&
-        EVP_DigestUpdate(ctx, u->dts, n) && EVP_DigestFinal_ex(ctx, dg[w], &len) && len == 32) {
-      have[w] = 1;
+        EVP_DigestUpdate(ctx, u->dts, n) && EVP_DigestFinal_ex(ctx, dg, &len) && len == 32) {
+      have = 1;
       rc = 0;
     }
     EVP_MD_CTX_free(ctx);
   }
   if (rc == 0)
-    memcpy(out, dg[w], 32);
+    memcpy(out, dg, 32);
   pthread_mutex_unlock(&lock);
   return rc;
 }
@@ -329,11 +328,11 @@ static int make_key(const ys__kstation *st, size_t n_st, const ys__kcfg *cfg, in
 #if defined(__SSE__) || defined(__x86_64__)
   kb_u64(&b, (uint64_t)(_mm_getcsr() & ~0x3fu)); /* the control bits, not the flags */
 #endif
-  /* the closure's own table (built at run time with GSL and libm, which
-   * the binary's identity does not cover) */
-  if (cfg->momentum == YS_MOMENTUM_UNIFIED || cfg->momentum == YS_MOMENTUM_GLAUERT) {
+  /* the unified closure's own table (built at run time with GSL and
+   * libm, which the binary's identity does not cover) */
+  if (cfg->momentum == YS_MOMENTUM_UNIFIED) {
     unsigned char ud[32];
-    if (umm_digest(cfg->momentum, ud) != 0) {
+    if (umm_digest(ud) != 0) {
       free(b.p);
       return -1;
     }

@@ -12,7 +12,7 @@ typedef struct KB(kblock) {
   int64_t live[KW], it[KW];
   /* the lanes' closure constants (ys__kmom, skewed closures only) */
   double m_s2[KW], m_c2[KW], m_hct[KW], m_hd[KW], m_gt2[KW], m_gkc[KW], m_gctc[KW], m_gsc[KW],
-      m_gct1[KW], m_uw0[KW], m_uw1[KW], m_uw2[KW], m_uw3[KW];
+      m_gct1[KW], m_gs1[KW], m_uw0[KW], m_uw1[KW], m_uw2[KW], m_uw3[KW];
   int64_t m_urow[KW];
 } KB(kblock);
 
@@ -28,6 +28,7 @@ YS__INLINE void KB(kmom_put)(KB(kblock) * b, int l, const ys__kmom *m)
   b->m_gctc[l] = m->gl_ctc;
   b->m_gsc[l] = m->gl_sc;
   b->m_gct1[l] = m->gl_ct1;
+  b->m_gs1[l] = m->gl_s1;
   b->m_uw0[l] = m->um_w0;
   b->m_uw1[l] = m->um_w1;
   b->m_uw2[l] = m->um_w2;
@@ -46,6 +47,7 @@ YS__INLINE void KB(kmom_get)(const KB(kblock) * b, int l, ys__kmom *m)
   m->gl_ctc = b->m_gctc[l];
   m->gl_sc = b->m_gsc[l];
   m->gl_ct1 = b->m_gct1[l];
+  m->gl_s1 = b->m_gs1[l];
   m->um_w0 = b->m_uw0[l];
   m->um_w1 = b->m_uw1[l];
   m->um_w2 = b->m_uw2[l];

@@ -530,7 +530,7 @@ static int kt_build_at(ys__ktable *t, const ys__kernel_ops *k, const ys__kstatio
   z->one_sided = cfg->s2 < KT_SKEW_H;
   ys__kmom_prep(cfg->s2 + KT_SKEW_H, &z->km_p);
   ys__kmom_prep(z->one_sided ? cfg->s2 + 2.0 * KT_SKEW_H : cfg->s2 - KT_SKEW_H, &z->km_m);
-  if ((cfg->momentum == YS_MOMENTUM_UNIFIED || cfg->momentum == YS_MOMENTUM_GLAUERT) &&
+  if (cfg->momentum == YS_MOMENTUM_UNIFIED &&
       (z->umm = ys__kclosure_table(cfg->momentum)) == NULL) {
     pthread_mutex_destroy(&z->lock);
     return YS_ERR_SOLVER;

@@ -331,8 +331,7 @@ int ys__rotor_loads_sector_g(const ys_rotor *rt, const ys__geom *g, const double
                      .hub_loss = opt->hub_loss,
                      .tangential = opt->tangential,
                      .momentum = mom};
-  if ((mom == YS_MOMENTUM_UNIFIED || mom == YS_MOMENTUM_GLAUERT) &&
-      (cfg.umm = ys__kclosure_table(mom)) == NULL)
+  if (mom == YS_MOMENTUM_UNIFIED && (cfg.umm = ys__kclosure_table(mom)) == NULL)
     return YS_ERR_SOLVER;
   const ys__kcfg kcfg = {.drag = opt->drag,
                          .tangential = opt->tangential,

@@ -202,10 +202,10 @@ int ys__umm_solve(double ctp, double c, double s, int start, ys__umm_state *x)
 
 /* ---- the elements' table ---- */
 
-/* The closures' tables: [0] the unified model's, [1] Glauert's. */
-static ys__umm_table ktab[2];
-static int ktab_ok[2];
-static pthread_once_t ktab_once[2] = {PTHREAD_ONCE_INIT, PTHREAD_ONCE_INIT};
+/* The unified model's table (the only closure with one). */
+static ys__umm_table ktab;
+static int ktab_ok;
+static pthread_once_t ktab_once = PTHREAD_ONCE_INIT;
 
 /* Heck's induction at loading k (C_T' = 4 k) and skew s2, exactly as the
  * elements compute it. */
@@ -268,16 +268,12 @@ static int spline_slopes(const double *v, double *out, size_t n_lines, size_t n,
   return rc;
 }
 
-/* The tabulated part of closure w (0 unified, 1 Glauert) at loading k and
- * skew s2 < 1 (of which s, c are the sine and cosine), the previous node's
- * model state in *x when have is set. */
-static int node_value(int w, double k, double s2, double s, double c, int have, ys__umm_state *x,
+/* The tabulated part of the unified closure at loading k and skew s2 < 1
+ * (of which s, c are the sine and cosine), the previous node's model state
+ * in *x when have is set. */
+static int node_value(double k, double s2, double s, double c, int have, ys__umm_state *x,
                       double *v)
 {
-  if (w == 1) {
-    *v = ys__kmom_glauert_root(k, s2 / (1.0 - s2)) - k / (1.0 + k);
-    return YS_OK;
-  }
   /* continuation along t: each node starts from the one before */
   if (ys__umm_solve(4.0 * k, c, s, have, x) != YS_OK && ys__umm_solve(4.0 * k, c, s, 0, x) != YS_OK)
     return YS_ERR_SOLVER;
@@ -285,7 +281,7 @@ static int node_value(int w, double k, double s2, double s, double c, int have, 
   return YS_OK;
 }
 
-static void ktab_build(int w)
+static void ktab_build(void)
 {
   ys__gsl_handler_off();
   const size_t nt = YS__UMM_NT + 1, ns = YS__UMM_NS + 1;
@@ -308,7 +304,7 @@ static void ktab_build(int w)
         d[j * nt] = 0.0;
         continue;
       }
-      if (node_value(w, k, s2x, s, c, have, &x, &d[j * nt + i]) != YS_OK)
+      if (node_value(k, s2x, s, c, have, &x, &d[j * nt + i]) != YS_OK)
         goto fail;
       have = 1;
     }
@@ -322,12 +318,12 @@ static void ktab_build(int w)
       spline_slopes(d, ds, nt, ns, 1, nt) != YS_OK ||
       spline_slopes(ds, dts, ns, nt, nt, 1) != YS_OK)
     goto fail;
-  ktab[w].inv_dt = YS__UMM_NT / YS__UMM_TMAX;
-  ktab[w].d = d;
-  ktab[w].dd = dd;
-  ktab[w].ds = ds;
-  ktab[w].dts = dts;
-  ktab_ok[w] = 1;
+  ktab.inv_dt = YS__UMM_NT / YS__UMM_TMAX;
+  ktab.d = d;
+  ktab.dd = dd;
+  ktab.ds = ds;
+  ktab.dts = dts;
+  ktab_ok = 1;
   return;
 fail:
   free(d);
@@ -336,25 +332,10 @@ fail:
   free(dts);
 }
 
-static void ktab_build_unified(void)
-{
-  ktab_build(0);
-}
-
-static void ktab_build_glauert(void)
-{
-  ktab_build(1);
-}
-
 const ys__umm_table *ys__kclosure_table(int mom)
 {
   switch (mom) {
-  case YS_MOMENTUM_UNIFIED:
-    pthread_once(&ktab_once[0], ktab_build_unified);
-    return ktab_ok[0] ? &ktab[0] : NULL;
-  case YS_MOMENTUM_GLAUERT:
-    pthread_once(&ktab_once[1], ktab_build_glauert);
-    return ktab_ok[1] ? &ktab[1] : NULL;
+  case YS_MOMENTUM_UNIFIED: pthread_once(&ktab_once, ktab_build); return ktab_ok ? &ktab : NULL;
   default: return NULL;
   }
 }
@@ -383,14 +364,9 @@ int ys_momentum_disk(int kind, double ct_prime, double yaw, int exact, double *a
     }
     break;
   case YS_MOMENTUM_GLAUERT:
-    if (exact) {
-      an = k <= m.gl_kc ? ys__kmom_glauert_root(k, m.gl_t2) : ys__kmom_glauert_hi(k, 1.0, &m);
-    } else {
-      const ys__umm_table *g = ys__kclosure_table(YS_MOMENTUM_GLAUERT);
-      if (g == NULL)
-        return YS_ERR_SOLVER;
-      an = ys__kmom_glauert(g, k, 1.0, &m);
-    }
+    an = exact
+             ? (k <= m.gl_kc ? ys__kmom_glauert_root(k, m.gl_t2) : ys__kmom_glauert_hi(k, 1.0, &m))
+             : ys__kmom_glauert(k, 1.0, &m);
     break;
   case YS_MOMENTUM_HECK: an = ys__kmom_heck(k, 1.0, &m); break;
   default:

@@ -28,8 +28,7 @@
  * induction of that loading), YS__UMM_NT + 1 nodes over [0, YS__UMM_TMAX],
  * and s2 = sin^2 of the skew, YS__UMM_NS + 1 nodes over [0, 1], read as a
  * bicubic Hermite surface; row j (one s2) at j (YS__UMM_NT + 1):
- *   unified: a_unified - a_heck (the near-wake pressure's correction),
- *   glauert: Glauert's root less t. */
+ * a_unified - a_heck (the near-wake pressure's correction). */
 #define YS__UMM_NT   512
 #define YS__UMM_NS   64
 #define YS__UMM_TMAX 0.99
@@ -41,19 +40,20 @@ typedef struct ys__umm_table {
   double *dts;   /* the slope in t of ds times the t spacing */
 } ys__umm_table;
 
-/* The table of closure `mom` (YS_MOMENTUM_UNIFIED, YS_MOMENTUM_GLAUERT),
- * built on the first call (thread-safe); NULL for another closure, or if
- * that failed (out of memory, or the equations did not converge at a node). */
+/* The table of closure `mom` (YS_MOMENTUM_UNIFIED: the only closure with
+ * one), built on the first call (thread-safe); NULL for another closure, or
+ * if that failed (out of memory, or the equations did not converge at a
+ * node). */
 const ys__umm_table *ys__kclosure_table(int mom);
 #define ys__umm_get() ys__kclosure_table(YS_MOMENTUM_UNIFIED)
 
 /* What an element's closure needs besides its loading. */
 typedef struct ys__kmom {
-  double s2, c2;      /* sin^2 and cos^2 of the element's skew */
-  double hk_ct, hk_d; /* Heck at a_c: C_T and dC_T/da (per unit F) */
-  double gl_t2, gl_kc, gl_ctc, gl_sc,
-      gl_ct1;                        /* Glauert: tan^2, loading, C_T and slope at a_c, C_T(1) */
-  int64_t um_row;                    /* tables: the row at or below s2, j */
+  double s2, c2;                                     /* sin^2 and cos^2 of the element's skew */
+  double hk_ct, hk_d;                                /* Heck at a_c: C_T and dC_T/da (per unit F) */
+  double gl_t2, gl_kc, gl_ctc, gl_sc, gl_ct1, gl_s1; /* Glauert: tan^2, loading, C_T and slope at
+                                                        a_c, C_T(1), sqrt(1 + tan^2) */
+  int64_t um_row;                                    /* tables: the row at or below s2, j */
   double um_w0, um_w1, um_w2, um_w3; /* the Hermite weights in s2 of rows j, j + 1 */
 } ys__kmom;
 
@@ -74,6 +74,7 @@ YS__KMOM_INLINE void ys__kmom_prep(double s2, ys__kmom *m)
   const double t2 = c2 > 1e-300 ? s2 / c2 : 1e300;
   const double sc = sqrt(oc * oc + t2);
   m->gl_t2 = t2;
+  m->gl_s1 = sqrt(1.0 + t2);
   m->gl_kc = YS__KMOM_AC * sc / (oc * oc);
   m->gl_ctc = 4.0 * YS__KMOM_AC * sc;
   m->gl_sc = 4.0 * (1.0 - 3.0 * YS__KMOM_AC + 2.0 * YS__KMOM_AC * YS__KMOM_AC + t2) / sc;
@@ -199,25 +200,34 @@ YS__KMOM_INLINE double ys__kmom_glauert_hi(double kk, double F, const ys__kmom *
 }
 
 /* Glauert's skewed momentum with the element's tan^2 gamma_z: the root a of
- * g(a) = a S - k (1 - a)^2, S = sqrt((1 - a)^2 + t2), as t + delta(t, s2),
- * t = k/(1 + k) (the axial root, which g has at t2 = 0), delta tabulated from
- * g's exact roots (ys__kmom_glauert_root); above a_c the continuation.
+ * g(a) = a S - k (1 - a)^2, S = sqrt((1 - a)^2 + t2), in [0, a_c] by four
+ * Newton steps on the quartic P(a) = a^2 ((1 - a)^2 + t2) - k^2 (1 - a)^4
+ * (the same roots for a >= 0, one division a step and no square root) from
+ * a = k / (k + sqrt(1 + t2)), exact at t2 = 0 and as k -> 0: over every
+ * skew (s2 up to 0.999) and loading up to the branch, within 2e-16 of the
+ * exact root (test_momentum.momentum_disk); above a_c the continuation.
  * Negative loading: the axial balance. */
-YS__KMOM_INLINE double ys__kmom_glauert(const ys__umm_table *restrict u, double k, double F,
-                                        const ys__kmom *m)
+YS__KMOM_INLINE double ys__kmom_glauert(double k, double F, const ys__kmom *m)
 {
   const double kk = k > 0.0 ? k : 0.0;
-  /* t, and the axial balance of a negative loading, from one division */
+  /* the axial balance of a negative loading */
   const double ka = k / (1.0 + k != 0.0 ? 1.0 + k : 1e-300);
-  const double t = k > 0.0 ? ka : 0.0;
-  const double a = t + ys__kmom_table(u, t, m);
+  const double t2 = m->gl_t2, k2 = kk * kk;
+  double a = kk / (kk + m->gl_s1);
+  for (int it = 0; it < 4; it++) {
+    const double b = 1.0 - a, b2 = b * b, q = b2 + t2;
+    const double P = a * a * q - k2 * b2 * b2;
+    const double dP = 2.0 * a * q - 2.0 * a * a * b + 4.0 * k2 * b2 * b;
+    a = a - P / (dP != 0.0 ? dP : 1e-300);
+  }
   const double ahi = ys__kmom_glauert_hi(kk, F, m);
   return k < 0.0 ? ka : (kk > m->gl_kc ? ahi : a);
 }
 
 /* The root of Glauert's g(a) = a S - k (1 - a)^2 in [0, 1) for k >= 0 by
- * Newton's method kept inside the bracket [0, 1) (g(0) = -k <= 0 < g(1)):
- * the table's nodes and ys_momentum_disk's exact form. */
+ * Newton's method kept inside the bracket [0, 1) (g(0) = -k <= 0 < g(1)),
+ * to convergence: ys_momentum_disk's exact form, against which the
+ * elements' four steps are checked. */
 static inline double ys__kmom_glauert_root(double k, double t2)
 {
   double lo = 0.0, hi = 1.0, a = k / (k + sqrt(1.0 + t2));

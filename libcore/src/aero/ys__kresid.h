@@ -150,7 +150,7 @@ YS__INLINE void ys__kresid_m(const ys__kstation *st, int drag, int tangential, i
   } else {
     const double aw = mom == YS_MOMENTUM_HECK      ? ys__kmom_heck(k, F, km)
                       : mom == YS_MOMENTUM_UNIFIED ? ys__kmom_unified(umm, k, km)
-                                                   : ys__kmom_glauert(umm, k, F, km);
+                                                   : ys__kmom_glauert(k, F, km);
     const double ab = brake ? k / (k - 1.0) : 0.0;
     a = wind ? aw : ab;
     if (mom == YS_MOMENTUM_GLAUERT) {

@@ -150,8 +150,10 @@ static uint64_t fnv_f64(uint64_t h, double v)
  * rotor's geometry (model.geometry). 7: region 2 at a wind speed other
  * than 8 m/s is scaled from the canonical solve (docs/model.md 6.2), which
  * changes those cells in their last bits: a journal, a worker or a table of
- * format 6 must not mix with them. */
-#define JOB_HASH_FORMAT 7
+ * format 6 must not mix with them. 8: Glauert's closure solved by Newton's
+ * method on the elements instead of read from a table (its cells change in
+ * their last bits). */
+#define JOB_HASH_FORMAT 8
 
 uint64_t ys_job_hash(const ys_job *job)
 {
