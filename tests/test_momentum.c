@@ -200,7 +200,7 @@ static void check_kfamily(which_turbine wt, int mom)
   kf_setup_init(&K, wt, mom);
   static const char *const names[] = {"generic", "avx2", "avx512"};
   unsigned seed = 2718u + 17u * (unsigned)mom;
-  size_t compared = 0, n_alone = 0;
+  size_t compared = 0, n_alone = 0, most_queued = 0;
   kf_tally tl = {0};
   for (size_t j = 0; j < ys_rotor_n_radial(K.f.rotor); j += 3) {
     const ys__station *sj = &K.f.rotor->st[j];
@@ -233,6 +233,7 @@ static void check_kfamily(which_turbine wt, int mom)
       const ys__kernel_ops *alone = ys_kernel_available(an) ? ys__kernel_by_name(an) : NULL;
       if (!alone)
         alone = ys__kernel_by_name("generic");
+      size_t queued = 0;
       for (size_t e = 0; e < KF_NT; e++) {
         double p1, a1, ap1;
         int32_t t1, i1;
@@ -243,7 +244,9 @@ static void check_kfamily(which_turbine wt, int mom)
         assert_int_equal(t1, todo[0][e]);
         assert_int_equal(i1, it[0][e]);
         n_alone += it[0][e] > 1;
+        queued += it[0][e] > 1;
       }
+      most_queued = queued > most_queued ? queued : most_queued;
       kf_against_brent(K.f.rotor, j, &K.bcfg, &K.bs, &g, phi[0], a[0], todo[0], it[0], &tl);
     }
   }
@@ -253,8 +256,11 @@ static void check_kfamily(which_turbine wt, int mom)
                 "in their rings\n",
                 ys_momentum_name(mom), tl.solved, tl.n, tl.solved_brake, tl.n_brake, tl.worst,
                 compared, n_alone);
-  /* phase two was exercised: many elements took more than one iteration */
+  /* phase two was exercised: many elements took more than one iteration,
+   * and some ring queued more of them than a block has lanes (8), so that
+   * lanes took new elements as others finished */
   assert_true(n_alone >= 50);
+  assert_true(most_queued > 8);
   /* Of a running rotor's elements all but a few in a thousand; the rest of
    * the random set (tip-speed ratios up to 30, where Glauert's continuation
    * puts many roots into the propeller brake, and below 2) may go to the
@@ -430,8 +436,10 @@ static void kfamily_order(void **s)
  *    and a from a direct fixed-point solution of their three equations (in
  *    Python, 20000 damped sweeps) to 1e-12; no skew: the normal closure;
  *  - glauert: C_T = 4 a cos sqrt(cos^2 (1 - a)^2 + sin^2) below a_c, and the
- *    elements' four Newton steps within 1e-15 of the root solved to
- *    convergence, over yaw 0-85 deg and every loading up to the branch;
+ *    elements' four Newton steps within 3e-16 (a few ulp) of the root
+ *    solved to convergence, over skews s2 = 0 .. 0.999 and loadings up to
+ *    the branch k = k_c (as fractions of it, so that every skew reaches
+ *    it);
  *  - unified: the tabulated form within 2e-6 of the five equations over
  *    C_T' 0.1-12 and yaw 0-40 deg; the equations' solution within 1e-3 of an
  *    independent one (the reference code's algorithm in Python, which reads
@@ -464,20 +472,27 @@ static void momentum_disk(void **s)
   }
   /* the elements' form over the whole skew range, to the branch */
   size_t n_g = 0;
-  for (double g = 0.0; g <= 85.0; g += 5.0)
-    for (double ctp = 0.01; ctp <= 6.0; ctp *= 1.15) {
+  for (double s2 = 0.0; s2 <= 0.9995; s2 += s2 < 0.95 ? 0.025 : 0.007) {
+    ys__kmom m;
+    ys__kmom_prep(s2, &m);
+    const double yaw = asin(sqrt(s2));
+    for (double f = 1e-4; f < 1.0; f = f < 0.9 ? f * 1.3 : 1.0 - 0.1 * (1.0 - f)) {
+      const double k = f * m.gl_kc;
       double ae, ce;
-      assert_int_equal(ys_momentum_disk(YS_MOMENTUM_GLAUERT, ctp, g * deg, 1, &ae, &ce), YS_OK);
-      assert_int_equal(ys_momentum_disk(YS_MOMENTUM_GLAUERT, ctp, g * deg, 0, &a, &ct), YS_OK);
+      assert_int_equal(ys_momentum_disk(YS_MOMENTUM_GLAUERT, 4.0 * k, yaw, 1, &ae, &ce), YS_OK);
+      assert_int_equal(ys_momentum_disk(YS_MOMENTUM_GLAUERT, 4.0 * k, yaw, 0, &a, &ct), YS_OK);
       if (ae > 0.4)
         continue;
       gworst = fmax(gworst, fabs(a - ae));
       n_g++;
+      if (f > 1.0 - 1e-9)
+        break;
     }
+  }
   print_message("glauert: the elements' Newton steps within %.2e of the exact root (%zu disks)\n",
                 gworst, n_g);
-  assert_true(n_g > 300);
-  assert_true(gworst <= 1e-15);
+  assert_true(n_g > 1000);
+  assert_true(gworst <= 3e-16);
   static const struct {
     double ctp, yaw, a;
   } heck[] = {{2.0, 30.0, 0.279112997163762},

@@ -202,10 +202,13 @@ YS__KMOM_INLINE double ys__kmom_glauert_hi(double kk, double F, const ys__kmom *
 /* Glauert's skewed momentum with the element's tan^2 gamma_z: the root a of
  * g(a) = a S - k (1 - a)^2, S = sqrt((1 - a)^2 + t2), in [0, a_c] by four
  * Newton steps on the quartic P(a) = a^2 ((1 - a)^2 + t2) - k^2 (1 - a)^4
- * (the same roots for a >= 0, one division a step and no square root) from
- * a = k / (k + sqrt(1 + t2)), exact at t2 = 0 and as k -> 0: over every
- * skew (s2 up to 0.999) and loading up to the branch, within 2e-16 of the
- * exact root (test_momentum.momentum_disk); above a_c the continuation.
+ * (the same roots for a >= 0, where P' > 0; one division a step and no
+ * square root) from a = k / (k + sqrt(1 + t2)), the root without skew and
+ * as k -> 0. Against a 300-bit root they leave up to 2.2e-16 (4 ulp, at s2
+ * near 0.6 with k just below the branch; a fifth step would leave 5e-17 and
+ * cost 2 % of the closure's time); over s2 = 0 .. 0.999 and loadings up to
+ * the branch the result is within 3e-16 of ys__kmom_glauert_root's, itself
+ * rounded (test_momentum.momentum_disk). Above a_c the continuation.
  * Negative loading: the axial balance. */
 YS__KMOM_INLINE double ys__kmom_glauert(double k, double F, const ys__kmom *m)
 {

@@ -151,8 +151,10 @@ static uint64_t fnv_f64(uint64_t h, double v)
  * than 8 m/s is scaled from the canonical solve (docs/model.md 6.2), which
  * changes those cells in their last bits: a journal, a worker or a table of
  * format 6 must not mix with them. 8: Glauert's closure solved by Newton's
- * method on the elements instead of read from a table (its cells change in
- * their last bits). */
+ * method on the elements instead of read from a table: its cells change by
+ * about 1e-10 in an element's induction at moderate skew (up to 5e-8 next
+ * to its high-thrust branch), and by much more above 70 deg of element
+ * skew, where the table was wrong (its last row was held at s2 = 63/64). */
 #define JOB_HASH_FORMAT 8
 
 uint64_t ys_job_hash(const ys_job *job)
