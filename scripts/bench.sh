@@ -18,8 +18,10 @@
 #                               minutes): the same 5-axis table with each worker building
 #                               its own (--no-table-cache), sharing a cold cache folder,
 #                               and on the warm folder a cold run left, 2 repeats each
-# Every section but --tables runs with the shared root-table cache off
-# (YAWSWEEP_TABLE_CACHE=off), so that a run never reads what an earlier one left.
+# The service section's runs share their workers' root tables as by default, each in a
+# cache folder of its own, removed after it; every other section but --tables runs with
+# the shared root-table cache off (YAWSWEEP_TABLE_CACHE=off). Either way no run reads what
+# an earlier one left.
 # Everything runs on the loopback Cyclone configuration with private domain ids.
 set -eu
 cd "$(dirname "$0")/.."
@@ -237,13 +239,21 @@ echo
 fi
 
 # ---- the service: scaling over workers, its own share, cost against size ----
-# run_job NAME JOB N [ARGS...]: one `yawsweep run` of JOB on N workers, log in NAME.log.
+# run_job NAME JOB N [ARGS...]: one `yawsweep run` of JOB on N workers, log in NAME.log,
+# with the workers sharing their root tables as they do by default, in a cache folder of
+# its own that is removed after it (so that no run reads what an earlier one built, and
+# 2 workers build each table once between them, as on a fresh host).
 run_job() { # (JOB "" is the built-in demo)
   _name=$1 _job=$2 _n=$3
   shift 3
   [ -n "$_job" ] && set -- "$_job" "$@"
-  (cd "$work" && "$ys" run "$@" --workers "$_n" --no-progress --output "$work/$_name.nc" \
-    >"$work/$_name.log" 2>&1)
+  _tc=$(mktemp -d "${TMPDIR:-/dev/shm}/ys-bench-tables-XXXXXX" 2>/dev/null ||
+    mktemp -d "$work/tables-XXXXXX")
+  (cd "$work" && "$ys" run "$@" --workers "$_n" --no-progress --table-cache "$_tc" \
+    --output "$work/$_name.nc" >"$work/$_name.log" 2>&1)
+  _rc=$?
+  rm -rf "$_tc"
+  return $_rc
 }
 
 # fields LOG: points/s, % of worker wall time computing, % idle at the tail, compute
@@ -317,6 +327,8 @@ compare "built-in demo job (yawsweep run), default model" "" 3
 compare "  the same, whole pairs (--yaws-per-item off)" "" 3 --yaws-per-item off
 grid item16 "0:0.3:0.1" "0:30:10" "-30:30:6" "0.8:1.2:0.2" "{preset: default}"
 compare "16-item job (4 x 4 pairs x 11 yaws x 3 gains), default model" "$work/item16.yaml" 3
+compare "  the same, each worker building its own tables (--no-table-cache)" "$work/item16.yaml" 3 \
+  --no-table-cache
 grid item16p "0:0.3:0.1" "0:30:10" "-30:30:1" "0.71:1.3:0.02" "{preset: paper}"
 compare "16-item job (4 x 4 pairs x 61 yaws x 30 gains), paper model" "$work/item16p.yaml" 3
 
