@@ -130,49 +130,24 @@ static void kf_setup_fini(kf_setup *k)
   fixture_fini(&k->f);
 }
 
-/* Ring g of station j (kernel constants ks) solved by kernel kop, with the
- * ring's bounds kept in bd (or none). */
+/* Elements e0 .. e0 + nt - 1 of ring g of station j (kernel constants ks),
+ * as a ring of their own, solved by kernel kop, with the ring's bounds kept
+ * in bd (or none); st holds nt states. */
 static void kf_solve(const kf_setup *k, size_t j, const ys__kstation *ks, const ys__kernel_ops *kop,
-                     const kf_ring *g, ys__kbounds *bd, double *phi, double *a, double *ap,
-                     int32_t *todo, int32_t *it, ys__kring_state *st)
+                     const kf_ring *g, size_t e0, size_t nt, ys__kbounds *bd, double *phi,
+                     double *a, double *ap, int32_t *todo, int32_t *it, ys__kring_state *st)
 {
   const ys__kring ring = {.st = ks,
                           .fam = &k->fams[j],
-                          .km = g->km,
-                          .s2 = g->s2,
+                          .km = g->km + e0,
+                          .s2 = g->s2 + e0,
                           .umm = k->bcfg.umm,
                           .bounds = bd,
                           .cfg = &k->cfg,
                           .tol = YS__KTOL,
-                          .nt = KF_NT,
-                          .vx = g->vx,
-                          .vy = g->vy,
-                          .phi = phi,
-                          .a = a,
-                          .ap = ap,
-                          .todo = todo,
-                          .iters = it,
-                          .state = st};
-  kop->ring_solve(&ring);
-}
-
-/* Element k of ring g solved alone (a ring of one) by kernel kop: its
- * root, inductions, fallback flag and iteration count. */
-static void kf_solve_alone(const kf_setup *k, size_t j, const ys__kstation *ks,
-                           const ys__kernel_ops *kop, const kf_ring *g, size_t e, double *phi,
-                           double *a, double *ap, int32_t *todo, int32_t *it)
-{
-  ys__kring_state st[1];
-  const ys__kring ring = {.st = ks,
-                          .fam = &k->fams[j],
-                          .km = &g->km[e],
-                          .s2 = &g->s2[e],
-                          .umm = k->bcfg.umm,
-                          .cfg = &k->cfg,
-                          .tol = YS__KTOL,
-                          .nt = 1,
-                          .vx = &g->vx[e],
-                          .vy = &g->vy[e],
+                          .nt = nt,
+                          .vx = g->vx + e0,
+                          .vy = g->vy + e0,
                           .phi = phi,
                           .a = a,
                           .ap = ap,
@@ -217,7 +192,8 @@ static void check_kfamily(which_turbine wt, int mom)
         const ys__kernel_ops *kop = ys__kernel_by_name(names[v]);
         if (!kop || !ys_kernel_available(names[v]))
           continue;
-        kf_solve(&K, j, &ks, kop, &g, v == 0 ? &bd : NULL, phi[v], a[v], ap[v], todo[v], it[v], st);
+        kf_solve(&K, j, &ks, kop, &g, 0, KF_NT, v == 0 ? &bd : NULL, phi[v], a[v], ap[v], todo[v],
+                 it[v], st);
         if (v == 0)
           continue;
         /* another kernel, and without the kept bounds: the same bits */
@@ -237,7 +213,8 @@ static void check_kfamily(which_turbine wt, int mom)
       for (size_t e = 0; e < KF_NT; e++) {
         double p1, a1, ap1;
         int32_t t1, i1;
-        kf_solve_alone(&K, j, &ks, alone, &g, e, &p1, &a1, &ap1, &t1, &i1);
+        ys__kring_state st1[1];
+        kf_solve(&K, j, &ks, alone, &g, e, 1, NULL, &p1, &a1, &ap1, &t1, &i1, st1);
         assert_memory_equal(&p1, &phi[0][e], sizeof(p1));
         assert_memory_equal(&a1, &a[0][e], sizeof(a1));
         assert_memory_equal(&ap1, &ap[0][e], sizeof(ap1));
@@ -322,8 +299,8 @@ static void kfamily_brake_band_nrel(void **s)
     for (int v = 0; v < 3; v++) {
       if (!ys_kernel_available(names[v]))
         continue;
-      kf_solve(&K, j, &ks, ys__kernel_by_name(names[v]), &g, NULL, phi[v], a[v], ap[v], todo[v],
-               it[v], st);
+      kf_solve(&K, j, &ks, ys__kernel_by_name(names[v]), &g, 0, KF_NT, NULL, phi[v], a[v], ap[v],
+               todo[v], it[v], st);
       if (first < 0) {
         first = v;
         continue;

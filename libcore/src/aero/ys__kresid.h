@@ -99,15 +99,13 @@ YS__INLINE int ys__khub_on(const ys__kstation *st, int hub_loss)
 /* The parts of Ning's (2014) residual R(phi) = c1 - (V_x/V_y) c2 that
  * depend on phi alone (and, for the skewed closures, on the element's
  * skew), with the momentum closure `mom` (ys_momentum_kind; km its element
- * constants, umm the closure's table (ys__kclosure_table), both unused for
- * the axial balance) in the windmill region phi > 0 and the propeller brake below:
- *   c1 = sin(phi) / (1 - a)  (phi > 0),  sin(phi) (1 - k)  (phi < 0),
- *   c2 = cos(phi) (1 - k'),
- * k = sigma' c_n / (4 F sin^2 phi), k' = sigma' c_t / (4 F sin phi cos phi),
- * a' = k' / (1 - k'), hub_on from ys__khub_on(). The axial balance is written
- * with five divisions (the costliest vector operation): 1/(sin phi cos phi),
- * sigma'/(4F), the induction's, 1/((1 - a)(1 - k')) and Prandtl's; `mom` is a
- * constant where the kernels call it, so each closure compiles to its own
+ * constants, unused for the axial balance; umm the unified closure's table
+ * (ys__kclosure_table), read by that closure only) in the windmill region phi > 0 and the propeller
+ * brake below: c1 = sin(phi) / (1 - a)  (phi > 0),  sin(phi) (1 - k)  (phi < 0), c2 = cos(phi) (1 -
+ * k'), k = sigma' c_n / (4 F sin^2 phi), k' = sigma' c_t / (4 F sin phi cos phi), a' = k' / (1 -
+ * k'), hub_on from ys__khub_on(). The axial balance is written with five divisions (the costliest
+ * vector operation): 1/(sin phi cos phi), sigma'/(4F), the induction's, 1/((1 - a)(1 - k')) and
+ * Prandtl's; `mom` is a constant where the kernels call it, so each closure compiles to its own
  * code and the axial one is the same as without closures. */
 YS__INLINE void ys__kresid_m(const ys__kstation *st, int drag, int tangential, int tip_loss,
                              int hub_on, int mom, const ys__kmom *km, const ys__umm_table *umm,
