@@ -16,7 +16,7 @@
 #include "ys__kresid.h"
 #include "ys__rotor.h"
 
-enum { KF_NT = 37 };
+enum { KF_NT = 97 };
 
 /* One random ring of check_kfamily: V_x, V_y over both flow regions, skews
  * s2 in [0, 0.6] (element 1 on the node s2 = 0) with their momentum terms. */
@@ -48,7 +48,7 @@ static void kf_ring_random(unsigned *seed, double r_over_R, kf_ring *g)
  * root in the momentum region), those the kernel solved. */
 typedef struct kf_tally {
   size_t n, solved, n_brake, solved_brake;
-  double worst;
+  double worst, worst_a, worst_a_wc;
 } kf_tally;
 
 /* The kernel's roots of one ring (phi, a, todo, iters) against the
@@ -93,6 +93,11 @@ static void kf_against_brent(const ys_rotor *rotor, size_t j, ys__bem_cfg *bcfg,
       fail_msg("%s station %zu, V_x %g, V_y %g, s2 %g: kernel phi %.15g, Brent %.15g", mom, j,
                g->vx[k], g->vy[k], g->s2[k], phi[k], sol.phi);
     ys_assert_near(a[k], sol.a, 1e-6 * (1.0 + fabs(sol.a)));
+    tl->worst_a = fmax(tl->worst_a, fabs(a[k] - sol.a));
+    /* where a follows phi gently (sin phi cos phi >= 0.1: every element of
+     * a running rotor but the innermost at low speed) */
+    if (sin(sol.phi) * cos(sol.phi) >= 0.1)
+      tl->worst_a_wc = fmax(tl->worst_a_wc, fabs(a[k] - sol.a));
   }
 }
 
@@ -227,17 +232,26 @@ static void check_kfamily(which_turbine wt, int mom)
       kf_against_brent(K.f.rotor, j, &K.bcfg, &K.bs, &g, phi[0], a[0], todo[0], it[0], &tl);
     }
   }
-  print_message("%s: the kernel solved %zu of %zu elements at tip-speed ratios 2-15 (the rest by "
-                "bracketing) and %zu of %zu propeller-brake roots, worst |dphi| %.1e; %zu rings "
-                "compared across kernels and bounds; %zu elements of phase two solved alone as "
-                "in their rings\n",
-                ys_momentum_name(mom), tl.solved, tl.n, tl.solved_brake, tl.n_brake, tl.worst,
-                compared, n_alone);
+  print_message(
+      "%s: the kernel solved %zu of %zu elements at tip-speed ratios 2-15 (the rest by "
+      "bracketing) and %zu of %zu propeller-brake roots, worst |dphi| %.1e, |da| %.1e (%.1e where "
+      "sin phi cos phi >= 0.1); %zu rings "
+      "compared across kernels and bounds; %zu elements of phase two solved alone as "
+      "in their rings (at most %zu of a ring)\n",
+      ys_momentum_name(mom), tl.solved, tl.n, tl.solved_brake, tl.n_brake, tl.worst, tl.worst_a,
+      tl.worst_a_wc, compared, n_alone, most_queued);
   /* phase two was exercised: many elements took more than one iteration,
    * and some ring queued more of them than a block has lanes (8), so that
    * lanes took new elements as others finished */
   assert_true(n_alone >= 50);
   assert_true(most_queued > 8);
+  /* The roots within the element tolerance of Brent's (to 1e-13 rad), and
+   * the inductions of the elements that took their last step without a
+   * residual at its end (YS__KTAKE) within 5e-10 where a follows phi gently,
+   * 1e-8 next to phi = pi/2 (kinematic relation's 1 / (sin phi cos phi)). */
+  assert_true(tl.worst <= 2e-11);
+  assert_true(tl.worst_a <= 1e-8);
+  assert_true(tl.worst_a_wc <= 5e-10);
   /* Of a running rotor's elements all but a few in a thousand; the rest of
    * the random set (tip-speed ratios up to 30, where Glauert's continuation
    * puts many roots into the propeller brake, and below 2) may go to the

@@ -59,9 +59,16 @@ YS__INLINE void KB(kmom_get)(const KB(kblock) * b, int l, ys__kmom *m)
  * guess's slope on a lane's first iteration (R' = c2 / (d phi/d rho) at the
  * root), secant steps after, safeguarded by the bracket the residual's
  * signs give (sg R < 0 below the root: sg = 1 in the momentum region, -1 in
- * the reversed-flow one); a lane whose step is below tol keeps phi and the
- * inductions there and stops. A lane's arithmetic depends on its own state
- * only.
+ * the reversed-flow one). A lane stops when its step is small:
+ * - with a skewed closure in the windmill region (phi > 0, solving
+ *   elements: not secant_only), at a step below YS__KTAKE against tan phi
+ *   (R / c1 below 1e-7) whose end stays in the bracket, it takes the step
+ *   without evaluating there: phi - step, a' of phi and the axial
+ *   induction of the kinematic relation at phi - step to first order,
+ *   1 - a = (1 - a(phi)) (1 + R / c1) (1 - step / (sin phi cos phi))
+ *   (ys__kresid_mx; docs/model.md, section 5);
+ * - elsewhere at a step below tol, keeping phi and the inductions there.
+ * A lane's arithmetic depends on its own state only.
  * @return the number of lanes still live */
 YS__INLINE int64_t KB(step)(const ys__kstation *st, int drag, int tang, int tip, int hub, int mom,
                             const ys__umm_table *umm, double tol, int secant_only, KB(kblock) * b)
@@ -69,11 +76,12 @@ YS__INLINE int64_t KB(step)(const ys__kstation *st, int drag, int tang, int tip,
   int64_t any = 0;
   _Pragma("GCC unroll 1") for (int l = 0; l < KW; l++)
   {
-    double c1, c2, a, ap;
+    double c1, c2, a, ap, inv_c1, inv_sc;
     ys__kmom km;
     if (mom != YS_MOMENTUM_NORMAL)
       KB(kmom_get)(b, l, &km);
-    ys__kresid_m(st, drag, tang, tip, hub, mom, &km, umm, b->phi[l], &c1, &c2, &a, &ap);
+    ys__kresid_mx(st, drag, tang, tip, hub, mom, &km, umm, b->phi[l], &c1, &c2, &a, &ap, &inv_c1,
+                  &inv_sc);
     const double phi = b->phi[l];
     const double res = c1 - b->rho[l] * c2;
     const double dphi = phi - b->prev[l], dres = res - b->rprev[l];
@@ -83,22 +91,30 @@ YS__INLINE int64_t KB(step)(const ys__kstation *st, int drag, int tang, int tip,
     const double step = s_num / s_den;
     const double abs_step = step < 0.0 ? -step : step;
     const int64_t fin = (res == res) & (abs_step < 1e300);
-    const int64_t conv = fin & (abs_step <= tol) & (secant | (int64_t)(secant_only == 0));
     const int64_t was = b->live[l];
-    b->a[l] = (was & conv) ? a : b->a[l];
-    b->ap[l] = (was & conv) ? ap : b->ap[l];
-    b->it[l] += was;
     const double sr = res * b->sg[l];
     const double nlo = (was & (sr < 0.0) & (phi > b->lo[l])) ? phi : b->lo[l];
     const double nhi = (was & (sr >= 0.0) & (phi < b->hi[l])) ? phi : b->hi[l];
     double next = phi - step;
-    next = (fin & (next > nlo) & (next < nhi)) ? next : 0.5 * (nlo + nhi);
+    const int64_t inb = fin & (next > nlo) & (next < nhi);
+    const int64_t here = fin & (abs_step <= tol) & (secant | (int64_t)(secant_only == 0));
+    const double rel_t = step * inv_sc, rel_c = res * inv_c1;
+    const int64_t taken = (int64_t)(mom != YS_MOMENTUM_NORMAL) & (int64_t)(secant_only == 0) & inb &
+                          (phi > 0.0) & (rel_t <= YS__KTAKE) & (rel_t >= -YS__KTAKE) &
+                          (rel_c <= 1e-7) & (rel_c >= -1e-7);
+    const int64_t conv = here | taken;
+    /* 1 - a at phi - step from the kinematic relation tan phi = rho (1 - a) / (1 + a') */
+    const double a_t = 1.0 - (1.0 - a) * ((1.0 + rel_c) * (1.0 - rel_t));
+    b->a[l] = (was & conv) ? (taken ? a_t : a) : b->a[l];
+    b->ap[l] = (was & conv) ? ap : b->ap[l];
+    b->it[l] += was;
+    next = inb ? next : 0.5 * (nlo + nhi);
     const int64_t go = was & (conv ^ 1);
     b->lo[l] = nlo;
     b->hi[l] = nhi;
     b->prev[l] = go ? phi : b->prev[l];
     b->rprev[l] = go ? res : b->rprev[l];
-    b->phi[l] = go ? next : phi;
+    b->phi[l] = go ? next : ((was & taken) ? phi - step : phi);
     b->live[l] = go;
     any += go;
   }

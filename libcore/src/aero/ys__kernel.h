@@ -170,6 +170,13 @@ typedef struct ys__kring {
 /* The element tolerance of the sector BEM: 1e-11 rad in the inflow angle
  * moves a rotor's torque by about 1e-10 of itself. */
 #define YS__KTOL 1e-11
+/* With a skewed closure, an element in the windmill region whose Newton or
+ * secant step s is small against tan phi, |s| / (sin phi cos phi) below
+ * this, takes the step without a residual at its end (kernel_block.h): the
+ * root is then off by the step times the relative error of the slope used
+ * (the table's on a first step, the secant's after), 1 - a by that over
+ * sin phi cos phi (docs/model.md, section 5). */
+#define YS__KTAKE 3e-9
 
 /* The loads of one sector-BEM ring once the inductions are known: with
  * Pitt-Peters (skew != 0 and pitt_peters) a is redistributed first and

@@ -96,7 +96,7 @@ YS__INLINE int ys__khub_on(const ys__kstation *st, int hub_loss)
   return hub_loss && st->f_hub > 0.0 && st->f_hub <= YS__PRANDTL_X_MAX;
 }
 
-/* The parts of Ning's (2014) residual R(phi) = c1 - (V_x/V_y) c2 that
+/* ys__kresid_mx: the parts of Ning's (2014) residual R(phi) = c1 - (V_x/V_y) c2 that
  * depend on phi alone (and, for the skewed closures, on the element's
  * skew), with the momentum closure `mom` (ys_momentum_kind; km its element
  * constants, unused for the axial balance; umm the unified closure's table
@@ -106,11 +106,13 @@ YS__INLINE int ys__khub_on(const ys__kstation *st, int hub_loss)
  * k'), hub_on from ys__khub_on(). The axial balance is written with five divisions (the costliest
  * vector operation): 1/(sin phi cos phi), sigma'/(4F), the induction's, 1/((1 - a)(1 - k')) and
  * Prandtl's; `mom` is a constant where the kernels call it, so each closure compiles to its own
- * code and the axial one is the same as without closures. */
-YS__INLINE void ys__kresid_m(const ys__kstation *st, int drag, int tangential, int tip_loss,
-                             int hub_on, int mom, const ys__kmom *km, const ys__umm_table *umm,
-                             double phi, double *c1_out, double *c2_out, double *a_out,
-                             double *ap_out)
+ * code and the axial one is the same as without closures. Two more outputs, for a lane that takes a
+ * small step (kernel_block.h): 1 / c1 = (1 - a) / sin phi in the windmill region, and 1 / (sin phi
+ * cos phi). */
+YS__INLINE void ys__kresid_mx(const ys__kstation *st, int drag, int tangential, int tip_loss,
+                              int hub_on, int mom, const ys__kmom *km, const ys__umm_table *umm,
+                              double phi, double *c1_out, double *c2_out, double *a_out,
+                              double *ap_out, double *inv_c1_out, double *inv_sc_out)
 {
   double sphi, cphi, cl, cd;
   km_sincos(phi, &sphi, &cphi);
@@ -168,6 +170,19 @@ YS__INLINE void ys__kresid_m(const ys__kstation *st, int drag, int tangential, i
   *c2_out = cphi * one_kp;
   *a_out = a;
   *ap_out = kp * one_a * inv_d;
+  *inv_c1_out = one_a * inv_s;
+  *inv_sc_out = inv_sc;
+}
+
+/* ys__kresid_mx without its last two outputs. */
+YS__INLINE void ys__kresid_m(const ys__kstation *st, int drag, int tangential, int tip_loss,
+                             int hub_on, int mom, const ys__kmom *km, const ys__umm_table *umm,
+                             double phi, double *c1_out, double *c2_out, double *a_out,
+                             double *ap_out)
+{
+  double u1, u2;
+  ys__kresid_mx(st, drag, tangential, tip_loss, hub_on, mom, km, umm, phi, c1_out, c2_out, a_out,
+                ap_out, &u1, &u2);
 }
 
 /* The axial balance of ys__kresid_m. */

@@ -154,8 +154,12 @@ static uint64_t fnv_f64(uint64_t h, double v)
  * method on the elements instead of read from a table: its cells change by
  * about 1e-10 in an element's induction at moderate skew (up to 5e-8 next
  * to its high-thrust branch), and by much more above 70 deg of element
- * skew, where the table was wrong (its last row was held at s2 = 63/64). */
-#define JOB_HASH_FORMAT 8
+ * skew, where the table was wrong (its last row was held at s2 = 63/64).
+ * 9: with a skewed closure, an element of the sector BEM whose last step
+ * is small against tan phi takes it without evaluating at its end
+ * (ys__kernel.h YS__KTAKE), which moves those closures' cells by about
+ * 1e-12 of themselves (the normal closure's are unchanged). */
+#define JOB_HASH_FORMAT 9
 
 uint64_t ys_job_hash(const ys_job *job)
 {
