@@ -287,6 +287,94 @@ static void kfamily_kernels_nrel(void **s)
  * skew node s2 = 0 still holds a momentum root while s2 = 1/128 holds a
  * brake root): every kernel's root is the bracketing solver's, in the same
  * bracket, on a sweep of V_y across the band at skews 1e-4 .. 4e-4. */
+/* A sector work keeps the propeller-brake test's bracket-end parts per
+ * element (sector.c), valid while the skews, the pitch and the element
+ * options stay. After every call of a sequence that changes one of them at
+ * a time, each part it holds equals the residual's parts computed afresh
+ * for the state of that call, bit for bit, and the loads equal a new work's. */
+static void brake_ends_kept(void **s)
+{
+  (void)s;
+  fixture f;
+  fixture_init_model(&f, T_BUILTIN, 0, 0, M_NORMAL);
+  const size_t nr = ys_rotor_n_radial(f.rotor), nt = ys_rotor_n_azimuth(f.rotor);
+  double *field = malloc(ys_rotor_field_len(f.rotor) * sizeof(double));
+  ys_profile p = ys_profile_power_law(0.2, 15.0 * DEG);
+  ys_sector_work *kept;
+  assert_int_equal(ys_sector_work_create(f.rotor, &kept), YS_OK);
+  const double u = 8.0, pitch0 = ys_rotor_pitch(f.rotor);
+  /* each case changes one thing from the one before: the skews, the tip
+   * loss, back, the pitch, the closure */
+  enum { NC = 6 };
+  static const int moms[NC] = {YS_MOMENTUM_GLAUERT, YS_MOMENTUM_GLAUERT, YS_MOMENTUM_GLAUERT,
+                               YS_MOMENTUM_GLAUERT, YS_MOMENTUM_GLAUERT, YS_MOMENTUM_NORMAL};
+  static const double yaws[NC] = {30.0, -20.0, -20.0, -20.0, -20.0, -20.0};
+  static const double pitches[NC] = {0.0, 0.0, 0.0, 0.0, -2.0, -2.0};
+  static const int tips[NC] = {1, 1, 0, 1, 1, 1};
+  const double ends[4] = {YS__KPHI_EPS, 0.5 * M_PI, -0.25 * M_PI, -YS__KPHI_EPS};
+  size_t checked = 0, calls = 0, in_case[NC] = {0};
+  for (int c = 0; c < NC; c++) {
+    ys_bem_options bo = f.m.bem;
+    bo.momentum = moms[c];
+    bo.tip_loss = tips[c];
+    double skew;
+    assert_int_equal(ys_rotor_field_sector(f.rotor, &p, yaws[c] * DEG, field, &skew), YS_OK);
+    const double pitch = pitch0 + pitches[c] * DEG;
+    const ys__umm_table *umm = ys__kclosure_table(moms[c]);
+    for (double tsr = 4.0; tsr <= 40.0; tsr *= 1.25, calls++) {
+      const double om = tsr * u / f.t.r_tip;
+      ys_sector_work *fresh;
+      assert_int_equal(ys_sector_work_create(f.rotor, &fresh), YS_OK);
+      ys_loads l0, l1;
+      assert_int_equal(ys_rotor_loads_sector(f.rotor, field, skew, u, om, pitch, &bo,
+                                             YS_SKEW_PITT_PETERS, kept, &l0),
+                       YS_OK);
+      assert_int_equal(ys_rotor_loads_sector(f.rotor, field, skew, u, om, pitch, &bo,
+                                             YS_SKEW_PITT_PETERS, fresh, &l1),
+                       YS_OK);
+      assert_memory_equal(&l0.torque, &l1.torque, sizeof(double));
+      assert_memory_equal(&l0.thrust, &l1.thrust, sizeof(double));
+      ys_sector_work_destroy(fresh);
+      const uint8_t *ok;
+      const double *kp = ys__sector_work_ends(kept, &ok);
+      for (size_t j = 0; j < nr; j++) {
+        ys__kstation ks;
+        ys__station_kernel(&f.rotor->st[j], pitch, &ks);
+        const int hub = ys__khub_on(&ks, bo.hub_loss);
+        for (size_t k = 0; k < nt; k++) {
+          const size_t e = j * nt + k;
+          if (!ok[e])
+            continue;
+          ys__kmom km = {0};
+          ys__kmom_prep(field[2 * nr * nt + e], &km);
+          for (int q = 0; q < 4; q++) {
+            double c1, c2, a, ap;
+            ys__kresid_m(&ks, bo.drag, bo.tangential, bo.tip_loss, hub, bo.momentum, &km, umm,
+                         ends[q], &c1, &c2, &a, &ap);
+            assert_memory_equal(&kp[YS__KENDS * e + q], &c1, sizeof(c1));
+            assert_memory_equal(&kp[YS__KENDS * e + 4 + q], &c2, sizeof(c2));
+          }
+          checked++;
+          in_case[c]++;
+        }
+      }
+    }
+  }
+  for (int c = 0; c < NC; c++)
+    print_message("case %d: %zu element ends checked\n", c, in_case[c]);
+  print_message("%zu calls with a kept work: the loads of a new one, and %zu element ends kept, "
+                "each as computed afresh\n",
+                calls, checked);
+  /* Glauert's closure put elements into the brake test in every case (the
+   * normal one's, in none here: it only shows that nothing kept survived) */
+  for (int c = 0; c < NC; c++)
+    if (moms[c] == YS_MOMENTUM_GLAUERT)
+      assert_true(in_case[c] > 1000);
+  ys_sector_work_destroy(kept);
+  free(field);
+  fixture_fini(&f);
+}
+
 static void kfamily_brake_band_nrel(void **s)
 {
   (void)s;
@@ -533,8 +621,8 @@ static void momentum_disk(void **s)
 
 static const struct CMUnitTest tests[] = {
     cmocka_unit_test(kfamily_kernels_builtin), cmocka_unit_test(kfamily_kernels_nrel),
-    cmocka_unit_test(kfamily_brake_band_nrel), cmocka_unit_test(kfamily_order),
-    cmocka_unit_test(momentum_disk),
+    cmocka_unit_test(kfamily_brake_band_nrel), cmocka_unit_test(brake_ends_kept),
+    cmocka_unit_test(kfamily_order),           cmocka_unit_test(momentum_disk),
 };
 
 YS_TEST_MAIN(tests)

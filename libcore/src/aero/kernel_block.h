@@ -16,19 +16,26 @@ typedef struct KB(kblock) {
   int64_t m_urow[KW];
 } KB(kblock);
 
-/* Lane l's closure constants in and out of a block. */
-YS__INLINE void KB(kmom_put)(KB(kblock) * b, int l, const ys__kmom *m)
+/* Lane l's closure constants in and out of a block: those closure mom
+ * reads (ys__kmom.h), so that a lane copies six or seven of them, not all. */
+YS__INLINE void KB(kmom_put)(KB(kblock) * b, int l, const ys__kmom *m, int mom)
 {
+  if (mom == YS_MOMENTUM_GLAUERT) {
+    b->m_gt2[l] = m->gl_t2;
+    b->m_gkc[l] = m->gl_kc;
+    b->m_gctc[l] = m->gl_ctc;
+    b->m_gsc[l] = m->gl_sc;
+    b->m_gct1[l] = m->gl_ct1;
+    b->m_gs1[l] = m->gl_s1;
+    return;
+  }
   b->m_s2[l] = m->s2;
   b->m_c2[l] = m->c2;
-  b->m_hct[l] = m->hk_ct;
-  b->m_hd[l] = m->hk_d;
-  b->m_gt2[l] = m->gl_t2;
-  b->m_gkc[l] = m->gl_kc;
-  b->m_gctc[l] = m->gl_ctc;
-  b->m_gsc[l] = m->gl_sc;
-  b->m_gct1[l] = m->gl_ct1;
-  b->m_gs1[l] = m->gl_s1;
+  if (mom == YS_MOMENTUM_HECK) {
+    b->m_hct[l] = m->hk_ct;
+    b->m_hd[l] = m->hk_d;
+    return;
+  }
   b->m_uw0[l] = m->um_w0;
   b->m_uw1[l] = m->um_w1;
   b->m_uw2[l] = m->um_w2;
@@ -36,18 +43,24 @@ YS__INLINE void KB(kmom_put)(KB(kblock) * b, int l, const ys__kmom *m)
   b->m_urow[l] = m->um_row;
 }
 
-YS__INLINE void KB(kmom_get)(const KB(kblock) * b, int l, ys__kmom *m)
+YS__INLINE void KB(kmom_get)(const KB(kblock) * b, int l, ys__kmom *m, int mom)
 {
+  if (mom == YS_MOMENTUM_GLAUERT) {
+    m->gl_t2 = b->m_gt2[l];
+    m->gl_kc = b->m_gkc[l];
+    m->gl_ctc = b->m_gctc[l];
+    m->gl_sc = b->m_gsc[l];
+    m->gl_ct1 = b->m_gct1[l];
+    m->gl_s1 = b->m_gs1[l];
+    return;
+  }
   m->s2 = b->m_s2[l];
   m->c2 = b->m_c2[l];
-  m->hk_ct = b->m_hct[l];
-  m->hk_d = b->m_hd[l];
-  m->gl_t2 = b->m_gt2[l];
-  m->gl_kc = b->m_gkc[l];
-  m->gl_ctc = b->m_gctc[l];
-  m->gl_sc = b->m_gsc[l];
-  m->gl_ct1 = b->m_gct1[l];
-  m->gl_s1 = b->m_gs1[l];
+  if (mom == YS_MOMENTUM_HECK) {
+    m->hk_ct = b->m_hct[l];
+    m->hk_d = b->m_hd[l];
+    return;
+  }
   m->um_w0 = b->m_uw0[l];
   m->um_w1 = b->m_uw1[l];
   m->um_w2 = b->m_uw2[l];
@@ -79,7 +92,7 @@ YS__INLINE int64_t KB(step)(const ys__kstation *st, int drag, int tang, int tip,
     double c1, c2, a, ap, inv_c1, inv_sc;
     ys__kmom km;
     if (mom != YS_MOMENTUM_NORMAL)
-      KB(kmom_get)(b, l, &km);
+      KB(kmom_get)(b, l, &km, mom);
     ys__kresid_mx(st, drag, tang, tip, hub, mom, &km, umm, b->phi[l], &c1, &c2, &a, &ap, &inv_c1,
                   &inv_sc);
     const double phi = b->phi[l];
@@ -183,7 +196,7 @@ static void KB(phase1)(const ys__kring *r, const ys__kstation *st_in, const ys__
   }
   if (mom != YS_MOMENTUM_NORMAL)
     for (int l = 0; l < KW; l++)
-      KB(kmom_put)(&b, l, &r->km[k0 + ((size_t)l < nl ? (size_t)l : nl - 1)]);
+      KB(kmom_put)(&b, l, &r->km[k0 + ((size_t)l < nl ? (size_t)l : nl - 1)], mom);
   if (r->guess) {
     const double *restrict rg = r->guess, *restrict rgd = r->guess_drho;
     _Pragma("GCC unroll 1") for (int l = 0; l < KW; l++)
@@ -270,16 +283,31 @@ static void KB(phase1)(const ys__kring *r, const ys__kstation *st_in, const ys__
   }
   if (any_cand)
     for (int l = 0; l < KW; l++) {
-      ys__kmom km = {0};
-      if (mom != YS_MOMENTUM_NORMAL)
-        KB(kmom_get)(&b, l, &km);
-      const double ends[4] = {eps, half, -0.25 * KM_PI, -eps};
-      double re[4];
-      for (int q = 0; q < 4; q++) {
-        double c1e, c2e, ae, ape;
-        ys__kresid_m(st, drag, tang, tip, hub, mom, &km, r->umm, ends[q], &c1e, &c2e, &ae, &ape);
-        re[q] = c1e - b.rho[l] * c2e;
+      /* only the candidates: the others keep their state */
+      if (!cand[l])
+        continue;
+      const size_t e = k0 + ((size_t)l < nl ? (size_t)l : nl - 1);
+      double tmp[YS__KENDS];
+      double *ce = r->ends ? r->ends + YS__KENDS * e : NULL;
+      if (!ce || !r->ends_ok[e]) {
+        double *c = ce ? ce : tmp;
+        ys__kmom km = {0};
+        if (mom != YS_MOMENTUM_NORMAL)
+          KB(kmom_get)(&b, l, &km, mom);
+        const double ends[4] = {eps, half, -0.25 * KM_PI, -eps};
+        for (int q = 0; q < 4; q++) {
+          double ae, ape;
+          ys__kresid_m(st, drag, tang, tip, hub, mom, &km, r->umm, ends[q], &c[q], &c[4 + q], &ae,
+                       &ape);
+        }
+        if (!ce)
+          ce = tmp;
+        else
+          r->ends_ok[e] = 1;
       }
+      double re[4];
+      for (int q = 0; q < 4; q++)
+        re[q] = ce[q] - b.rho[l] * ce[4 + q];
       const int64_t fin_m = (re[0] - re[0] == 0.0) & (re[1] - re[1] == 0.0);
       const int64_t fin_b = (re[2] - re[2] == 0.0) & (re[3] - re[3] == 0.0);
       const int64_t momentum = fin_m & ((re[0] < 0.0) != (re[1] < 0.0));
@@ -341,7 +369,7 @@ YS__INLINE void KB(lane_take)(const ys__kring *r, KB(kblock) * b, int l, const y
   b->live[l] = 1;
   b->it[l] = 1;
   if (mom != YS_MOMENTUM_NORMAL)
-    KB(kmom_put)(b, l, &r->km[s->e]);
+    KB(kmom_put)(b, l, &r->km[s->e], mom);
 }
 
 /* Phase two for the n queued elements: KW lanes iterate them to the

@@ -73,7 +73,7 @@ static inline void ys__krows(const double *restrict coef, const ys__kidx *ci, in
 /* Element solves: a root is accepted once the next step would move it by
  * less than the ring's tolerance (rad); the bracket never shrinks below
  * 1e-6 rad of the ends of Ning's momentum region. */
-#define K_PHI_EPS  1e-6
+#define K_PHI_EPS  YS__KPHI_EPS
 #define K_MAX_ITER 40
 /* In-plane velocities below 1 mm/s have no momentum balance to speak of. */
 #define K_V_ZERO 1e-3

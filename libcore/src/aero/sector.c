@@ -27,6 +27,12 @@ struct ys_sector_work {
   ys__kmom *km;
   double *km_s2;
   int km_valid;
+  /* the brake test's bracket-end parts per element (ys__kring.ends), kept
+   * while the skews (km), the pitch and the element options stay */
+  double *ends;
+  uint8_t *ends_ok;
+  double ends_pitch;
+  ys__kcfg ends_cfg;
 };
 
 int ys_sector_work_create(const ys_rotor *rt, ys_sector_work **out)
@@ -50,8 +56,11 @@ int ys_sector_work_create(const ys_rotor *rt, ys_sector_work **out)
   w->bounds = calloc(rt->n_radial, sizeof(*w->bounds));
   w->km = malloc(w->n * sizeof(*w->km));
   w->km_s2 = malloc(w->n * sizeof(double));
-  if (!w->a || !w->ap || !w->phi || !w->vx || !w->vy || !w->t || !w->x || !w->todo || !w->iters ||
-      !w->state || !w->bounds || !w->km || !w->km_s2 || ys__bem_scratch_init(&w->bem) != YS_OK) {
+  w->ends = malloc(w->n * YS__KENDS * sizeof(double));
+  w->ends_ok = calloc(w->n, 1);
+  if (!w->ends || !w->ends_ok || !w->a || !w->ap || !w->phi || !w->vx || !w->vy || !w->t || !w->x ||
+      !w->todo || !w->iters || !w->state || !w->bounds || !w->km || !w->km_s2 ||
+      ys__bem_scratch_init(&w->bem) != YS_OK) {
     ys_sector_work_destroy(w);
     return YS_ERR_NOMEM;
   }
@@ -77,6 +86,8 @@ void ys_sector_work_destroy(ys_sector_work *w)
   free(w->bounds);
   free(w->km);
   free(w->km_s2);
+  free(w->ends);
+  free(w->ends_ok);
   free(w);
 }
 
@@ -275,7 +286,27 @@ static void tables_get(const ys_rotor *rt, double table_pitch, const ys__kcfg *k
         ys__kmom_prep(fs2[e], &w->km[e]);
       memcpy(w->km_s2, fs2, n * sizeof(double));
       w->km_valid = 1;
+      memset(w->ends_ok, 0, n);
     }
+  }
+}
+
+const double *ys__sector_work_ends(const ys_sector_work *w, const uint8_t **ok)
+{
+  *ok = w->ends_ok;
+  return w->ends;
+}
+
+/* The kept bracket-end parts hold for this pitch and these element
+ * options, else they are dropped. */
+static void ends_check(ys_sector_work *w, double pitch, const ys__kcfg *kcfg)
+{
+  if (memcmp(&w->ends_pitch, &pitch, sizeof(pitch)) != 0 || w->ends_cfg.drag != kcfg->drag ||
+      w->ends_cfg.tangential != kcfg->tangential || w->ends_cfg.tip_loss != kcfg->tip_loss ||
+      w->ends_cfg.hub_loss != kcfg->hub_loss || w->ends_cfg.momentum != kcfg->momentum) {
+    memset(w->ends_ok, 0, w->n);
+    w->ends_pitch = pitch;
+    w->ends_cfg = *kcfg;
   }
 }
 
@@ -343,6 +374,7 @@ int ys__rotor_loads_sector_g(const ys_rotor *rt, const ys__geom *g, const double
   const ys__ktable *tabs = NULL;
   const ys__kfamily *fams = NULL;
   tables_get(rt, table_pitch, &kcfg, fs2, w, &tabs, &fams);
+  ends_check(w, pitch, &kcfg);
   const ys__kernel_ops *kern = ys__kernel();
   double torque = 0.0, thrust = 0.0, sum_a = 0.0, sum_w = 0.0;
   size_t unsolved = 0;
@@ -381,7 +413,9 @@ int ys__rotor_loads_sector_g(const ys_rotor *rt, const ys__geom *g, const double
                               .a = a,
                               .ap = ap,
                               .todo = w->todo,
-                              .iters = w->iters};
+                              .iters = w->iters,
+                              .ends = w->ends + YS__KENDS * e0,
+                              .ends_ok = w->ends_ok + e0};
       kern->ring_solve(&ring);
     } else {
       for (size_t k = 0; k < nt; k++)

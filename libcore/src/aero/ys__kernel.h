@@ -165,7 +165,20 @@ typedef struct ys__kring {
   int32_t *todo;          /* nt, out */
   int32_t *iters;         /* nt, out: residual evaluations */
   ys__kring_state *state; /* nt, scratch */
+  /* NULL, or per element the parts c1, c2 of the residual at the four ends
+   * of the brake test's brackets (eps, pi/2, -pi/4, -eps: YS__KENDS each),
+   * kept where ends_ok is set: they depend on the station's constants and
+   * the element's closure constants only, never on V_x/V_y, so the caller
+   * keeps them while those stay the same (sector.c) */
+  double *ends;
+  uint8_t *ends_ok;
 } ys__kring;
+
+/* The doubles of one element in ys__kring.ends: c1 at the four angles, then
+ * c2 at them; the angles are eps, pi/2, -pi/4 and -eps (eps = YS__KPHI_EPS,
+ * how close the kernels' brackets come to 0). */
+#define YS__KENDS    8
+#define YS__KPHI_EPS 1e-6
 
 /* The element tolerance of the sector BEM: 1e-11 rad in the inflow angle
  * moves a rotor's torque by about 1e-10 of itself. */

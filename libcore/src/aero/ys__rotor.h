@@ -197,6 +197,10 @@ int ys__rotor_loads_sector_g(const ys_rotor *rt, const ys__geom *g, const double
                              double pitch, double table_pitch, const ys_bem_options *opt,
                              int skew_model, ys_sector_work *w, ys_loads *out);
 
+/* What a sector work keeps of the propeller-brake test (ys__kring.ends):
+ * YS__KENDS doubles per element, set where *ok is (for tests). */
+const double *ys__sector_work_ends(const ys_sector_work *w, const uint8_t **ok);
+
 /* The rotor's serial: unique among the rotors this process ever made (a
  * key that outlives the rotor without being reused, unlike its address). */
 uint64_t ys__rotor_serial(const ys_rotor *rt);
