@@ -48,14 +48,16 @@ static void kf_ring_random(unsigned *seed, double r_over_R, kf_ring *g)
  * root in the momentum region), those the kernel solved. */
 typedef struct kf_tally {
   size_t n, solved, n_brake, solved_brake;
-  double worst, worst_a, worst_a_wc;
+  double worst, worst_a, worst_a_wc, worst_ap, worst_ap_wc;
+  size_t n_iter, iters; /* solved elements of a running rotor and their residuals */
 } kf_tally;
 
 /* The kernel's roots of one ring (phi, a, todo, iters) against the
  * bracketing solver's, element by element, where the flow is not reversed. */
 static void kf_against_brent(const ys_rotor *rotor, size_t j, ys__bem_cfg *bcfg,
                              ys__bem_scratch *bs, const kf_ring *g, const double *phi,
-                             const double *a, const int32_t *todo, const int32_t *it, kf_tally *tl)
+                             const double *a, const double *ap, const int32_t *todo,
+                             const int32_t *it, kf_tally *tl)
 {
   const ys__station *sj = &rotor->st[j];
   const char *mom = ys_momentum_name(bcfg->momentum);
@@ -94,10 +96,15 @@ static void kf_against_brent(const ys_rotor *rotor, size_t j, ys__bem_cfg *bcfg,
                g->vx[k], g->vy[k], g->s2[k], phi[k], sol.phi);
     ys_assert_near(a[k], sol.a, 1e-6 * (1.0 + fabs(sol.a)));
     tl->worst_a = fmax(tl->worst_a, fabs(a[k] - sol.a));
+    tl->worst_ap = fmax(tl->worst_ap, fabs(ap[k] - sol.ap));
+    tl->n_iter += running;
+    tl->iters += running ? (size_t)it[k] : 0;
     /* where a follows phi gently (sin phi cos phi >= 0.1: every element of
      * a running rotor but the innermost at low speed) */
-    if (sin(sol.phi) * cos(sol.phi) >= 0.1)
+    if (sin(sol.phi) * cos(sol.phi) >= 0.1) {
       tl->worst_a_wc = fmax(tl->worst_a_wc, fabs(a[k] - sol.a));
+      tl->worst_ap_wc = fmax(tl->worst_ap_wc, fabs(ap[k] - sol.ap));
+    }
   }
 }
 
@@ -229,29 +236,38 @@ static void check_kfamily(which_turbine wt, int mom)
         queued += it[0][e] > 1;
       }
       most_queued = queued > most_queued ? queued : most_queued;
-      kf_against_brent(K.f.rotor, j, &K.bcfg, &K.bs, &g, phi[0], a[0], todo[0], it[0], &tl);
+      kf_against_brent(K.f.rotor, j, &K.bcfg, &K.bs, &g, phi[0], a[0], ap[0], todo[0], it[0], &tl);
     }
   }
   print_message(
       "%s: the kernel solved %zu of %zu elements at tip-speed ratios 2-15 (the rest by "
       "bracketing) and %zu of %zu propeller-brake roots, worst |dphi| %.1e, |da| %.1e (%.1e where "
-      "sin phi cos phi >= 0.1); %zu rings "
+      "sin phi cos phi >= 0.1), |da'| %.1e (%.1e), %.3f residuals per element solved; %zu rings "
       "compared across kernels and bounds; %zu elements of phase two solved alone as "
       "in their rings (at most %zu of a ring)\n",
       ys_momentum_name(mom), tl.solved, tl.n, tl.solved_brake, tl.n_brake, tl.worst, tl.worst_a,
-      tl.worst_a_wc, compared, n_alone, most_queued);
+      tl.worst_a_wc, tl.worst_ap, tl.worst_ap_wc, (double)tl.iters / (double)tl.n_iter, compared,
+      n_alone, most_queued);
   /* phase two was exercised: many elements took more than one iteration,
    * and some ring queued more of them than a block has lanes (8), so that
    * lanes took new elements as others finished */
   assert_true(n_alone >= 50);
   assert_true(most_queued > 8);
-  /* The roots within the element tolerance of Brent's (to 1e-13 rad), and
-   * the inductions of the elements that took their last step without a
-   * residual at its end (YS__KTAKE) within 5e-10 where a follows phi gently,
-   * 1e-8 next to phi = pi/2 (kinematic relation's 1 / (sin phi cos phi)). */
+  /* Every solved element against Brent's root (to 1e-13 rad): the roots
+   * within the element tolerance, the inductions within 5e-10 for phi
+   * between 5.8 and 84 deg (sin phi cos phi >= 0.1), and a within 1e-9, a'
+   * within 1e-7 everywhere (the plain rule's own worst a' is 6e-8, next to
+   * phi = pi/2), whether an element took its last step without a residual
+   * at its end (YS__KTAKE) or not. */
   assert_true(tl.worst <= 2e-11);
-  assert_true(tl.worst_a <= 1e-8);
+  assert_true(tl.worst_a <= 1e-9);
   assert_true(tl.worst_a_wc <= 5e-10);
+  assert_true(tl.worst_ap <= 1e-7);
+  assert_true(tl.worst_ap_wc <= 5e-10);
+  /* ... and the skewed closures' elements took such steps: on these rings
+   * the plain rule alone needs 1.20 (Heck's), 1.23-1.25 (unified) and 1.46
+   * (Glauert's) residuals per element, the take 1.10, 1.11-1.12 and 1.25 */
+  assert_true((double)tl.iters <= (mom == YS_MOMENTUM_GLAUERT ? 1.35 : 1.15) * (double)tl.n_iter);
   /* Of a running rotor's elements all but a few in a thousand; the rest of
    * the random set (tip-speed ratios up to 30, where Glauert's continuation
    * puts many roots into the propeller brake, and below 2) may go to the
@@ -282,11 +298,6 @@ static void kfamily_kernels_nrel(void **s)
   check_kfamily(T_NREL, YS_MOMENTUM_UNIFIED);
 }
 
-/* The band where a station's momentum roots give way to propeller-brake
- * roots (Glauert's closure, high tip-speed ratio, skews next to zero, whose
- * skew node s2 = 0 still holds a momentum root while s2 = 1/128 holds a
- * brake root): every kernel's root is the bracketing solver's, in the same
- * bracket, on a sweep of V_y across the band at skews 1e-4 .. 4e-4. */
 /* A sector work keeps the propeller-brake test's bracket-end parts per
  * element (sector.c), valid while the skews, the pitch and the element
  * options stay. After every call of a sequence that changes one of them at
@@ -303,20 +314,29 @@ static void brake_ends_kept(void **s)
   ys_sector_work *kept;
   assert_int_equal(ys_sector_work_create(f.rotor, &kept), YS_OK);
   const double u = 8.0, pitch0 = ys_rotor_pitch(f.rotor);
-  /* each case changes one thing from the one before: the skews, the tip
-   * loss, back, the pitch, the closure */
-  enum { NC = 6 };
+  /* each case changes one thing from the one before: the skews, tip loss,
+   * back, drag, hub loss, wake rotation, all back, the pitch, the closure */
+  enum { NC = 10 };
   static const int moms[NC] = {YS_MOMENTUM_GLAUERT, YS_MOMENTUM_GLAUERT, YS_MOMENTUM_GLAUERT,
-                               YS_MOMENTUM_GLAUERT, YS_MOMENTUM_GLAUERT, YS_MOMENTUM_NORMAL};
-  static const double yaws[NC] = {30.0, -20.0, -20.0, -20.0, -20.0, -20.0};
-  static const double pitches[NC] = {0.0, 0.0, 0.0, 0.0, -2.0, -2.0};
-  static const int tips[NC] = {1, 1, 0, 1, 1, 1};
+                               YS_MOMENTUM_GLAUERT, YS_MOMENTUM_GLAUERT, YS_MOMENTUM_GLAUERT,
+                               YS_MOMENTUM_GLAUERT, YS_MOMENTUM_GLAUERT, YS_MOMENTUM_GLAUERT,
+                               YS_MOMENTUM_NORMAL};
+  static const double yaws[NC] = {30.0,  -20.0, -20.0, -20.0, -20.0,
+                                  -20.0, -20.0, -20.0, -20.0, -20.0};
+  static const double pitches[NC] = {0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, -2.0, -2.0};
+  static const int tips[NC] = {1, 1, 0, 1, 1, 1, 1, 1, 1, 1};
+  static const int drags[NC] = {1, 1, 1, 1, 0, 0, 0, 1, 1, 1};
+  static const int hubs[NC] = {1, 1, 1, 1, 1, 0, 0, 1, 1, 1};
+  static const int tangs[NC] = {1, 1, 1, 1, 1, 1, 0, 1, 1, 1};
   const double ends[4] = {YS__KPHI_EPS, 0.5 * M_PI, -0.25 * M_PI, -YS__KPHI_EPS};
   size_t checked = 0, calls = 0, in_case[NC] = {0};
   for (int c = 0; c < NC; c++) {
     ys_bem_options bo = f.m.bem;
     bo.momentum = moms[c];
     bo.tip_loss = tips[c];
+    bo.drag = drags[c];
+    bo.hub_loss = hubs[c];
+    bo.tangential = tangs[c];
     double skew;
     assert_int_equal(ys_rotor_field_sector(f.rotor, &p, yaws[c] * DEG, field, &skew), YS_OK);
     const double pitch = pitch0 + pitches[c] * DEG;
@@ -375,6 +395,11 @@ static void brake_ends_kept(void **s)
   fixture_fini(&f);
 }
 
+/* The band where a station's momentum roots give way to propeller-brake
+ * roots (Glauert's closure, high tip-speed ratio, skews next to zero, whose
+ * skew node s2 = 0 still holds a momentum root while s2 = 1/128 holds a
+ * brake root): every kernel's root is the bracketing solver's, in the same
+ * bracket, on a sweep of V_y across the band at skews 1e-4 .. 4e-4. */
 static void kfamily_brake_band_nrel(void **s)
 {
   (void)s;
@@ -410,8 +435,8 @@ static void kfamily_brake_band_nrel(void **s)
       assert_memory_equal(phi[v], phi[first], sizeof(phi[0]));
       assert_memory_equal(todo[v], todo[first], sizeof(todo[0]));
     }
-    kf_against_brent(K.f.rotor, j, &K.bcfg, &K.bs, &g, phi[first], a[first], todo[first], it[first],
-                     &tl);
+    kf_against_brent(K.f.rotor, j, &K.bcfg, &K.bs, &g, phi[first], a[first], ap[first], todo[first],
+                     it[first], &tl);
   }
   print_message("glauert band, NREL 5 MW station %zu: %zu propeller-brake roots of %zu by the "
                 "kernel (%zu by Brent), worst |dphi| %.1e\n",

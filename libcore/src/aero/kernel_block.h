@@ -111,13 +111,16 @@ YS__INLINE int64_t KB(step)(const ys__kstation *st, int drag, int tang, int tip,
     double next = phi - step;
     const int64_t inb = fin & (next > nlo) & (next < nhi);
     const int64_t here = fin & (abs_step <= tol) & (secant | (int64_t)(secant_only == 0));
-    const double rel_t = step * inv_sc, rel_c = res * inv_c1;
+    /* the step against tan phi, weighted by a' (kept from phi: its change
+     * over the step, about a' (1 + a') rel_t, moves 1 - a by about a' rel_t) */
+    const double apw = ap < 0.0 ? -ap : ap;
+    const double rel_t = step * inv_sc * (1.0 + YS__KTAKE_AP * apw), rel_c = res * inv_c1;
     const int64_t taken = (int64_t)(mom != YS_MOMENTUM_NORMAL) & (int64_t)(secant_only == 0) & inb &
                           (phi > 0.0) & (rel_t <= YS__KTAKE) & (rel_t >= -YS__KTAKE) &
                           (rel_c <= 1e-7) & (rel_c >= -1e-7);
     const int64_t conv = here | taken;
     /* 1 - a at phi - step from the kinematic relation tan phi = rho (1 - a) / (1 + a') */
-    const double a_t = 1.0 - (1.0 - a) * ((1.0 + rel_c) * (1.0 - rel_t));
+    const double a_t = 1.0 - (1.0 - a) * ((1.0 + rel_c) * (1.0 - step * inv_sc));
     b->a[l] = (was & conv) ? (taken ? a_t : a) : b->a[l];
     b->ap[l] = (was & conv) ? ap : b->ap[l];
     b->it[l] += was;

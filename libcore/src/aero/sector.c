@@ -33,6 +33,7 @@ struct ys_sector_work {
   uint8_t *ends_ok;
   double ends_pitch;
   ys__kcfg ends_cfg;
+  uint64_t ends_rotor; /* ys__rotor_serial of the rotor they are for */
 };
 
 int ys_sector_work_create(const ys_rotor *rt, ys_sector_work **out)
@@ -297,16 +298,19 @@ const double *ys__sector_work_ends(const ys_sector_work *w, const uint8_t **ok)
   return w->ends;
 }
 
-/* The kept bracket-end parts hold for this pitch and these element
- * options, else they are dropped. */
-static void ends_check(ys_sector_work *w, double pitch, const ys__kcfg *kcfg)
+/* The kept bracket-end parts hold for this rotor, pitch and these element
+ * options (and, ys__kmom, these skews), else they are dropped. */
+static void ends_check(ys_sector_work *w, const ys_rotor *rt, double pitch, const ys__kcfg *kcfg)
 {
-  if (memcmp(&w->ends_pitch, &pitch, sizeof(pitch)) != 0 || w->ends_cfg.drag != kcfg->drag ||
-      w->ends_cfg.tangential != kcfg->tangential || w->ends_cfg.tip_loss != kcfg->tip_loss ||
-      w->ends_cfg.hub_loss != kcfg->hub_loss || w->ends_cfg.momentum != kcfg->momentum) {
+  const uint64_t serial = ys__rotor_serial(rt);
+  if (w->ends_rotor != serial || memcmp(&w->ends_pitch, &pitch, sizeof(pitch)) != 0 ||
+      w->ends_cfg.drag != kcfg->drag || w->ends_cfg.tangential != kcfg->tangential ||
+      w->ends_cfg.tip_loss != kcfg->tip_loss || w->ends_cfg.hub_loss != kcfg->hub_loss ||
+      w->ends_cfg.momentum != kcfg->momentum) {
     memset(w->ends_ok, 0, w->n);
     w->ends_pitch = pitch;
     w->ends_cfg = *kcfg;
+    w->ends_rotor = serial;
   }
 }
 
@@ -374,7 +378,7 @@ int ys__rotor_loads_sector_g(const ys_rotor *rt, const ys__geom *g, const double
   const ys__ktable *tabs = NULL;
   const ys__kfamily *fams = NULL;
   tables_get(rt, table_pitch, &kcfg, fs2, w, &tabs, &fams);
-  ends_check(w, pitch, &kcfg);
+  ends_check(w, rt, pitch, &kcfg);
   const ys__kernel_ops *kern = ys__kernel();
   double torque = 0.0, thrust = 0.0, sum_a = 0.0, sum_w = 0.0;
   size_t unsolved = 0;

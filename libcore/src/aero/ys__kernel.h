@@ -189,7 +189,8 @@ typedef struct ys__kring {
  * root is then off by the step times the relative error of the slope used
  * (the table's on a first step, the secant's after), 1 - a by that over
  * sin phi cos phi (docs/model.md, section 5). */
-#define YS__KTAKE 3e-9
+#define YS__KTAKE    3e-9
+#define YS__KTAKE_AP 20.0
 
 /* The loads of one sector-BEM ring once the inductions are known: with
  * Pitt-Peters (skew != 0 and pitt_peters) a is redistributed first and
