@@ -291,9 +291,8 @@ static void KB(phase1)(const ys__kring *r, const ys__kstation *st_in, const ys__
         continue;
       const size_t e = k0 + ((size_t)l < nl ? (size_t)l : nl - 1);
       double tmp[YS__KENDS];
-      double *ce = r->ends ? r->ends + YS__KENDS * e : NULL;
-      if (!ce || !r->ends_ok[e]) {
-        double *c = ce ? ce : tmp;
+      double *c = r->ends ? r->ends + YS__KENDS * e : tmp;
+      if (!r->ends || !r->ends_ok[e]) {
         ys__kmom km = {0};
         if (mom != YS_MOMENTUM_NORMAL)
           KB(kmom_get)(&b, l, &km, mom);
@@ -303,14 +302,12 @@ static void KB(phase1)(const ys__kring *r, const ys__kstation *st_in, const ys__
           ys__kresid_m(st, drag, tang, tip, hub, mom, &km, r->umm, ends[q], &c[q], &c[4 + q], &ae,
                        &ape);
         }
-        if (!ce)
-          ce = tmp;
-        else
+        if (r->ends)
           r->ends_ok[e] = 1;
       }
       double re[4];
       for (int q = 0; q < 4; q++)
-        re[q] = ce[q] - b.rho[l] * ce[4 + q];
+        re[q] = c[q] - b.rho[l] * c[4 + q];
       const int64_t fin_m = (re[0] - re[0] == 0.0) & (re[1] - re[1] == 0.0);
       const int64_t fin_b = (re[2] - re[2] == 0.0) & (re[3] - re[3] == 0.0);
       const int64_t momentum = fin_m & ((re[0] < 0.0) != (re[1] < 0.0));
