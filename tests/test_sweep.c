@@ -276,8 +276,9 @@ static void sub_ranges_bad_input(void **state)
  * ys_case_create() gives the table's bits; and the ratios of a region-2 point are
  * the same bits at every wind speed that scales it. Returns the stats of
  * the forward memo. */
-static ys_sweep_memo_stats check_reuse(const char *model)
+static ys_sweep_memo_stats check_reuse(const char *model, size_t *canon_scaled)
 {
+  size_t n_canon_scaled = 0;
   ys_job job = job_winds(model, "[0.8, 1.0, 1.25]", "[4, 5, 6.5, 8, 9.5, 11, 14, 20]");
   ys_rotor *rotor;
   assert_int_equal(ys_rotor_create(&job.turbine, job.model.n_radial, job.model.n_azimuth, &rotor),
@@ -334,6 +335,10 @@ static ys_sweep_memo_stats check_reuse(const char *model)
         ys__case_create_canon(rotor, job.turbine.k0, &m, &prof[is][iv], NULL, NULL, &c, NULL),
         YS_OK);
     ys_assert_near(ra[p].power / ys_case_aligned(c)->power, 1.0, 1e-8);
+    if (m.u_hub == 8.0) {
+      assert_memory_equal(&ra[p].power, &ys_case_aligned(c)->power, sizeof(double));
+      n_canon_scaled += (size_t)ys__case_scaled(pc);
+    }
     assert_memory_equal(&ra[p].power, &ys_case_aligned(pc)->power, sizeof(double));
     assert_true(fabs(ra[p].region * 10.0 - ys_case_aligned(c)->region) < 1e-9);
     assert_int_equal(ra[p].flags, ys_case_aligned_flags(c));
@@ -350,6 +355,15 @@ static ys_sweep_memo_stats check_reuse(const char *model)
         fail_msg("pair %zu point %zu: the table is not ys_case_point()'s bits", p, k);
       if (rc != YS_OK)
         continue;
+      /* At the canonical wind speed itself a scaled cell (s = 1) is the
+       * solve at its own speed, bit for bit. */
+      if (m.u_hub == 8.0 &&
+          (memcmp(&x->power_ratio, &pt.power_ratio, sizeof(double)) != 0 ||
+           memcmp(&x->omega, &pt.yawed.omega, sizeof(double)) != 0 ||
+           memcmp(&x->power, &pt.yawed.power, sizeof(double)) != 0 ||
+           memcmp(&x->thrust, &pt.yawed.thrust, sizeof(double)) != 0 || x->flags != pt.flags))
+        fail_msg("pair %zu (8 m/s) point %zu: P_r %.17g against %.17g solved at 8 m/s", p, k,
+                 x->power_ratio, pt.power_ratio);
       if (fabs(x->power_ratio - pt.power_ratio) > 1e-8 ||
           fabs(x->rotor_speed_ratio - pt.rotor_speed_ratio) > 1e-8 ||
           fabs(x->thrust_ratio - pt.thrust_ratio) > 1e-8 ||
@@ -385,6 +399,7 @@ static ys_sweep_memo_stats check_reuse(const char *model)
       }
     }
   (void)other;
+  *canon_scaled = n_canon_scaled;
   free(a);
   free(b);
   free(ra);
@@ -397,7 +412,8 @@ static ys_sweep_memo_stats check_reuse(const char *model)
 static void wind_speeds_default(void **state)
 {
   (void)state;
-  const ys_sweep_memo_stats st = check_reuse("");
+  size_t canon_scaled;
+  const ys_sweep_memo_stats st = check_reuse("", &canon_scaled);
   print_message("    pairs %llu scaled, %llu solved; points %llu scaled, %llu solved at their "
                 "speed; canonical points %llu solved, %llu kept\n",
                 st.pairs_scaled, st.pairs_direct, st.points_scaled, st.points_direct,
@@ -408,14 +424,21 @@ static void wind_speeds_default(void **state)
   assert_true(st.pairs_scaled > 0 && st.pairs_direct > 0);
   assert_true(st.points_kept > 0 && st.points_scaled > 0 && st.points_direct > 0);
   assert_true(st.points_solved <= 4 * 7 * 3);
+  /* Under the full controller the pairs at 8 m/s are scaled too (s = 1,
+   * the canonical solves kept): all 4 profiles are in region 2 there. */
+  assert_int_equal(canon_scaled, 4);
 }
 
 static void wind_speeds_paper(void **state)
 {
   (void)state;
-  const ys_sweep_memo_stats st = check_reuse("  preset: paper\n  controller: region2\n");
-  /* T = K Omega^2 everywhere: every pair but 8 m/s's is scaled, and each
-   * canonical point is solved once. */
+  size_t canon_scaled;
+  const ys_sweep_memo_stats st =
+      check_reuse("  preset: paper\n  controller: region2\n", &canon_scaled);
+  /* T = K Omega^2 everywhere: every pair but 8 m/s's is scaled (at 8 m/s
+   * the case is the canonical one itself), and each canonical point is
+   * solved once. */
+  assert_int_equal(canon_scaled, 0);
   assert_int_equal(st.pairs_scaled, 4 * 7);
   assert_int_equal(st.points_solved, 4 * 7 * 3);
   assert_int_equal(st.points_kept, 4 * 6 * 7 * 3);

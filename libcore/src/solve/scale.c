@@ -20,10 +20,10 @@ static int full_controller(const ys_rotor *rt, const ys_model *m)
 
 int ys__canon_applies(const ys_rotor *rt, const ys_model *m)
 {
-  if (m->speed_mode != YS_SPEED_TORQUE || m->u_hub == YS__CANON_WIND_SPEED)
+  if (m->speed_mode != YS_SPEED_TORQUE)
     return 0;
   if (!full_controller(rt, m))
-    return 1;
+    return m->u_hub != YS__CANON_WIND_SPEED;
   ys_controller k = *ys_rotor_controller(rt);
   k.fine_pitch = fine_pitch(rt, m);
   return ys_controller_min_pitch(&k, m->u_hub, m->peak_shaving) == k.fine_pitch;
