@@ -20,14 +20,17 @@
 
 #include "yawsweep/solve.h"
 
-/* The wind speed of the canonical case, m/s. A model at exactly this speed
- * is solved directly (the canonical case is that solve). */
+/* The wind speed of the canonical case, m/s. Under the full controller a
+ * model at this speed takes its region-2 points from the canonical case
+ * too (s = 1: the same bits as its own solve, which the canonical case's
+ * balance is); under the region-2 controller it is the canonical case. */
 #define YS__CANON_WIND_SPEED 8.0
 
 /* 1 if the points of model m (at its u_hub) may come from the canonical
- * case: the torque law (not a prescribed speed), a wind speed other than
- * the canonical one, and under the full controller the fine pitch as the
- * lowest pitch at u_hub (the minimum-pitch schedule does not raise it). */
+ * case: the torque law (not a prescribed speed), and under the region-2
+ * controller a wind speed other than the canonical one, under the full
+ * controller the fine pitch as the lowest pitch at u_hub (the minimum-pitch
+ * schedule does not raise it). */
 int ys__canon_applies(const ys_rotor *rt, const ys_model *m);
 
 /* The speed (rad/s) at which the canonical aligned torque decides region 3
