@@ -125,9 +125,52 @@ static inline void ys__krows(const double *restrict coef, const ys__kidx *ci, in
 #define K_MODERATE(x, y)                                                                           \
   (((x) >= 1e-100) & ((x) <= 1e100) &                                                              \
    ((((y) >= 1e-100) & ((y) <= 1e100)) | (((y) <= -1e-100) & ((y) >= -1e100)) | ((y) == 0.0)))
-/* Whether V_y/V_x of an element lies in the bounds' range. */
+/* Whether V_y/V_x of an element lies in the bounds' checked range. */
 #define K_INSIDE(b, x, y)                                                                          \
-  (((y) * (b)->lo_x >= (b)->lo_y * (x)) & ((y) * (b)->hi_x <= (b)->hi_y * (x)))
+  (((y) * (b)->ck_lo_x >= (b)->ck_lo_y * (x)) & ((y) * (b)->ck_hi_x <= (b)->ck_hi_y * (x)))
+
+/* The bounds' checked range after the nodes of intervals m_lo - 2 ..
+ * m_hi + 3 were made readable for elements in intervals m_lo .. m_hi
+ * (whose ends the bounds hold): the table builds whole chunks, so nodes
+ * b_lo .. b_hi are built, and an element whose interval m has the same
+ * margin inside them (b_lo + 2 <= m <= b_hi - 3) reads none outside. As
+ * directions (sin u, cos u): u from (b_lo + 3) du to (b_hi - 3) du, a node
+ * of rounding inside, or the elements' own ends where those are wider;
+ * from u = 0 where the chunks start at node 0 (no node below it is read),
+ * the elements' own near the table's top. For a family, also the skews
+ * whose skew-node index lies in j_lo .. j_hi (nodes j_lo .. j_hi + 1 were
+ * built), a millionth of a node inside, or the elements' own. */
+static void KFN(bounds_check)(ys__kbounds *bd, double inv_du, int64_t m_lo, int64_t m_hi,
+                              int64_t top, int64_t j_lo, int64_t j_hi)
+{
+  const int64_t b_lo = m_lo - 2 <= 0 ? 0 : (m_lo - 2) / YS__KCHUNK * YS__KCHUNK;
+  int64_t b_hi = ((m_hi + 3) / YS__KCHUNK + 1) * YS__KCHUNK - 1;
+  b_hi = b_hi > top ? top : b_hi;
+  double sn = 0.0, cs = 1.0;
+  if (b_lo > 0)
+    km_sincos((double)(b_lo + 3) / inv_du, &sn, &cs);
+  /* the greater c = y/x of the two (x > 0) */
+  const int wide_hi = cs * bd->hi_x > bd->hi_y * sn;
+  bd->ck_hi_x = wide_hi ? sn : bd->hi_x;
+  bd->ck_hi_y = wide_hi ? cs : bd->hi_y;
+  bd->ck_lo_x = bd->lo_x;
+  bd->ck_lo_y = bd->lo_y;
+  if (b_hi < top) {
+    km_sincos((double)(b_hi - 3) / inv_du, &sn, &cs);
+    if (cs * bd->lo_x < bd->lo_y * sn) { /* the lesser c */
+      bd->ck_lo_x = sn;
+      bd->ck_lo_y = cs;
+    }
+  }
+  bd->ck_s2_lo = bd->s2_lo;
+  bd->ck_s2_hi = bd->s2_hi;
+  if (j_lo >= 0) {
+    const double a = ((double)j_lo + 1e-6) / YS__KSKEW_N,
+                 b = ((double)j_hi + 1.0 - 1e-6) / YS__KSKEW_N;
+    bd->ck_s2_lo = a < bd->s2_lo ? a : bd->s2_lo;
+    bd->ck_s2_hi = b > bd->s2_hi ? b : bd->s2_hi;
+  }
+}
 
 /* Interval m of u = atan2(x, y) as phase one computes it. */
 static inline int64_t KFN(interval)(const ys__ktable *tb, double x, double y)
@@ -198,6 +241,7 @@ static int KFN(ring_ensure)(const ys__kring *r, const ys__ktable *tb)
     bd->lo_y = ly;
     bd->hi_x = hx;
     bd->hi_y = hy;
+    KFN(bounds_check)(bd, tb->inv_du, m_lo, m_hi, 2 * (int64_t)tb->n, -1, -1);
   }
   return rc;
 }
@@ -222,7 +266,7 @@ static int KFN(ring_ensure_family)(const ys__kring *r)
       const int64_t fin = (x > 0.0) & (x < 1e300) & (ay < 1e300);
       /* an element outside the tables (V_x <= 0 or not finite) still
        * reads its skew nodes at u = pi/4: its skew must be made too */
-      const int64_t s_in = (int64_t)(s2 >= bd->s2_lo) & (int64_t)(s2 <= bd->s2_hi);
+      const int64_t s_in = (int64_t)(s2 >= bd->ck_s2_lo) & (int64_t)(s2 <= bd->ck_s2_hi);
       in &= ((int64_t)(fin == 0) & s_in) |
             ((int64_t)K_MODERATE(x, y) & (int64_t)K_INSIDE(bd, x, y) & s_in);
     }
@@ -286,6 +330,7 @@ static int KFN(ring_ensure_family)(const ys__kring *r)
     bd->hi_y = hy;
     bd->s2_lo = s_lo;
     bd->s2_hi = s_hi;
+    KFN(bounds_check)(bd, fm->inv_du, m_lo, m_hi, 2 * (int64_t)fm->n, j_lo, j_hi);
   }
   return rc;
 }
@@ -303,6 +348,9 @@ static void KFN(ring_check_built)(const ys__kring *r, const ys__ktable *tb)
     const ys__kidx m0 = (ys__kidx)(km_atan2(fin ? vx : 1.0, fin ? vy : 1.0) * tb->inv_du);
     const ys__kidx m = m0 < m_top ? m0 : m_top;
     assert(ys__ktable_built(r->tab, m) && ys__ktable_built(r->tab, m + 1));
+    /* and the margin the ensure keeps around an element's interval */
+    for (ys__kidx q = -2; fin && q <= 3; q++)
+      assert(m + q < 0 || m + q > m_top + 1 || ys__ktable_built(r->tab, m + q));
   }
 }
 
@@ -320,8 +368,8 @@ static void KFN(ring_check_family)(const ys__kring *r)
     double xi;
     const ys__kidx j0 = ys__kskew_at(r->s2[k], &xi);
     for (int q = 0; q < 2; q++)
-      assert(ys__kfamily_built(fm, (int32_t)(j0 + q), m) &&
-             ys__kfamily_built(fm, (int32_t)(j0 + q), m + 1));
+      for (ys__kidx p = -2; p <= 3; p++) /* the interval, and the ensure's margin */
+        assert(m + p < 0 || m + p > m_top + 1 || ys__kfamily_built(fm, (int32_t)(j0 + q), m + p));
   }
 }
 #endif

@@ -22,7 +22,11 @@ struct ys_sector_work {
   double *vx, *vy, *t, *x;
   int32_t *todo, *iters;
   ys__kring_state *state;
-  ys__kbounds *bounds; /* n_radial: what each ring's root table has built for it */
+  /* n_radial * BOUNDS_WAYS: what each ring's root tables have built for
+   * it, one slot per table by its id (a region-3 solve moves among the
+   * pitch nodes' tables, each evaluation on another) */
+  ys__kbounds *bounds;
+  uint8_t *bounds_next; /* n_radial: the slot each ring hands over next */
   /* a skewed closure's element constants, made from the skews in km_s2 */
   ys__kmom *km;
   double *km_s2;
@@ -35,6 +39,23 @@ struct ys_sector_work {
   ys__kcfg ends_cfg;
   uint64_t ends_rotor; /* ys__rotor_serial of the rotor they are for */
 };
+
+/* Slots of bounds per ring: a table's own, else the ring's slots in turn
+ * (the oldest handed over). The bounds only say which nodes are built, so
+ * a slot another table took costs a scan of the ring, never a different
+ * answer. */
+#define BOUNDS_WAYS 8
+
+static ys__kbounds *ring_bounds(ys_sector_work *w, size_t j, uint64_t id)
+{
+  ys__kbounds *b = &w->bounds[j * BOUNDS_WAYS];
+  for (size_t k = 0; k < BOUNDS_WAYS; k++)
+    if (b[k].tab_id == id)
+      return &b[k];
+  const size_t k = w->bounds_next[j];
+  w->bounds_next[j] = (uint8_t)((k + 1) % BOUNDS_WAYS);
+  return &b[k];
+}
 
 int ys_sector_work_create(const ys_rotor *rt, ys_sector_work **out)
 {
@@ -54,13 +75,14 @@ int ys_sector_work_create(const ys_rotor *rt, ys_sector_work **out)
   w->todo = malloc(nt * sizeof(int32_t));
   w->iters = malloc(nt * sizeof(int32_t));
   w->state = malloc(nt * sizeof(*w->state));
-  w->bounds = calloc(rt->n_radial, sizeof(*w->bounds));
+  w->bounds = calloc(rt->n_radial * BOUNDS_WAYS, sizeof(*w->bounds));
+  w->bounds_next = calloc(rt->n_radial, 1);
   w->km = malloc(w->n * sizeof(*w->km));
   w->km_s2 = malloc(w->n * sizeof(double));
   w->ends = malloc(w->n * YS__KENDS * sizeof(double));
   w->ends_ok = calloc(w->n, 1);
   if (!w->ends || !w->ends_ok || !w->a || !w->ap || !w->phi || !w->vx || !w->vy || !w->t || !w->x ||
-      !w->todo || !w->iters || !w->state || !w->bounds || !w->km || !w->km_s2 ||
+      !w->todo || !w->iters || !w->state || !w->bounds || !w->bounds_next || !w->km || !w->km_s2 ||
       ys__bem_scratch_init(&w->bem) != YS_OK) {
     ys_sector_work_destroy(w);
     return YS_ERR_NOMEM;
@@ -85,6 +107,7 @@ void ys_sector_work_destroy(ys_sector_work *w)
   free(w->iters);
   free(w->state);
   free(w->bounds);
+  free(w->bounds_next);
   free(w->km);
   free(w->km_s2);
   free(w->ends);
@@ -406,7 +429,7 @@ int ys__rotor_loads_sector_g(const ys_rotor *rt, const ys__geom *g, const double
                               .km = fams ? w->km + e0 : NULL,
                               .s2 = fs2 + e0,
                               .umm = cfg.umm,
-                              .bounds = &w->bounds[j],
+                              .bounds = ring_bounds(w, j, tabs ? tabs[j].id : fams[j].id),
                               .cfg = &kcfg,
                               .tol = YS__KTOL,
                               .state = w->state,
