@@ -276,6 +276,33 @@ static void sub_ranges_bad_input(void **state)
  * ys_case_create() gives the table's bits; and the ratios of a region-2 point are
  * the same bits at every wind speed that scales it. Returns the stats of
  * the forward memo. */
+/* Every column of a cell that a point gives, bit for bit. */
+static int same_cell_point(const ys_cell *x, const ys_point *p)
+{
+  const double a[] = {x->power_ratio,
+                      x->rotor_speed_ratio,
+                      x->torque_ratio,
+                      x->thrust_ratio,
+                      x->omega,
+                      x->power,
+                      x->torque,
+                      x->thrust,
+                      x->pitch,
+                      x->region,
+                      x->cp,
+                      x->ct,
+                      x->electrical_power,
+                      x->axial_induction};
+  const double b[] = {p->power_ratio,    p->rotor_speed_ratio,
+                      p->torque_ratio,   p->thrust_ratio,
+                      p->yawed.omega,    p->yawed.power,
+                      p->yawed.torque,   p->yawed.thrust,
+                      p->yawed.pitch,    (double)p->yawed.region / 10.0,
+                      p->yawed.cp,       p->yawed.ct,
+                      p->yawed.power_el, p->yawed.induction};
+  return memcmp(a, b, sizeof(a)) == 0 && x->flags == p->flags;
+}
+
 static ys_sweep_memo_stats check_reuse(const char *model, size_t *canon_scaled)
 {
   size_t n_canon_scaled = 0;
@@ -336,7 +363,15 @@ static ys_sweep_memo_stats check_reuse(const char *model, size_t *canon_scaled)
         YS_OK);
     ys_assert_near(ra[p].power / ys_case_aligned(c)->power, 1.0, 1e-8);
     if (m.u_hub == 8.0) {
-      assert_memory_equal(&ra[p].power, &ys_case_aligned(c)->power, sizeof(double));
+      /* the reference too, bit for bit */
+      const ys_state *al = ys_case_aligned(c);
+      const double ar[] = {ra[p].omega,          ra[p].power, ra[p].torque, ra[p].thrust,
+                           ra[p].pitch,          ra[p].cp,    ra[p].ct,     ra[p].electrical_power,
+                           ra[p].axial_induction};
+      const double br[] = {al->omega, al->power, al->torque,   al->thrust,   al->pitch,
+                           al->cp,    al->ct,    al->power_el, al->induction};
+      assert_memory_equal(ar, br, sizeof(ar));
+      assert_int_equal(ra[p].flags, ys_case_aligned_flags(c));
       n_canon_scaled += (size_t)ys__case_scaled(pc);
     }
     assert_memory_equal(&ra[p].power, &ys_case_aligned(pc)->power, sizeof(double));
@@ -357,11 +392,7 @@ static ys_sweep_memo_stats check_reuse(const char *model, size_t *canon_scaled)
         continue;
       /* At the canonical wind speed itself a scaled cell (s = 1) is the
        * solve at its own speed, bit for bit. */
-      if (m.u_hub == 8.0 &&
-          (memcmp(&x->power_ratio, &pt.power_ratio, sizeof(double)) != 0 ||
-           memcmp(&x->omega, &pt.yawed.omega, sizeof(double)) != 0 ||
-           memcmp(&x->power, &pt.yawed.power, sizeof(double)) != 0 ||
-           memcmp(&x->thrust, &pt.yawed.thrust, sizeof(double)) != 0 || x->flags != pt.flags))
+      if (m.u_hub == 8.0 && !same_cell_point(x, &pt))
         fail_msg("pair %zu (8 m/s) point %zu: P_r %.17g against %.17g solved at 8 m/s", p, k,
                  x->power_ratio, pt.power_ratio);
       if (fabs(x->power_ratio - pt.power_ratio) > 1e-8 ||

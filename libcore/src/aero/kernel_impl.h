@@ -129,11 +129,12 @@ static inline void ys__krows(const double *restrict coef, const ys__kidx *ci, in
 #define K_INSIDE(b, x, y)                                                                          \
   (((y) * (b)->ck_lo_x >= (b)->ck_lo_y * (x)) & ((y) * (b)->ck_hi_x <= (b)->ck_hi_y * (x)))
 
-/* The bounds' checked range after the nodes of intervals m_lo - 2 ..
- * m_hi + 3 were made readable for elements in intervals m_lo .. m_hi
+/* The bounds' checked range after nodes m_lo - 2 .. m_hi + 3 were made
+ * readable for elements in intervals m_lo .. m_hi
  * (whose ends the bounds hold): the table builds whole chunks, so nodes
- * b_lo .. b_hi are built, and an element whose interval m has the same
- * margin inside them (b_lo + 2 <= m <= b_hi - 3) reads none outside. As
+ * b_lo .. b_hi are built, and an element whose interval m keeps the
+ * ensure's margin inside them (b_lo + 2 <= m <= b_hi - 3) reads none
+ * outside (it reads nodes m and m + 1). As
  * directions (sin u, cos u): u from (b_lo + 3) du to (b_hi - 3) du, a node
  * of rounding inside, or the elements' own ends where those are wider;
  * from u = 0 where the chunks start at node 0 (no node below it is read),
@@ -188,7 +189,7 @@ static inline int64_t KFN(interval)(const ys__ktable *tb, double x, double y)
  * lies, by exact comparisons, in the range already built; otherwise every
  * element's interval is computed as phase one will, and the nodes from the
  * least to the greatest (with the old range's, so that the range stays one
- * piece; a margin of two nodes each side) are built. */
+ * piece; a margin of two nodes below and three above) are built. */
 static int KFN(ring_ensure)(const ys__kring *r, const ys__ktable *tb)
 {
   ys__kbounds *bd = r->bounds;
@@ -348,8 +349,10 @@ static void KFN(ring_check_built)(const ys__kring *r, const ys__ktable *tb)
     const ys__kidx m0 = (ys__kidx)(km_atan2(fin ? vx : 1.0, fin ? vy : 1.0) * tb->inv_du);
     const ys__kidx m = m0 < m_top ? m0 : m_top;
     assert(ys__ktable_built(r->tab, m) && ys__ktable_built(r->tab, m + 1));
-    /* and the margin the ensure keeps around an element's interval */
-    for (ys__kidx q = -2; fin && q <= 3; q++)
+    /* and a node each side of them (of the ensure's margin: 2 below, 3
+     * above), so that a check admitting elements a node outside what was
+     * built fails here */
+    for (ys__kidx q = -1; fin && q <= 2; q++)
       assert(m + q < 0 || m + q > m_top + 1 || ys__ktable_built(r->tab, m + q));
   }
 }
@@ -368,7 +371,7 @@ static void KFN(ring_check_family)(const ys__kring *r)
     double xi;
     const ys__kidx j0 = ys__kskew_at(r->s2[k], &xi);
     for (int q = 0; q < 2; q++)
-      for (ys__kidx p = -2; p <= 3; p++) /* the interval, and the ensure's margin */
+      for (ys__kidx p = -1; p <= 2; p++) /* the interval, and a node each side */
         assert(m + p < 0 || m + p > m_top + 1 || ys__kfamily_built(fm, (int32_t)(j0 + q), m + p));
   }
 }

@@ -94,7 +94,7 @@ int ys__ktable_ensure(const ys__ktable *t, int64_t m_lo, int64_t m_hi);
 /* What a ring's table has built for it: the nodes read by every element
  * whose cotangent c = V_y/V_x lies in [ck_lo_y/ck_lo_x, ck_hi_y/ck_hi_x]
  * (lo and hi: the velocities of elements that set the ends, ck_: those
- * widened to the nodes built). A case keeps one per ring,
+ * widened to the nodes built). A case keeps up to 8 per ring (one per table),
  * so that ring_solve checks its elements against it with a few multiplies
  * and builds nothing most of the time. */
 typedef struct ys__kbounds {
