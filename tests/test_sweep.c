@@ -303,7 +303,7 @@ static int same_cell_point(const ys_cell *x, const ys_point *p)
   return memcmp(a, b, sizeof(a)) == 0 && x->flags == p->flags;
 }
 
-static ys_sweep_memo_stats check_reuse(const char *model, size_t *canon_scaled)
+static ys_sweep_memo_stats check_reuse(const char *model, size_t *canon_scaled, size_t *held)
 {
   size_t n_canon_scaled = 0;
   ys_job job = job_winds(model, "[0.8, 1.0, 1.25]", "[4, 5, 6.5, 8, 9.5, 11, 14, 20]");
@@ -348,7 +348,7 @@ static ys_sweep_memo_stats check_reuse(const char *model, size_t *canon_scaled)
                                   ys_profile_power_law(job.shear.v[0], job.veer.v[1])},
                                  {ys_profile_power_law(job.shear.v[1], job.veer.v[0]),
                                   ys_profile_power_law(job.shear.v[1], job.veer.v[1])}};
-  size_t region2 = 0, other = 0;
+  size_t region2 = 0, other = 0, held_above = 0;
   for (size_t p = 0; p < np; p++) {
     size_t is, iv, iw;
     ys_job_pair_split(&job, p, &is, &iv, &iw);
@@ -405,6 +405,18 @@ static ys_sweep_memo_stats check_reuse(const char *model, size_t *canon_scaled)
                  "%g against %d, flags %#x against %#x",
                  p, m.u_hub, k, x->power_ratio, pt.power_ratio, x->region * 10.0, pt.yawed.region,
                  (unsigned)x->flags, (unsigned)pt.flags);
+      /* A pair whose aligned state is solved at its own speed: every cell
+       * is the solve at that speed bit for bit, the points the canonical
+       * solve puts above the region-2 law made without the balance's
+       * search (fewer evaluations). */
+      if (!ys__case_scaled(pc)) {
+        if (!same_cell_point(x, &pt))
+          fail_msg("pair %zu (%g m/s, aligned not scaled) point %zu: P_r %.17g against %.17g "
+                   "solved at its speed",
+                   p, m.u_hub, k, x->power_ratio, pt.power_ratio);
+        if (pp.yawed.region >= YS_REGION_2_5 && pp.info.n_eval < pt.info.n_eval)
+          held_above++;
+      }
       if (pt.yawed.region == YS_REGION_2 && ys_case_aligned(c)->region == YS_REGION_2)
         region2++;
       else
@@ -431,6 +443,7 @@ static ys_sweep_memo_stats check_reuse(const char *model, size_t *canon_scaled)
     }
   (void)other;
   *canon_scaled = n_canon_scaled;
+  *held = held_above;
   free(a);
   free(b);
   free(ra);
@@ -443,8 +456,8 @@ static ys_sweep_memo_stats check_reuse(const char *model, size_t *canon_scaled)
 static void wind_speeds_default(void **state)
 {
   (void)state;
-  size_t canon_scaled;
-  const ys_sweep_memo_stats st = check_reuse("", &canon_scaled);
+  size_t canon_scaled, held;
+  const ys_sweep_memo_stats st = check_reuse("", &canon_scaled, &held);
   print_message("    pairs %llu scaled, %llu solved; points %llu scaled, %llu solved at their "
                 "speed; canonical points %llu solved, %llu kept\n",
                 st.pairs_scaled, st.pairs_direct, st.points_scaled, st.points_direct,
@@ -458,18 +471,23 @@ static void wind_speeds_default(void **state)
   /* Under the full controller the pairs at 8 m/s are scaled too (s = 1,
    * the canonical solves kept): all 4 profiles are in region 2 there. */
   assert_int_equal(canon_scaled, 4);
+  /* region 2.5 at 11 m/s: its points above the region-2 law from the
+   * canonical solve, without the balance at 11 m/s */
+  print_message("    %zu points held above the region-2 law\n", held);
+  assert_true(held > 0);
 }
 
 static void wind_speeds_paper(void **state)
 {
   (void)state;
-  size_t canon_scaled;
+  size_t canon_scaled, held;
   const ys_sweep_memo_stats st =
-      check_reuse("  preset: paper\n  controller: region2\n", &canon_scaled);
+      check_reuse("  preset: paper\n  controller: region2\n", &canon_scaled, &held);
   /* T = K Omega^2 everywhere: every pair but 8 m/s's is scaled (at 8 m/s
    * the case is the canonical one itself), and each canonical point is
    * solved once. */
   assert_int_equal(canon_scaled, 0);
+  assert_int_equal(held, 0);
   assert_int_equal(st.pairs_scaled, 4 * 7);
   assert_int_equal(st.points_solved, 4 * 7 * 3);
   assert_int_equal(st.points_kept, 4 * 6 * 7 * 3);

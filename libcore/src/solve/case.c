@@ -111,10 +111,14 @@ fail:
   return rc;
 }
 
+/* What the canonical solve already decided of a state solved at its own
+ * wind speed (solve_aligned, point_direct). */
+enum { HELD_NONE = 0, HELD_MIN = 1, HELD_ABOVE = 2 };
+
 /* The aligned reference of a fresh case: gamma = 0 with the nominal gain,
  * always refined with NLopt (Nelder-Mead for that method, else BOBYQA),
  * on a grid anchored at tip-speed ratio 1. */
-static int solve_aligned(ys_case *c, int held_min, ys_solve_info *ref_info)
+static int solve_aligned(ys_case *c, int held, ys_solve_info *ref_info)
 {
   const ys_model *m = &c->m;
   const double k0 = c->k0;
@@ -131,9 +135,12 @@ static int solve_aligned(ys_case *c, int held_min, ys_solve_info *ref_info)
   ys__grid_set(c, m->u_hub / c->radius);
   ys__op op = {.pitch = c->pitch, .region = YS_REGION_2};
   if (c->full) {
-    /* held_min: the canonical solve put the balance below the minimum
-     * speed, so the controller's search for it is not made again. */
-    rc = held_min ? ys__control_held_min(c, &op, &info) : ys__control_state(c, k0, 0, &op, &info);
+    /* held: the canonical solve put the balance below the minimum speed
+     * or above the region-2 law, so the controller's search for it is not
+     * made again. */
+    rc = held == HELD_MIN     ? ys__control_held_min(c, &op, &info)
+         : held == HELD_ABOVE ? ys__control_held_above(c, k0, 0, &op, &info)
+                              : ys__control_state(c, k0, 0, &op, &info);
     if (rc != YS_OK)
       goto out;
     if (op.region == YS_REGION_1) {
@@ -165,8 +172,11 @@ out:
 
 /* The aligned state from the canonical case cc: scaled from it where it is
  * in region 2 at the case's wind speed (YS__CANON_REGION2), or
- * YS__CANON_BELOW (cc is kept for the yawed points, the state is the
- * caller's to make), or YS__CANON_OTHER (nothing changed). */
+ * YS__CANON_BELOW or YS__CANON_ABOVE (cc is kept for the yawed points, the
+ * state is the caller's to make), or YS__CANON_OTHER (nothing changed: an
+ * aligned state in region 3 by the torque at the pitch loop's speed, whose
+ * yawed points are mostly region 3 too, decided before any balance, so
+ * that a canonical solve would cost them more than it saves). */
 static int scale_aligned(ys_case *c, ys_case *cc, ys_solve_info *ref_info)
 {
   ys_state a;
@@ -186,7 +196,7 @@ static int scale_aligned(ys_case *c, ys_case *cc, ys_solve_info *ref_info)
   }
   const int cls =
       ys__canon_aligned(c->rt, &c->m, c->k0, &cc->aligned, cc->aligned_unsolved, t_pc, &a, &flags);
-  if (cls == YS__CANON_BELOW) {
+  if (cls == YS__CANON_BELOW || cls == YS__CANON_ABOVE) {
     c->cc = cc;
     c->canon = 1;
   }
@@ -233,7 +243,11 @@ int ys__case_create_canon(const ys_rotor *rotor, double k0, const ys_model *m, c
       if (ref_info)
         *ref_info = c->aligned_info;
     } else {
-      rc = solve_aligned(c, cls == YS__CANON_BELOW, ref_info);
+      rc = solve_aligned(c,
+                         cls == YS__CANON_BELOW   ? HELD_MIN
+                         : cls == YS__CANON_ABOVE ? HELD_ABOVE
+                                                  : HELD_NONE,
+                         ref_info);
     }
     if (rc != YS_OK) {
       ys_case_destroy(c);
@@ -333,7 +347,7 @@ int ys_case_eval(ys_case *c, double yaw, double omega, ys_state *state)
   return YS_OK;
 }
 
-static int point_direct(ys_case *c, double yaw, double gain, int held_min, ys_point *out);
+static int point_direct(ys_case *c, double yaw, double gain, int held, ys_point *out);
 
 int ys_case_point(ys_case *c, double yaw, double gain, ys_point *out)
 {
@@ -343,7 +357,7 @@ int ys_case_point(ys_case *c, double yaw, double gain, ys_point *out)
     int scaled;
     return ys__case_point_from(c, yaw, gain, cst, &cp, out, &scaled);
   }
-  return point_direct(c, yaw, gain, 0, out);
+  return point_direct(c, yaw, gain, HELD_NONE, out);
 }
 
 int ys__case_point_from(ys_case *c, double yaw, double gain, int cst, const ys_point *cp,
@@ -358,13 +372,17 @@ int ys__case_point_from(ys_case *c, double yaw, double gain, int cst, const ys_p
   const int cls = ys__canon_point(c->rt, &c->m, cst, cp, gain, c->scaled ? &c->aligned : NULL,
                                   c->aligned_flags, out);
   *scaled = cls == YS__CANON_REGION2 && c->scaled;
-  return *scaled ? YS_OK : point_direct(c, yaw, gain, cls == YS__CANON_BELOW, out);
+  const int held = cls == YS__CANON_BELOW   ? HELD_MIN
+                   : cls == YS__CANON_ABOVE ? HELD_ABOVE
+                                            : HELD_NONE;
+  return *scaled ? YS_OK : point_direct(c, yaw, gain, held, out);
 }
 
-/* The point solved at the case's own wind speed; held_min: the canonical
- * solve put its balance below the minimum speed (under the full
- * controller), so that search is not made again. */
-static int point_direct(ys_case *c, double yaw, double gain, int held_min, ys_point *out)
+/* The point solved at the case's own wind speed; held: the canonical
+ * solve put its balance below the minimum speed (HELD_MIN) or above the
+ * region-2 law (HELD_ABOVE, under the full controller), so that search is
+ * not made again. */
+static int point_direct(ys_case *c, double yaw, double gain, int held, ys_point *out)
 {
   memset(out, 0, sizeof(*out));
   out->yaw = yaw;
@@ -400,8 +418,9 @@ static int point_direct(ys_case *c, double yaw, double gain, int held_min, ys_po
       memset(&c->yc, 0, sizeof(c->yc));
     }
     if (c->full) {
-      rc = held_min ? ys__control_held_min(c, &op, info)
-                    : ys__control_state(c, gain, fast, &op, info);
+      rc = held == HELD_MIN     ? ys__control_held_min(c, &op, info)
+           : held == HELD_ABOVE ? ys__control_held_above(c, gain, fast, &op, info)
+                                : ys__control_state(c, gain, fast, &op, info);
       if (rc != YS_OK)
         goto out;
       omega = op.omega;

@@ -96,7 +96,7 @@ static int classify(const ys_rotor *rt, const ys_model *m, double omega, double 
   if (omega < k->min_speed)
     return YS__CANON_BELOW;
   const double om_b = fmin(k->rated_speed, sqrt(k->rated_torque / gain));
-  return omega <= om_b ? YS__CANON_REGION2 : YS__CANON_OTHER;
+  return omega <= om_b ? YS__CANON_REGION2 : YS__CANON_ABOVE;
 }
 
 double ys__canon_pc_speed(const ys_rotor *rt, const ys_model *m)

@@ -170,6 +170,13 @@ int ys__control_state(ys_case *c, double gain, int fast, ys__op *op, ys_solve_in
  * where its balance falls below the minimum speed (the canonical solve said
  * so: ys__scale.h). @retval info->status */
 int ys__control_held_min(ys_case *c, ys__op *op, ys_solve_info *info);
+
+/* The state above the region-2 law for the current field (region 2.5 or
+ * 3), as ys__control_state() gives it where its balance lies above
+ * min(rated speed, sqrt(T_rated / K)) or the rotor would run away (the
+ * canonical solve said so: ys__scale.h), without that search.
+ * @retval info->status */
+int ys__control_held_above(ys_case *c, double gain, int fast, ys__op *op, ys_solve_info *info);
 /* Region 3: the smallest pitch at or above the case's pitch at which the
  * aerodynamic torque at speed omega falls to `target` (solve/pitch.c);
  * `hint` (rad, NAN: none) is where to start looking. On success op holds

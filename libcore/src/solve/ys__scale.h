@@ -42,9 +42,11 @@ double ys__canon_pc_speed(const ys_rotor *rt, const ys_model *m);
 /* Where the canonical solve puts a state at m's wind speed, by the tests
  * the controller makes there (section 6.1 of docs/model.md): */
 enum {
-  YS__CANON_OTHER = 0,   /* above region 2, or not decided: solve it at the wind speed */
+  YS__CANON_OTHER = 0,   /* not decided (region 3 by the aligned test, a failure): solve it */
   YS__CANON_REGION2 = 1, /* on the region-2 law: scaled */
-  YS__CANON_BELOW = 2    /* below the minimum speed: held there (region 1.5) or stopped */
+  YS__CANON_BELOW = 2,   /* below the minimum speed: held there (region 1.5) or stopped */
+  YS__CANON_ABOVE = 3    /* above the region-2 law's speed (min(rated, sqrt(T_rated / K))):
+                          * region 2.5 or 3, solved at the wind speed without the balance */
 };
 
 /* The aligned state at m's wind speed from the canonical aligned state ca
