@@ -756,6 +756,80 @@ static void across_kernels(void **state)
   case_free(&k);
 }
 
+/* The job of service.table_cache (regions 1.5 to 3, four wind speeds)
+ * cut into runs of 2 and 1 yaws, on two "workers" (a rotor and a memo
+ * each) in one order, then on two new ones in another order with another
+ * split between them, a pair's reference solved by whichever run of it
+ * comes first and given to the other: what the second pair builds from
+ * the cache the first left is nothing. (A case's bounds that grew as the
+ * hull of everything the case, or a thread's canonical case, evaluated
+ * built chunks between what one history read and another's: 4,058 here.) */
+static void warm_any_split(void **state)
+{
+  (void)state;
+  FILE *f = fopen("tc.yaml", "w");
+  assert_non_null(f);
+  fputs("name: tc\nturbine: builtin\nmodel:\n  resolution: {radial: 12, azimuth: 8}\n"
+        "grid:\n  shear: [0.0, 0.15, 0.3]\n  veer_deg: [0, 10]\n  wind_speed: [5, 9, 13, 17]\n"
+        "  yaw_deg: [-25, 0, 20]\n  gain: [0.9, 1.1]\n",
+        f);
+  assert_int_equal(fclose(f), 0);
+  ys_job job;
+  ys_diag d;
+  assert_int_equal(ys_job_load_yaml("tc.yaml", &job, &d), YS_OK);
+  use_cache(0);
+  const size_t np = ys_job_pairs(&job), ng = job.gain.n, per = job.yaw.n * ng;
+  ys_cell *cells[2], *refs = calloc(np, sizeof(ys_cell));
+  int *have = calloc(np, sizeof(int));
+  cells[0] = calloc(np * per, sizeof(ys_cell));
+  cells[1] = calloc(np * per, sizeof(ys_cell));
+  assert_true(refs && have && cells[0] && cells[1]);
+  uint64_t built[2];
+  for (int pass = 0; pass < 2; pass++) {
+    ys_rotor *r[2];
+    ys_sweep_memo *mo[2];
+    for (int w = 0; w < 2; w++) {
+      assert_int_equal(
+          ys_rotor_create(&job.turbine, job.model.n_radial, job.model.n_azimuth, &r[w]), YS_OK);
+      assert_int_equal(ys_sweep_memo_create(&mo[w]), YS_OK);
+    }
+    memset(have, 0, np * sizeof(int));
+    ys_table_cache_stats a, b;
+    ys_table_cache_get_stats(&a);
+    /* item k: pair k / 2, yaws [0, 2) or [2, 3); forwards alternating
+     * between the workers, then backwards in threes */
+    for (size_t i = 0; i < 2 * np; i++) {
+      const size_t k = pass == 0 ? i : 2 * np - 1 - i, p = k / 2, q = k % 2;
+      const int w = pass == 0 ? (int)(k % 2) : (int)((k / 3) % 2);
+      const size_t y0 = q ? 2 : 0, y1 = q ? 3 : 2;
+      ys_cell ref;
+      assert_int_equal(ys_sweep_yaws_memo(r[w], &job, p, y0, y1, have[p] ? &refs[p] : NULL, mo[w],
+                                          cells[pass] + p * per + y0 * ng, &ref),
+                       YS_OK);
+      if (!have[p]) {
+        refs[p] = ref;
+        have[p] = 1;
+      }
+    }
+    ys_table_cache_get_stats(&b);
+    built[pass] = b.built - a.built;
+    for (int w = 0; w < 2; w++) {
+      ys_rotor_destroy(r[w]);
+      ys_sweep_memo_destroy(mo[w]);
+    }
+  }
+  printf("    one split built %llu chunks; the other, on the folder it left, %llu\n",
+         (unsigned long long)built[0], (unsigned long long)built[1]);
+  assert_true(built[0] > 0);
+  assert_int_equal(built[1], 0);
+  assert_memory_equal(cells[0], cells[1], np * per * sizeof(ys_cell));
+  free(cells[0]);
+  free(cells[1]);
+  free(refs);
+  free(have);
+  ys_job_free(&job);
+}
+
 int main(int argc, char **argv)
 {
 #define T(f) cmocka_unit_test_setup_teardown(f, setup_dir, teardown_dir)
@@ -764,6 +838,7 @@ int main(int argc, char **argv)
       T(foreign_files),      T(concurrent_builders), T(budget),
       T(budget_tmpfs),       T(budget_family),       T(full_file_system),
       T(in_use_not_evicted), T(refused_folders),     T(across_kernels),
+      T(warm_any_split),
   };
 #undef T
   return ys_test_main(tests, sizeof(tests) / sizeof(tests[0]), argc, argv);

@@ -187,9 +187,13 @@ static inline int64_t KFN(interval)(const ys__ktable *tb, double x, double y)
  * the node at u = pi/4, which the table builds first. With the ring's
  * bounds (those of this table), nothing is done while every element's c
  * lies, by exact comparisons, in the range already built; otherwise every
- * element's interval is computed as phase one will, and the nodes from the
- * least to the greatest (with the old range's, so that the range stays one
- * piece; a margin of two nodes below and three above) are built. */
+ * element's interval is computed as phase one will, the nodes from the
+ * least to the greatest (a margin of two nodes below and three above) are
+ * built, and the bounds become theirs, the earlier ones forgotten. So what
+ * a case builds is what its evaluations read (the chunks that hold them),
+ * whatever it evaluated before: a later run of the same job whose items
+ * are cut or ordered otherwise (a reference given instead of solved, say)
+ * reads nothing a host's cache lacks. */
 static int KFN(ring_ensure)(const ys__kring *r, const ys__ktable *tb)
 {
   ys__kbounds *bd = r->bounds;
@@ -207,13 +211,8 @@ static int KFN(ring_ensure)(const ys__kring *r, const ys__ktable *tb)
       return YS_OK;
   }
   int64_t m_lo = INT64_MAX, m_hi = -1;
-  if (known) {
-    m_lo = KFN(interval)(tb, bd->hi_x, bd->hi_y);
-    m_hi = KFN(interval)(tb, bd->lo_x, bd->lo_y);
-  }
-  /* the moderate elements of least and greatest c, with the bounds' ends */
-  double lx = known ? bd->lo_x : NAN, ly = known ? bd->lo_y : NAN;
-  double hx = known ? bd->hi_x : NAN, hy = known ? bd->hi_y : NAN;
+  /* the moderate elements of least and greatest c */
+  double lx = NAN, ly = NAN, hx = NAN, hy = NAN;
   for (size_t k = 0; k < r->nt; k++) {
     const double x = r->vx[k], y = r->vy[k];
     if (!(x > 0.0 && x < 1e300 && y < 1e300 && y > -1e300))
@@ -236,7 +235,7 @@ static int KFN(ring_ensure)(const ys__kring *r, const ys__ktable *tb)
     return YS_OK; /* no element in the table's range */
   const int rc = ys__ktable_ensure(r->tab, m_lo - 2, m_hi + 3);
   if (rc == YS_OK && bd && lx == lx) {
-    /* the hull of the moderate elements' c, whose nodes are now all built */
+    /* the moderate elements' range of c, whose nodes are now all built */
     bd->tab_id = tb->id;
     bd->lo_x = lx;
     bd->lo_y = ly;
@@ -250,8 +249,9 @@ static int KFN(ring_ensure)(const ys__kring *r, const ys__ktable *tb)
 /* A skewed closure's ring: the skew nodes and the nodes in u its elements
  * will read (as phase one computes them), built before phase one reads
  * them. With the ring's bounds (those of this family), nothing is done while
- * every element's skew and c = V_y/V_x lie in the ranges already built; the
- * ranges grow as one piece each (the hull of the old and the new). */
+ * every element's skew and c = V_y/V_x lie in the ranges already built;
+ * otherwise the ring's own ranges are built and become the bounds, as
+ * ring_ensure does (what a case builds is what its evaluations read). */
 static int KFN(ring_ensure_family)(const ys__kring *r)
 {
   const ys__kfamily *fm = r->fam;
@@ -275,15 +275,8 @@ static int KFN(ring_ensure_family)(const ys__kring *r)
       return YS_OK;
   }
   int64_t m_lo = INT64_MAX, m_hi = -1;
-  double lx = known ? bd->lo_x : NAN, ly = known ? bd->lo_y : NAN;
-  double hx = known ? bd->hi_x : NAN, hy = known ? bd->hi_y : NAN;
-  double s_lo = known ? bd->s2_lo : INFINITY, s_hi = known ? bd->s2_hi : -INFINITY;
-  if (known) {
-    const ys__kidx a = (ys__kidx)(km_atan2(bd->hi_x, bd->hi_y) * fm->inv_du);
-    const ys__kidx b = (ys__kidx)(km_atan2(bd->lo_x, bd->lo_y) * fm->inv_du);
-    m_lo = a < m_top ? a : m_top;
-    m_hi = b < m_top ? b : m_top;
-  }
+  double lx = NAN, ly = NAN, hx = NAN, hy = NAN;
+  double s_lo = INFINITY, s_hi = -INFINITY;
   for (size_t k = 0; k < r->nt; k++) {
     const double x = r->vx[k], y = r->vy[k];
     if (!(x > 0.0 && x < 1e300 && y < 1e300 && y > -1e300)) {
