@@ -129,48 +129,100 @@ static inline void ys__krows(const double *restrict coef, const ys__kidx *ci, in
 #define K_INSIDE(b, x, y)                                                                          \
   (((y) * (b)->ck_lo_x >= (b)->ck_lo_y * (x)) & ((y) * (b)->ck_hi_x <= (b)->ck_hi_y * (x)))
 
-/* The bounds' checked range after nodes m_lo - 2 .. m_hi + 3 were made
- * readable for elements in intervals m_lo .. m_hi
- * (whose ends the bounds hold): the table builds whole chunks, so nodes
- * b_lo .. b_hi are built, and an element whose interval m keeps the
- * ensure's margin inside them (b_lo + 2 <= m <= b_hi - 3) reads none
- * outside (it reads nodes m and m + 1). As
- * directions (sin u, cos u): u from (b_lo + 3) du to (b_hi - 3) du, a node
- * of rounding inside, or the elements' own ends where those are wider;
- * from u = 0 where the chunks start at node 0 (no node below it is read),
- * the elements' own near the table's top. For a family, also the skews
- * whose skew-node index lies in j_lo .. j_hi (nodes j_lo .. j_hi + 1 were
- * built), a millionth of a node inside, or the elements' own. */
-static void KFN(bounds_check)(ys__kbounds *bd, double inv_du, int64_t m_lo, int64_t m_hi,
-                              int64_t top, int64_t j_lo, int64_t j_hi)
+/* The nodes an ensure of nodes lo .. hi builds: whole chunks, within 0 ..
+ * top. */
+static void KFN(built_range)(int64_t lo, int64_t hi, int64_t top, int64_t *b_lo, int64_t *b_hi)
 {
-  const int64_t b_lo = m_lo - 2 <= 0 ? 0 : (m_lo - 2) / YS__KCHUNK * YS__KCHUNK;
-  int64_t b_hi = ((m_hi + 3) / YS__KCHUNK + 1) * YS__KCHUNK - 1;
-  b_hi = b_hi > top ? top : b_hi;
+  lo = lo < 0 ? 0 : lo;
+  hi = hi > top ? top : hi;
+  *b_lo = lo / YS__KCHUNK * YS__KCHUNK;
+  const int64_t e = (hi / YS__KCHUNK + 1) * YS__KCHUNK - 1;
+  *b_hi = e > top ? top : e;
+}
+
+/* The bounds of nodes b_lo .. b_hi built (and, for a family, the skew
+ * intervals j_lo .. j_hi, whose skew nodes j and j + 1 are built over
+ * them; -1 for a table): what the check admits is an element whose
+ * interval m reads nodes m and m + 1 inside them with a node to spare
+ * (u from (b_lo + 2) du to (b_hi - 2) du, the directions (sin u, cos u);
+ * every u from 0, or up to pi, where the nodes reach the table's ends,
+ * whose elements' intervals are clamped to them), and a skew whose
+ * interval lies in j_lo .. j_hi, a millionth of a node inside. */
+static void KFN(bounds_set)(ys__kbounds *bd, uint64_t id, double inv_du, int64_t top, int64_t b_lo,
+                            int64_t b_hi, int32_t j_lo, int32_t j_hi)
+{
+  bd->tab_id = id;
+  bd->b_lo = b_lo;
+  bd->b_hi = b_hi;
+  bd->j_lo = j_lo;
+  bd->j_hi = j_hi;
   double sn = 0.0, cs = 1.0;
   if (b_lo > 0)
-    km_sincos((double)(b_lo + 3) / inv_du, &sn, &cs);
-  /* the greater c = y/x of the two (x > 0) */
-  const int wide_hi = cs * bd->hi_x > bd->hi_y * sn;
-  bd->ck_hi_x = wide_hi ? sn : bd->hi_x;
-  bd->ck_hi_y = wide_hi ? cs : bd->hi_y;
-  bd->ck_lo_x = bd->lo_x;
-  bd->ck_lo_y = bd->lo_y;
-  if (b_hi < top) {
-    km_sincos((double)(b_hi - 3) / inv_du, &sn, &cs);
-    if (cs * bd->lo_x < bd->lo_y * sn) { /* the lesser c */
-      bd->ck_lo_x = sn;
-      bd->ck_lo_y = cs;
+    km_sincos((double)(b_lo + 2) / inv_du, &sn, &cs);
+  bd->ck_hi_x = sn;
+  bd->ck_hi_y = cs;
+  sn = 0.0;
+  cs = -1.0;
+  if (b_hi < top)
+    km_sincos((double)(b_hi - 2) / inv_du, &sn, &cs);
+  bd->ck_lo_x = sn;
+  bd->ck_lo_y = cs;
+  bd->ck_s2_lo = j_lo <= 0 ? -INFINITY : ((double)j_lo + 1e-6) / YS__KSKEW_N;
+  bd->ck_s2_hi = j_hi >= YS__KSKEW_N - 1 ? INFINITY : ((double)j_hi + 1.0 - 1e-6) / YS__KSKEW_N;
+}
+
+/* Whether node m (of skew node j, for a family) is built. */
+static int KFN(tab_built)(const void *o, int32_t j, int64_t m)
+{
+  (void)j;
+  return ys__ktable_built(o, m);
+}
+
+static int KFN(fam_built)(const void *o, int32_t j, int64_t m)
+{
+  return ys__kfamily_built(o, j, m);
+}
+
+/* At most this many chunk marks are read to join two ranges. */
+#define K_JOIN_MARKS 2048
+
+/* After an ensure built nodes b_lo .. b_hi (skew intervals j_lo .. j_hi;
+ * -1 for a table): the bounds become the smallest range holding those and
+ * the ones known before, where every chunk of it is built (read from the
+ * chunks' marks, `built`), else the new ones alone. Nothing is built for
+ * the join, so what a case builds is what its evaluations read, whatever
+ * it evaluated before: a later run of the same job cut or ordered
+ * otherwise (a reference given instead of solved, say) finds every chunk
+ * it reads in a host's cache that the first run filled. */
+static void KFN(bounds_join)(ys__kbounds *bd, int known, uint64_t id, double inv_du, int64_t top,
+                             int64_t b_lo, int64_t b_hi, int32_t j_lo, int32_t j_hi,
+                             int (*built)(const void *, int32_t, int64_t), const void *obj)
+{
+  if (known) {
+    const int64_t B_lo = b_lo < bd->b_lo ? b_lo : bd->b_lo,
+                  B_hi = b_hi > bd->b_hi ? b_hi : bd->b_hi;
+    const int32_t J_lo = j_lo < bd->j_lo ? j_lo : bd->j_lo,
+                  J_hi = j_hi > bd->j_hi ? j_hi : bd->j_hi;
+    /* the skew nodes of the intervals (one row for a table) */
+    const int32_t r_lo = J_lo, r_hi = j_lo < 0 ? J_lo : J_hi + 1;
+    const int64_t c_lo = B_lo / YS__KCHUNK, c_hi = B_hi / YS__KCHUNK;
+    int all = (c_hi - c_lo + 1) * (int64_t)(r_hi - r_lo + 1) <= K_JOIN_MARKS;
+    for (int32_t q = r_lo; all && q <= r_hi; q++)
+      for (int64_t c = c_lo; all && c <= c_hi; c++) {
+        const int64_t m = c * YS__KCHUNK;
+        const int in_old =
+            (j_lo < 0 || (q >= bd->j_lo && q <= bd->j_hi + 1)) && m >= bd->b_lo && m <= bd->b_hi;
+        const int in_new = (j_lo < 0 || (q >= j_lo && q <= j_hi + 1)) && m >= b_lo && m <= b_hi;
+        all = in_old || in_new || built(obj, q, m);
+      }
+    if (all) {
+      b_lo = B_lo;
+      b_hi = B_hi;
+      j_lo = J_lo;
+      j_hi = J_hi;
     }
   }
-  bd->ck_s2_lo = bd->s2_lo;
-  bd->ck_s2_hi = bd->s2_hi;
-  if (j_lo >= 0) {
-    const double a = ((double)j_lo + 1e-6) / YS__KSKEW_N,
-                 b = ((double)j_hi + 1.0 - 1e-6) / YS__KSKEW_N;
-    bd->ck_s2_lo = a < bd->s2_lo ? a : bd->s2_lo;
-    bd->ck_s2_hi = b > bd->s2_hi ? b : bd->s2_hi;
-  }
+  KFN(bounds_set)(bd, id, inv_du, top, b_lo, b_hi, j_lo, j_hi);
 }
 
 /* Interval m of u = atan2(x, y) as phase one computes it. */
@@ -210,18 +262,20 @@ static int KFN(ring_ensure)(const ys__kring *r, const ys__ktable *tb)
     if (in)
       return YS_OK;
   }
+  /* the elements' intervals: of the moderate ones from those of least and
+   * greatest c (the interval falls as c grows), of the others one by one */
   int64_t m_lo = INT64_MAX, m_hi = -1;
-  /* the moderate elements of least and greatest c */
   double lx = NAN, ly = NAN, hx = NAN, hy = NAN;
   for (size_t k = 0; k < r->nt; k++) {
     const double x = r->vx[k], y = r->vy[k];
     if (!(x > 0.0 && x < 1e300 && y < 1e300 && y > -1e300))
       continue;
-    const int64_t m = KFN(interval)(tb, x, y);
-    m_lo = m < m_lo ? m : m_lo;
-    m_hi = m > m_hi ? m : m_hi;
-    if (!K_MODERATE(x, y))
+    if (!K_MODERATE(x, y)) {
+      const int64_t m = KFN(interval)(tb, x, y);
+      m_lo = m < m_lo ? m : m_lo;
+      m_hi = m > m_hi ? m : m_hi;
       continue;
+    }
     if (!(lx == lx) || y * lx < ly * x) {
       lx = x;
       ly = y;
@@ -231,17 +285,20 @@ static int KFN(ring_ensure)(const ys__kring *r, const ys__ktable *tb)
       hy = y;
     }
   }
+  if (lx == lx) {
+    const int64_t a = KFN(interval)(tb, hx, hy), b = KFN(interval)(tb, lx, ly);
+    m_lo = a < m_lo ? a : m_lo;
+    m_hi = b > m_hi ? b : m_hi;
+  }
   if (m_hi < 0)
     return YS_OK; /* no element in the table's range */
   const int rc = ys__ktable_ensure(r->tab, m_lo - 2, m_hi + 3);
-  if (rc == YS_OK && bd && lx == lx) {
-    /* the moderate elements' range of c, whose nodes are now all built */
-    bd->tab_id = tb->id;
-    bd->lo_x = lx;
-    bd->lo_y = ly;
-    bd->hi_x = hx;
-    bd->hi_y = hy;
-    KFN(bounds_check)(bd, tb->inv_du, m_lo, m_hi, 2 * (int64_t)tb->n, -1, -1);
+  if (rc == YS_OK && bd) {
+    const int64_t top = 2 * (int64_t)tb->n;
+    int64_t b_lo, b_hi;
+    KFN(built_range)(m_lo - 2, m_hi + 3, top, &b_lo, &b_hi);
+    KFN(bounds_join)
+    (bd, known, tb->id, tb->inv_du, top, b_lo, b_hi, -1, -1, KFN(tab_built), r->tab);
   }
   return rc;
 }
@@ -278,23 +335,20 @@ static int KFN(ring_ensure_family)(const ys__kring *r)
   double lx = NAN, ly = NAN, hx = NAN, hy = NAN;
   double s_lo = INFINITY, s_hi = -INFINITY;
   for (size_t k = 0; k < r->nt; k++) {
-    const double x = r->vx[k], y = r->vy[k];
-    if (!(x > 0.0 && x < 1e300 && y < 1e300 && y > -1e300)) {
-      /* its skew nodes' node at u = pi/4 (built when a node is made) */
-      const double s2 = r->s2[k];
-      s_lo = s2 < s_lo ? s2 : s_lo;
-      s_hi = s2 > s_hi ? s2 : s_hi;
-      continue;
-    }
-    const ys__kidx m0 = (ys__kidx)(km_atan2(x, y) * fm->inv_du);
-    const int64_t m = m0 < m_top ? m0 : m_top;
-    m_lo = m < m_lo ? m : m_lo;
-    m_hi = m > m_hi ? m : m_hi;
-    const double s2 = r->s2[k];
+    const double x = r->vx[k], y = r->vy[k], s2 = r->s2[k];
+    /* every element reads its skew nodes (one outside the tables at
+     * u = pi/4, built when a node is made) */
     s_lo = s2 < s_lo ? s2 : s_lo;
     s_hi = s2 > s_hi ? s2 : s_hi;
-    if (!K_MODERATE(x, y))
+    if (!(x > 0.0 && x < 1e300 && y < 1e300 && y > -1e300))
       continue;
+    if (!K_MODERATE(x, y)) {
+      const ys__kidx m0 = (ys__kidx)(km_atan2(x, y) * fm->inv_du);
+      const int64_t m = m0 < m_top ? m0 : m_top;
+      m_lo = m < m_lo ? m : m_lo;
+      m_hi = m > m_hi ? m : m_hi;
+      continue;
+    }
     if (!(lx == lx) || y * lx < ly * x) {
       lx = x;
       ly = y;
@@ -303,6 +357,13 @@ static int KFN(ring_ensure_family)(const ys__kring *r)
       hx = x;
       hy = y;
     }
+  }
+  if (lx == lx) {
+    const ys__kidx a0 = (ys__kidx)(km_atan2(hx, hy) * fm->inv_du),
+                   b0 = (ys__kidx)(km_atan2(lx, ly) * fm->inv_du);
+    const int64_t a = a0 < m_top ? a0 : m_top, b = b0 < m_top ? b0 : m_top;
+    m_lo = a < m_lo ? a : m_lo;
+    m_hi = b > m_hi ? b : m_hi;
   }
   if (!(s_lo <= s_hi))
     return YS_OK; /* no element with a skew (all NaN) */
@@ -316,15 +377,13 @@ static int KFN(ring_ensure_family)(const ys__kring *r)
                      : ys__kfamily_ensure(fm, (int32_t)j_lo, (int32_t)j_hi + 1, m_lo - 2, m_hi + 3);
   if (m_hi < 0)
     return rc;
-  if (rc == YS_OK && bd && lx == lx) {
-    bd->tab_id = fm->id;
-    bd->lo_x = lx;
-    bd->lo_y = ly;
-    bd->hi_x = hx;
-    bd->hi_y = hy;
-    bd->s2_lo = s_lo;
-    bd->s2_hi = s_hi;
-    KFN(bounds_check)(bd, fm->inv_du, m_lo, m_hi, 2 * (int64_t)fm->n, j_lo, j_hi);
+  if (rc == YS_OK && bd) {
+    const int64_t top = 2 * (int64_t)fm->n;
+    int64_t b_lo, b_hi;
+    KFN(built_range)(m_lo - 2, m_hi + 3, top, &b_lo, &b_hi);
+    KFN(bounds_join)
+    (bd, known, fm->id, fm->inv_du, top, b_lo, b_hi, (int32_t)j_lo, (int32_t)j_hi, KFN(fam_built),
+     fm);
   }
   return rc;
 }

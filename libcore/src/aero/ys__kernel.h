@@ -91,21 +91,17 @@ typedef struct ys__ktable {
  * @retval YS_OK */
 int ys__ktable_ensure(const ys__ktable *t, int64_t m_lo, int64_t m_hi);
 
-/* What a ring's table has built for it: the nodes read by every element
- * whose cotangent c = V_y/V_x lies in [ck_lo_y/ck_lo_x, ck_hi_y/ck_hi_x]
- * (lo and hi: the velocities of elements that set the ends, ck_: those
- * widened to the nodes built). A case keeps up to 8 per ring (one per table),
- * so that ring_solve checks its elements against it with a few multiplies
- * and builds nothing most of the time. */
+/* What a ring's table has built for it: nodes b_lo .. b_hi (whole chunks)
+ * and, for a family, the skew intervals j_lo .. j_hi over them, with what
+ * the check admits: an element whose cotangent c = V_y/V_x lies in
+ * [ck_lo_y/ck_lo_x, ck_hi_y/ck_hi_x] (and whose skew lies in [ck_s2_lo,
+ * ck_s2_hi]) reads only those nodes. A case keeps up to 8 per ring (one per
+ * table), so that ring_solve checks its elements against them with a few
+ * multiplies and builds nothing most of the time. */
 typedef struct ys__kbounds {
   uint64_t tab_id; /* the table's ys__ktable.id (or the family's); 0: nothing known */
-  double lo_x, lo_y, hi_x, hi_y;
-  double s2_lo, s2_hi; /* a family's: the skews whose skew nodes are built too */
-  /* What the check admits: the same ranges widened to the margin the
-   * build adds (a node's width short of it each side), so that elements
-   * that move a little (another speed, pitch or yaw) are not checked
-   * again; the ranges above are the elements' own, from which the next
-   * build grows. */
+  int64_t b_lo, b_hi;
+  int32_t j_lo, j_hi; /* -1: a table's (no skews) */
   double ck_lo_x, ck_lo_y, ck_hi_x, ck_hi_y, ck_s2_lo, ck_s2_hi;
 } ys__kbounds;
 
