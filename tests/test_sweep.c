@@ -306,7 +306,7 @@ static int same_cell_point(const ys_cell *x, const ys_point *p)
 static ys_sweep_memo_stats check_reuse(const char *model, size_t *canon_scaled, size_t *held)
 {
   size_t n_canon_scaled = 0;
-  ys_job job = job_winds(model, "[0.8, 1.0, 1.25]", "[4, 5, 6.5, 8, 9.5, 11, 14, 20]");
+  ys_job job = job_winds(model, "[0.75, 1.0, 1.25]", "[4, 5, 6.5, 8, 10, 11, 14, 20]");
   ys_rotor *rotor;
   assert_int_equal(ys_rotor_create(&job.turbine, job.model.n_radial, job.model.n_azimuth, &rotor),
                    YS_OK);
@@ -406,16 +406,25 @@ static ys_sweep_memo_stats check_reuse(const char *model, size_t *canon_scaled, 
                  p, m.u_hub, k, x->power_ratio, pt.power_ratio, x->region * 10.0, pt.yawed.region,
                  (unsigned)x->flags, (unsigned)pt.flags);
       /* A pair whose aligned state is solved at its own speed: every cell
-       * is the solve at that speed bit for bit, the points the canonical
-       * solve puts above the region-2 law made without the balance's
-       * search (fewer evaluations). */
-      if (!ys__case_scaled(pc)) {
-        if (!same_cell_point(x, &pt))
-          fail_msg("pair %zu (%g m/s, aligned not scaled) point %zu: P_r %.17g against %.17g "
-                   "solved at its speed",
-                   p, m.u_hub, k, x->power_ratio, pt.power_ratio);
-        if (pp.yawed.region >= YS_REGION_2_5 && pp.info.n_eval < pt.info.n_eval)
-          held_above++;
+       * is the solve at that speed bit for bit. */
+      if (!ys__case_scaled(pc) && !same_cell_point(x, &pt))
+        fail_msg("pair %zu (%g m/s, aligned not scaled) point %zu: P_r %.17g against %.17g "
+                 "solved at its speed",
+                 p, m.u_hub, k, x->power_ratio, pt.power_ratio);
+      /* A point the canonical solve puts above the region-2 law, made
+       * without the balance's search at its speed (fewer evaluations): its
+       * state is the solve's at that speed bit for bit (its ratios are to
+       * the scaled reference). */
+      if (pp.yawed.region >= YS_REGION_2_5 && pp.info.n_eval < pt.info.n_eval) {
+        const double a[] = {x->omega, x->power, x->torque, x->thrust, x->pitch, x->electrical_power,
+                            x->cp,    x->ct};
+        const double b[] = {pt.yawed.omega, pt.yawed.power,    pt.yawed.torque, pt.yawed.thrust,
+                            pt.yawed.pitch, pt.yawed.power_el, pt.yawed.cp,     pt.yawed.ct};
+        if (memcmp(a, b, sizeof(a)) != 0)
+          fail_msg("pair %zu (%g m/s) point %zu held above the region-2 law: power %.17g "
+                   "against %.17g solved at its speed",
+                   p, m.u_hub, k, x->power, pt.yawed.power);
+        held_above++;
       }
       if (pt.yawed.region == YS_REGION_2 && ys_case_aligned(c)->region == YS_REGION_2)
         region2++;
@@ -471,8 +480,9 @@ static void wind_speeds_default(void **state)
   /* Under the full controller the pairs at 8 m/s are scaled too (s = 1,
    * the canonical solves kept): all 4 profiles are in region 2 there. */
   assert_int_equal(canon_scaled, 4);
-  /* region 2.5 at 11 m/s: its points above the region-2 law from the
-   * canonical solve, without the balance at 11 m/s */
+  /* points of scaled pairs above the region-2 law at their speed (a low
+   * gain past rated speed), from the canonical solve without the balance
+   * at their speed */
   print_message("    %zu points held above the region-2 law\n", held);
   assert_true(held > 0);
 }

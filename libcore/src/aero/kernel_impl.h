@@ -125,9 +125,10 @@ static inline void ys__krows(const double *restrict coef, const ys__kidx *ci, in
 #define K_MODERATE(x, y)                                                                           \
   (((x) >= 1e-100) & ((x) <= 1e100) &                                                              \
    ((((y) >= 1e-100) & ((y) <= 1e100)) | (((y) <= -1e-100) & ((y) >= -1e100)) | ((y) == 0.0)))
-/* Whether V_y/V_x of an element lies in the bounds' checked range. */
+/* Whether V_y/V_x of an element lies in the bounds' checked range (the
+ * lesser end, c = cot u_hi, excluded). */
 #define K_INSIDE(b, x, y)                                                                          \
-  (((y) * (b)->ck_lo_x >= (b)->ck_lo_y * (x)) & ((y) * (b)->ck_hi_x <= (b)->ck_hi_y * (x)))
+  (((y) * (b)->ck_lo_x > (b)->ck_lo_y * (x)) & ((y) * (b)->ck_hi_x <= (b)->ck_hi_y * (x)))
 
 /* The nodes an ensure of nodes lo .. hi builds: whole chunks, within 0 ..
  * top. */
@@ -143,11 +144,15 @@ static void KFN(built_range)(int64_t lo, int64_t hi, int64_t top, int64_t *b_lo,
 /* The bounds of nodes b_lo .. b_hi built (and, for a family, the skew
  * intervals j_lo .. j_hi, whose skew nodes j and j + 1 are built over
  * them; -1 for a table): what the check admits is an element whose
- * interval m reads nodes m and m + 1 inside them with a node to spare
- * (u from (b_lo + 2) du to (b_hi - 2) du, the directions (sin u, cos u);
- * every u from 0, or up to pi, where the nodes reach the table's ends,
- * whose elements' intervals are clamped to them), and a skew whose
- * interval lies in j_lo .. j_hi, a millionth of a node inside. */
+ * interval m keeps the ensure's margin inside them (b_lo + 2 <= m <=
+ * b_hi - 3), so that it reads nodes m and m + 1 inside them with a node to
+ * spare and, had it missed, would have built nothing outside them (so that
+ * what is built does not depend on which evaluation missed, to the last
+ * rounding of m): u from (b_lo + 3) du to below (b_hi - 2) du, the
+ * directions (sin u, cos u), K_INSIDE's strict end; every u from 0, or up to
+ * pi, where the nodes reach the table's ends, whose elements' intervals are
+ * clamped to them; and a skew whose interval lies in j_lo .. j_hi, a
+ * millionth of a node inside. */
 static void KFN(bounds_set)(ys__kbounds *bd, uint64_t id, double inv_du, int64_t top, int64_t b_lo,
                             int64_t b_hi, int32_t j_lo, int32_t j_hi)
 {
@@ -158,7 +163,7 @@ static void KFN(bounds_set)(ys__kbounds *bd, uint64_t id, double inv_du, int64_t
   bd->j_hi = j_hi;
   double sn = 0.0, cs = 1.0;
   if (b_lo > 0)
-    km_sincos((double)(b_lo + 2) / inv_du, &sn, &cs);
+    km_sincos((double)(b_lo + 3) / inv_du, &sn, &cs);
   bd->ck_hi_x = sn;
   bd->ck_hi_y = cs;
   sn = 0.0;
@@ -241,7 +246,8 @@ static inline int64_t KFN(interval)(const ys__ktable *tb, double x, double y)
  * lies, by exact comparisons, in the range already built; otherwise every
  * element's interval is computed as phase one will, the nodes from the
  * least to the greatest (a margin of two nodes below and three above) are
- * built, and the bounds become theirs, the earlier ones forgotten. So what
+ * built, and the bounds become theirs, joined with the earlier ones where
+ * every chunk between is built (bounds_join). So what
  * a case builds is what its evaluations read (the chunks that hold them),
  * whatever it evaluated before: a later run of the same job whose items
  * are cut or ordered otherwise (a reference given instead of solved, say)
@@ -307,7 +313,7 @@ static int KFN(ring_ensure)(const ys__kring *r, const ys__ktable *tb)
  * will read (as phase one computes them), built before phase one reads
  * them. With the ring's bounds (those of this family), nothing is done while
  * every element's skew and c = V_y/V_x lie in the ranges already built;
- * otherwise the ring's own ranges are built and become the bounds, as
+ * otherwise the ring's own ranges are built and joined to the bounds, as
  * ring_ensure does (what a case builds is what its evaluations read). */
 static int KFN(ring_ensure_family)(const ys__kring *r)
 {

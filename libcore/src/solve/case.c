@@ -172,11 +172,12 @@ out:
 
 /* The aligned state from the canonical case cc: scaled from it where it is
  * in region 2 at the case's wind speed (YS__CANON_REGION2), or
- * YS__CANON_BELOW or YS__CANON_ABOVE (cc is kept for the yawed points, the
- * state is the caller's to make), or YS__CANON_OTHER (nothing changed: an
- * aligned state in region 3 by the torque at the pitch loop's speed, whose
- * yawed points are mostly region 3 too, decided before any balance, so
- * that a canonical solve would cost them more than it saves). */
+ * YS__CANON_BELOW (cc is kept for the yawed points, which are mostly held
+ * at the minimum speed too; the state is the caller's to make), or
+ * YS__CANON_ABOVE or YS__CANON_OTHER (nothing changed: the yawed points of
+ * an aligned state in region 2.5 or 3 are solved at their own speed, since
+ * a canonical solve would cost those that land in region 2 or are
+ * decided before any balance more than it saves). */
 static int scale_aligned(ys_case *c, ys_case *cc, ys_solve_info *ref_info)
 {
   ys_state a;
@@ -196,7 +197,7 @@ static int scale_aligned(ys_case *c, ys_case *cc, ys_solve_info *ref_info)
   }
   const int cls =
       ys__canon_aligned(c->rt, &c->m, c->k0, &cc->aligned, cc->aligned_unsolved, t_pc, &a, &flags);
-  if (cls == YS__CANON_BELOW || cls == YS__CANON_ABOVE) {
+  if (cls == YS__CANON_BELOW) {
     c->cc = cc;
     c->canon = 1;
   }

@@ -52,8 +52,8 @@ enum {
 /* The aligned state at m's wind speed from the canonical aligned state ca
  * (with `unsolved` elements, and the canonical torque t_pc at
  * ys__canon_pc_speed(), NAN if not evaluated): YS__CANON_REGION2 (then *a
- * and *flags hold it as a solve at that speed would), YS__CANON_BELOW or
- * YS__CANON_OTHER. */
+ * and *flags hold it as a solve at that speed would), YS__CANON_BELOW,
+ * YS__CANON_ABOVE or YS__CANON_OTHER (region 3 by t_pc). */
 int ys__canon_aligned(const ys_rotor *rt, const ys_model *m, double k0, const ys_state *ca,
                       size_t unsolved, double t_pc, ys_state *a, uint32_t *flags);
 
