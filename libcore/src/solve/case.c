@@ -111,14 +111,22 @@ fail:
   return rc;
 }
 
-/* What the canonical solve already decided of a state solved at its own
- * wind speed (solve_aligned, point_direct). */
-enum { HELD_NONE = 0, HELD_MIN = 1, HELD_ABOVE = 2 };
+/* The controller's state of the current field at gain K: where the
+ * canonical solve put the balance below the minimum speed or above the
+ * region-2 law (cls YS__CANON_BELOW or _ABOVE), made there without the
+ * controller's search for it; else the controller's whole rule. */
+static int control(ys_case *c, int cls, double gain, int fast, ys__op *op, ys_solve_info *info)
+{
+  if (cls == YS__CANON_BELOW || cls == YS__CANON_ABOVE)
+    return ys__control_held(c, cls == YS__CANON_ABOVE, gain, fast, op, info);
+  return ys__control_state(c, gain, fast, op, info);
+}
 
 /* The aligned reference of a fresh case: gamma = 0 with the nominal gain,
  * always refined with NLopt (Nelder-Mead for that method, else BOBYQA),
- * on a grid anchored at tip-speed ratio 1. */
-static int solve_aligned(ys_case *c, int held, ys_solve_info *ref_info)
+ * on a grid anchored at tip-speed ratio 1; cls: where the canonical solve
+ * put it (YS__CANON_OTHER: nowhere known). */
+static int solve_aligned(ys_case *c, int cls, ys_solve_info *ref_info)
 {
   const ys_model *m = &c->m;
   const double k0 = c->k0;
@@ -135,12 +143,7 @@ static int solve_aligned(ys_case *c, int held, ys_solve_info *ref_info)
   ys__grid_set(c, m->u_hub / c->radius);
   ys__op op = {.pitch = c->pitch, .region = YS_REGION_2};
   if (c->full) {
-    /* held: the canonical solve put the balance below the minimum speed
-     * or above the region-2 law, so the controller's search for it is not
-     * made again. */
-    rc = held == HELD_MIN     ? ys__control_held_min(c, &op, &info)
-         : held == HELD_ABOVE ? ys__control_held_above(c, k0, 0, &op, &info)
-                              : ys__control_state(c, k0, 0, &op, &info);
+    rc = control(c, cls, k0, 0, &op, &info);
     if (rc != YS_OK)
       goto out;
     if (op.region == YS_REGION_1) {
@@ -244,11 +247,7 @@ int ys__case_create_canon(const ys_rotor *rotor, double k0, const ys_model *m, c
       if (ref_info)
         *ref_info = c->aligned_info;
     } else {
-      rc = solve_aligned(c,
-                         cls == YS__CANON_BELOW   ? HELD_MIN
-                         : cls == YS__CANON_ABOVE ? HELD_ABOVE
-                                                  : HELD_NONE,
-                         ref_info);
+      rc = solve_aligned(c, cls, ref_info);
     }
     if (rc != YS_OK) {
       ys_case_destroy(c);
@@ -348,7 +347,7 @@ int ys_case_eval(ys_case *c, double yaw, double omega, ys_state *state)
   return YS_OK;
 }
 
-static int point_direct(ys_case *c, double yaw, double gain, int held, ys_point *out);
+static int point_direct(ys_case *c, double yaw, double gain, int cls, ys_point *out);
 
 int ys_case_point(ys_case *c, double yaw, double gain, ys_point *out)
 {
@@ -358,7 +357,7 @@ int ys_case_point(ys_case *c, double yaw, double gain, ys_point *out)
     int scaled;
     return ys__case_point_from(c, yaw, gain, cst, &cp, out, &scaled);
   }
-  return point_direct(c, yaw, gain, HELD_NONE, out);
+  return point_direct(c, yaw, gain, YS__CANON_OTHER, out);
 }
 
 int ys__case_point_from(ys_case *c, double yaw, double gain, int cst, const ys_point *cp,
@@ -373,17 +372,14 @@ int ys__case_point_from(ys_case *c, double yaw, double gain, int cst, const ys_p
   const int cls = ys__canon_point(c->rt, &c->m, cst, cp, gain, c->scaled ? &c->aligned : NULL,
                                   c->aligned_flags, out);
   *scaled = cls == YS__CANON_REGION2 && c->scaled;
-  const int held = cls == YS__CANON_BELOW   ? HELD_MIN
-                   : cls == YS__CANON_ABOVE ? HELD_ABOVE
-                                            : HELD_NONE;
-  return *scaled ? YS_OK : point_direct(c, yaw, gain, held, out);
+  return *scaled ? YS_OK : point_direct(c, yaw, gain, cls, out);
 }
 
-/* The point solved at the case's own wind speed; held: the canonical
- * solve put its balance below the minimum speed (HELD_MIN) or above the
- * region-2 law (HELD_ABOVE, under the full controller), so that search is
- * not made again. */
-static int point_direct(ys_case *c, double yaw, double gain, int held, ys_point *out)
+/* The point solved at the case's own wind speed; cls: where the canonical
+ * solve put its balance (control(): below the minimum speed or above the
+ * region-2 law, under the full controller, that search is not made
+ * again). */
+static int point_direct(ys_case *c, double yaw, double gain, int cls, ys_point *out)
 {
   memset(out, 0, sizeof(*out));
   out->yaw = yaw;
@@ -419,9 +415,7 @@ static int point_direct(ys_case *c, double yaw, double gain, int held, ys_point 
       memset(&c->yc, 0, sizeof(c->yc));
     }
     if (c->full) {
-      rc = held == HELD_MIN     ? ys__control_held_min(c, &op, info)
-           : held == HELD_ABOVE ? ys__control_held_above(c, gain, fast, &op, info)
-                                : ys__control_state(c, gain, fast, &op, info);
+      rc = control(c, cls, gain, fast, &op, info);
       if (rc != YS_OK)
         goto out;
       omega = op.omega;

@@ -182,30 +182,17 @@ static int below(ys_case *c, ys__op *op, ys_solve_info *info)
   return YS_OK;
 }
 
-int ys__control_held_min(ys_case *c, ys__op *op, ys_solve_info *info)
+int ys__control_held(ys_case *c, int above_law, double gain, int fast, ys__op *op,
+                     ys_solve_info *info)
 {
   const ys_controller *k = c->ctrl;
   const int eval0 = c->n_eval;
   memset(op, 0, sizeof(*op));
   op->pitch = c->pitch;
   memset(info, 0, sizeof(*info));
-  int rc = below(c, op, info);
-  if (rc == YS_OK && k->cut_out > 0.0 && c->m.u_hub > k->cut_out)
-    op->flags |= YS_FLAG_ABOVE_CUT_OUT;
-  info->n_eval = c->n_eval - eval0;
-  return info->status = rc;
-}
-
-int ys__control_held_above(ys_case *c, double gain, int fast, ys__op *op, ys_solve_info *info)
-{
-  const ys_controller *k = c->ctrl;
-  const int eval0 = c->n_eval;
-  memset(op, 0, sizeof(*op));
-  op->pitch = c->pitch;
-  memset(info, 0, sizeof(*info));
-  /* ys__control_state()'s region-3 test before its balance is above()'s
-   * first: the same state either way */
-  int rc = above(c, gain, fast, op, info);
+  /* above: ys__control_state()'s region-3 test before its balance is
+   * above()'s first, so the state is the same either way */
+  int rc = above_law ? above(c, gain, fast, op, info) : below(c, op, info);
   if (rc == YS_OK && k->cut_out > 0.0 && c->m.u_hub > k->cut_out)
     op->flags |= YS_FLAG_ABOVE_CUT_OUT;
   info->n_eval = c->n_eval - eval0;

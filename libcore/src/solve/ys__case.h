@@ -165,18 +165,14 @@ int ys__balance(ys_case *c, double gain, int fast, double *omega, ys_loads *l, y
  * and gain K (solve/control.c). @retval info->status */
 int ys__control_state(ys_case *c, double gain, int fast, ys__op *op, ys_solve_info *info);
 
-/* The state below the region-2 law for the current field: held at the
- * minimum speed (region 1.5), or no power, as ys__control_state() gives it
- * where its balance falls below the minimum speed (the canonical solve said
- * so: ys__scale.h). @retval info->status */
-int ys__control_held_min(ys_case *c, ys__op *op, ys_solve_info *info);
-
-/* The state above the region-2 law for the current field (region 2.5 or
- * 3), as ys__control_state() gives it where its balance lies above
- * min(rated speed, sqrt(T_rated / K)) or the rotor would run away (the
- * canonical solve said so: ys__scale.h), without that search.
+/* The state off the region-2 law for the current field, as
+ * ys__control_state() gives it where its balance falls there (the
+ * canonical solve said so: ys__scale.h), without that search: above_law 0,
+ * below the minimum speed (held there, region 1.5, or no power); 1, above
+ * min(rated speed, sqrt(T_rated / K)) or running away (region 2.5 or 3).
  * @retval info->status */
-int ys__control_held_above(ys_case *c, double gain, int fast, ys__op *op, ys_solve_info *info);
+int ys__control_held(ys_case *c, int above_law, double gain, int fast, ys__op *op,
+                     ys_solve_info *info);
 /* Region 3: the smallest pitch at or above the case's pitch at which the
  * aerodynamic torque at speed omega falls to `target` (solve/pitch.c);
  * `hint` (rad, NAN: none) is where to start looking. On success op holds
