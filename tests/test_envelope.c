@@ -152,6 +152,118 @@ static void region3_keeps_rated(void **s)
   fixture_fini(&f);
 }
 
+/* The torque of the rotor at pitch p, the pitch loop's speed and yaw
+ * (deg): a case of its own at that pitch and measured speed, so that the
+ * controller's pitch solve is checked by the aerodynamics alone. */
+static double torque_at_pitch(const fixture *f, double u, double yaw_deg, double p, double omega)
+{
+  ys_model m = f->m;
+  m.u_hub = u;
+  m.pitch = p;
+  m.speed_mode = YS_SPEED_MEASURED;
+  m.speed_value = omega;
+  const ys_profile pr = ys_profile_power_law(0.2, 0.0);
+  ys_case *c = NULL;
+  assert_int_equal(ys_case_create(f->rotor, f->t.k0, &m, &pr, &c, NULL), YS_OK);
+  ys_state st;
+  assert_int_equal(ys_case_eval(c, yaw_deg * DEG, omega, &st), YS_OK);
+  ys_case_destroy(c);
+  return st.torque;
+}
+
+/* A region-3 state's pitch makes the region-3 torque: the rotor evaluated
+ * afresh at the pitch the controller found (a case of its own, its
+ * elements started from the nearest node's root table) gives it within
+ * 1e-9 of itself. Two evaluations of one state differ by up to about 4e-10
+ * here (the elements' tolerance of 1e-11 rad moves a torque by about
+ * 1e-10), before and after the refinement started its elements from the
+ * solutions kept at the nodes and took its last step by inverse quadratic
+ * interpolation from its second point on; a last step taken too long (1e-4
+ * rad instead of 1e-6) would be off by about 1e-7. */
+static void region3_pitch_balances(void **s)
+{
+  (void)s;
+  fixture f;
+  fixture_init(&f, T_BUILTIN, NR, NA);
+  ys_controller k;
+  ys_turbine_controller(&f.t, &k);
+  const double t3 = k.rated_power / k.pitch_speed;
+  static const double winds[] = {13.0, 16.0, 21.0}, yaws[] = {-27.0, -9.0, 0.0, 6.0, 22.0};
+  double worst_t = 0.0;
+  int n = 0;
+  for (size_t iu = 0; iu < sizeof(winds) / sizeof(winds[0]); iu++) {
+    int rc;
+    ys_case *c = case_at(&f, winds[iu], 0, &rc);
+    assert_non_null(c);
+    for (size_t iy = 0; iy < sizeof(yaws) / sizeof(yaws[0]); iy++) {
+      const ys_point pt = point_ok(c, yaws[iy], f.t.k0);
+      if (pt.yawed.region != YS_REGION_3)
+        continue;
+      assert_true(pt.yawed.pitch > k.fine_pitch);
+      const double tq = torque_at_pitch(&f, winds[iu], yaws[iy], pt.yawed.pitch, k.pitch_speed);
+      const double et = fabs(tq / t3 - 1.0);
+      worst_t = et > worst_t ? et : worst_t;
+      if (!(et <= 1e-9))
+        fail_msg("%g m/s, yaw %g: torque %.17g at the pitch found (%.12f deg), %.2e from the "
+                 "region-3 torque %.17g",
+                 winds[iu], yaws[iy], tq, pt.yawed.pitch / DEG, et, t3);
+      n++;
+    }
+    ys_case_destroy(c);
+  }
+  print_message("region 3: %d states, torque within %.2e of the region-3 torque\n", n, worst_t);
+  assert_true(n >= 10);
+  fixture_fini(&f);
+}
+
+/* A region-3 cell's bits do not depend on what its case solved before: the
+ * same yaws taken right after the case is made (yaw 0 then reuses the
+ * aligned reference's own pitch solve), in reverse, and one by one in fresh
+ * cases. The kept element solutions that start the refinement come from the
+ * bracket's nodes and the refinement itself, never from whatever nodes an
+ * earlier search visited. */
+static void region3_any_order(void **s)
+{
+  (void)s;
+  fixture f;
+  fixture_init(&f, T_BUILTIN, NR, NA);
+  static const double yaws[] = {0.0, 7.0, -12.0, 25.0, -30.0};
+  const size_t ny = sizeof(yaws) / sizeof(yaws[0]);
+  ys_point fwd[5], rev[5];
+  int rc;
+  ys_case *c = case_at(&f, 15.0, 0, &rc);
+  assert_non_null(c);
+  for (size_t i = 0; i < ny; i++)
+    fwd[i] = point_ok(c, yaws[i], f.t.k0);
+  ys_case_destroy(c);
+  c = case_at(&f, 15.0, 0, &rc);
+  assert_non_null(c);
+  (void)point_ok(c, 3.0, f.t.k0);
+  for (size_t i = ny; i-- > 0;)
+    rev[i] = point_ok(c, yaws[i], f.t.k0);
+  ys_case_destroy(c);
+  int r3 = 0;
+  for (size_t i = 0; i < ny; i++) {
+    c = case_at(&f, 15.0, 0, &rc);
+    assert_non_null(c);
+    if (yaws[i] == 0.0)
+      (void)point_ok(c, 5.0, f.t.k0); /* yaw 0 after another yaw, not from the reference */
+    const ys_point one = point_ok(c, yaws[i], f.t.k0);
+    ys_case_destroy(c);
+    const ys_state *st[3] = {&fwd[i].yawed, &rev[i].yawed, &one.yawed};
+    for (int q = 1; q < 3; q++)
+      if (memcmp(&st[0]->pitch, &st[q]->pitch, sizeof(double)) != 0 ||
+          memcmp(&st[0]->thrust, &st[q]->thrust, sizeof(double)) != 0 ||
+          memcmp(&st[0]->induction, &st[q]->induction, sizeof(double)) != 0 ||
+          memcmp(&st[0]->torque, &st[q]->torque, sizeof(double)) != 0)
+        fail_msg("yaw %g: pitch %.17g thrust %.17g in order, %.17g %.17g %s", yaws[i], st[0]->pitch,
+                 st[0]->thrust, st[q]->pitch, st[q]->thrust, q == 1 ? "in reverse" : "alone");
+    r3 += fwd[i].yawed.region == YS_REGION_3;
+  }
+  assert_true(r3 >= 4);
+  fixture_fini(&f);
+}
+
 /* Pitch rises with the wind speed in region 3, aligned and yawed. */
 static void pitch_rises(void **s)
 {
@@ -328,9 +440,14 @@ static void nrel_power_curve(void **s)
 }
 
 static const struct CMUnitTest tests[] = {
-    cmocka_unit_test(power_continuous), cmocka_unit_test(region3_keeps_rated),
-    cmocka_unit_test(pitch_rises),      cmocka_unit_test(regions_below_rated),
-    cmocka_unit_test(cuts_and_limits),  cmocka_unit_test(nrel_power_curve),
+    cmocka_unit_test(power_continuous),
+    cmocka_unit_test(region3_keeps_rated),
+    cmocka_unit_test(region3_pitch_balances),
+    cmocka_unit_test(region3_any_order),
+    cmocka_unit_test(pitch_rises),
+    cmocka_unit_test(regions_below_rated),
+    cmocka_unit_test(cuts_and_limits),
+    cmocka_unit_test(nrel_power_curve),
 };
 
 YS_TEST_MAIN(tests)

@@ -338,6 +338,8 @@ static void KB(phase1)(const ys__kring *r, const ys__kstation *st_in, const ys__
     r->phi[e] = zero[l] ? u0[l] : b.phi[l];
     r->a[e] = ys__kclamp(b.a[l], YS__A_MIN, YS__A_MAX);
     r->ap[e] = ys__kclamp(b.ap[l], YS__AP_MIN, YS__AP_MAX);
+    if (r->drho_out)
+      r->drho_out[e] = gd[l];
     if (b.live[l]) {
       ys__kring_state *s = &q[(*n_queue)++];
       s->e = e;

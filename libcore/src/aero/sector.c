@@ -15,6 +15,7 @@ struct ys_sector_work {
   ys__bem_scratch bem;
   size_t n;             /* n_radial * n_azimuth */
   double *a, *ap, *phi; /* the last evaluation's solution per element */
+  double *drho;         /* and the slope each element's solve started from */
   size_t n_eval;        /* residual evaluations since creation */
   size_t n_solved;      /* element solves since creation */
   size_t n_bracketed;   /* of which by bracketing, outside the kernels */
@@ -67,6 +68,7 @@ int ys_sector_work_create(const ys_rotor *rt, ys_sector_work **out)
   w->a = malloc(w->n * sizeof(double));
   w->ap = malloc(w->n * sizeof(double));
   w->phi = malloc(w->n * sizeof(double));
+  w->drho = malloc(w->n * sizeof(double));
   const size_t nt = rt->n_azimuth;
   w->vx = malloc(nt * sizeof(double));
   w->vy = malloc(nt * sizeof(double));
@@ -81,9 +83,9 @@ int ys_sector_work_create(const ys_rotor *rt, ys_sector_work **out)
   w->km_s2 = malloc(w->n * sizeof(double));
   w->ends = malloc(w->n * YS__KENDS * sizeof(double));
   w->ends_ok = calloc(w->n, 1);
-  if (!w->ends || !w->ends_ok || !w->a || !w->ap || !w->phi || !w->vx || !w->vy || !w->t || !w->x ||
-      !w->todo || !w->iters || !w->state || !w->bounds || !w->bounds_next || !w->km || !w->km_s2 ||
-      ys__bem_scratch_init(&w->bem) != YS_OK) {
+  if (!w->ends || !w->ends_ok || !w->a || !w->ap || !w->phi || !w->drho || !w->vx || !w->vy ||
+      !w->t || !w->x || !w->todo || !w->iters || !w->state || !w->bounds || !w->bounds_next ||
+      !w->km || !w->km_s2 || ys__bem_scratch_init(&w->bem) != YS_OK) {
     ys_sector_work_destroy(w);
     return YS_ERR_NOMEM;
   }
@@ -99,6 +101,7 @@ void ys_sector_work_destroy(ys_sector_work *w)
   free(w->a);
   free(w->ap);
   free(w->phi);
+  free(w->drho);
   free(w->vx);
   free(w->vy);
   free(w->t);
@@ -120,6 +123,12 @@ const double *ys_sector_work_induction(const ys_sector_work *w, const double **a
   if (ap)
     *ap = w->ap;
   return w->a;
+}
+
+void ys__sector_work_solution(const ys_sector_work *w, const double **phi, const double **drho)
+{
+  *phi = w->phi;
+  *drho = w->drho;
 }
 
 size_t ys_sector_work_evaluations(const ys_sector_work *w)
@@ -289,7 +298,7 @@ int ys__rotor_loads_sector_tp(const ys_rotor *rt, const double *field, double sk
                               ys_loads *out)
 {
   return ys__rotor_loads_sector_g(rt, NULL, NULL, field, skew, u_hub, omega, pitch, table_pitch,
-                                  opt, skew_model, w, out);
+                                  NULL, NULL, opt, skew_model, w, out);
 }
 
 /* The axial balance's root tables (kcfg->momentum normal) or a skewed
@@ -373,8 +382,9 @@ static int ring_bracket(const ys_rotor *rt, const ys__station *s, ys__bem_cfg *c
 
 int ys__rotor_loads_sector_g(const ys_rotor *rt, const ys__geom *g, const double *pp_dir,
                              const double *field, double skew, double u_hub, double omega,
-                             double pitch, double table_pitch, const ys_bem_options *opt,
-                             int skew_model, ys_sector_work *w, ys_loads *out)
+                             double pitch, double table_pitch, const double *guess,
+                             const double *guess_drho, const ys_bem_options *opt, int skew_model,
+                             ys_sector_work *w, ys_loads *out)
 {
   const int geo = g != NULL && g->on;
   if (geo && pp_dir == NULL)
@@ -430,6 +440,9 @@ int ys__rotor_loads_sector_g(const ys_rotor *rt, const ys__geom *g, const double
                               .s2 = fs2 + e0,
                               .umm = cfg.umm,
                               .bounds = ring_bounds(w, j, tabs ? tabs[j].id : fams[j].id),
+                              .guess = guess ? guess + e0 : NULL,
+                              .guess_drho = guess ? guess_drho + e0 : NULL,
+                              .drho_out = w->drho + e0,
                               .cfg = &kcfg,
                               .tol = YS__KTOL,
                               .state = w->state,
@@ -445,8 +458,10 @@ int ys__rotor_loads_sector_g(const ys_rotor *rt, const ys__geom *g, const double
                               .ends_ok = w->ends_ok + e0};
       kern->ring_solve(&ring);
     } else {
-      for (size_t k = 0; k < nt; k++)
+      for (size_t k = 0; k < nt; k++) {
         w->todo[k] = 1;
+        w->drho[e0 + k] = NAN;
+      }
     }
     /* what the tables do not cover */
     const int rc = ring_bracket(rt, s, &cfg, e0, nt, phi, a, ap, w, &unsolved);

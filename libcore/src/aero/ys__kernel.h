@@ -158,6 +158,7 @@ typedef struct ys__kring {
   ys__kbounds *bounds;      /* NULL, or what the table has built for this ring */
   const double *guess;      /* nt or NULL: the guessed roots */
   const double *guess_drho; /* nt: d phi / d (V_x/V_y) at the guesses */
+  double *drho_out;         /* nt or NULL, out: the slope phase one started each element from */
   const ys__kcfg *cfg;
   double tol;      /* accept a root when the next step is below this, rad */
   int secant_only; /* 1: accept only on a secant step (two evaluations), never on the

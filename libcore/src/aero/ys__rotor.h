@@ -191,11 +191,19 @@ int ys__rotor_loads_sector_tp(const ys_rotor *rt, const double *field, double sk
                               ys_loads *out);
 /* The same with the geometry g (NULL: flat) and, with it (required then:
  * YS_ERR_INVAL without), the Pitt-Peters
- * directions of ys__rotor_field_sector_at. */
+ * directions of ys__rotor_field_sector_at; and, where guess is not NULL,
+ * every element's solve started from guess[e] with the slope
+ * guess_drho[e] (d phi / d (V_x/V_y)) instead of the root tables'. */
 int ys__rotor_loads_sector_g(const ys_rotor *rt, const ys__geom *g, const double *pp_dir,
                              const double *field, double skew, double u_hub, double omega,
-                             double pitch, double table_pitch, const ys_bem_options *opt,
-                             int skew_model, ys_sector_work *w, ys_loads *out);
+                             double pitch, double table_pitch, const double *guess,
+                             const double *guess_drho, const ys_bem_options *opt, int skew_model,
+                             ys_sector_work *w, ys_loads *out);
+
+/* The last evaluation's root per element (phi, rad) and the slope its solve
+ * started from (ys__kring.drho_out; NaN where the tables were not used):
+ * n_radial * n_azimuth each, ring by ring. */
+void ys__sector_work_solution(const ys_sector_work *w, const double **phi, const double **drho);
 
 /* What a sector work keeps of the propeller-brake test (ys__kring.ends):
  * YS__KENDS doubles per element, set where *ok is (for tests). */

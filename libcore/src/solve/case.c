@@ -165,8 +165,12 @@ static int solve_aligned(ys_case *c, int cls, ys_solve_info *ref_info)
   c->aligned_flags = ys_case_state_flags(c, &c->aligned, l.unsolved) | op.flags;
   c->aligned_info = info;
   /* The yawed points' grid: anchored at the aligned speed, so that the
-   * aligned state itself is node 0. */
+   * aligned state itself is node 0. What the reference's solve kept of yaw
+   * 0 goes too: it was refined by the reference path (its region-3 pitch by
+   * NLopt), and a yawed point at yaw 0 must be the same whether it is its
+   * case's first point or comes after other yaws. */
   ys__grid_set(c, omega);
+  memset(&c->yc, 0, sizeof(c->yc));
 out:
   if (ref_info)
     *ref_info = info;
@@ -312,6 +316,7 @@ void ys_case_destroy(ys_case *c)
     ys_case_destroy(c->cc);
   ys_profile_free(&c->p);
   ys_sector_work_destroy(c->sec);
+  ys__pstore_free(c->ps);
   free(c->field);
   free(c->prof_s);
   free(c->prof_da);

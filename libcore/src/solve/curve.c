@@ -29,12 +29,19 @@ static double table_pitch(const ys_case *c, double pitch)
 
 int ys__loads_pitch(ys_case *c, double omega, double pitch, ys_loads *l)
 {
+  return ys__loads_pitch_g(c, omega, pitch, NULL, NULL, l);
+}
+
+int ys__loads_pitch_g(ys_case *c, double omega, double pitch, const double *guess,
+                      const double *guess_drho, ys_loads *l)
+{
   c->n_eval++;
   int rc;
   switch (c->m.induction) {
   case YS_INDUCTION_SECTOR:
     rc = ys__rotor_loads_sector_g(c->rt, &c->geom, c->pp_dir, c->field, c->skew, c->m.u_hub, omega,
-                                  pitch, table_pitch(c, pitch), &c->m.bem, c->m.skew, c->sec, l);
+                                  pitch, table_pitch(c, pitch), guess_drho ? guess : NULL,
+                                  guess ? guess_drho : NULL, &c->m.bem, c->m.skew, c->sec, l);
     break;
   case YS_INDUCTION_BEM: {
     /* The axisymmetric induction follows the tip-speed ratio and pitch, so

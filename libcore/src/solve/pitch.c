@@ -12,6 +12,7 @@
  * answer (attached flow); the nodes it visits are checked. */
 #include <math.h>
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 
 #include "ys__case.h"
@@ -28,6 +29,137 @@ static double node_pitch(int i)
   return (double)(i - YS__PITCH_NODE0) * YS__PITCH_NODE;
 }
 
+/* The sector BEM's element solutions of a yaw's pitch solve. Each node's
+ * evaluation keeps its roots, and so does each evaluation of the
+ * refinement; an evaluation of the refinement (between two nodes) starts
+ * its elements from the Lagrange interpolation in pitch, at its own pitch,
+ * of the kept roots (and of the slopes their solves started from) at the
+ * up to four nearest of: the nodes of the bracket and its neighbours (those
+ * the first estimate reads), and the refinement's earlier evaluations. A
+ * root moves smoothly with the pitch, so these guesses are far closer than
+ * those of the nearest node's root table, half a degree away at worst
+ * (on the built-in turbine at 14 and 20 m/s, 1.9-2.0 residuals an element
+ * between the nodes instead of 2.7-3.1; 1.06-1.07 at the nodes). The points interpolated are fixed
+ * by the bracket and the refinement, not by the nodes the search happened to visit (which depend on
+ * where it started), so a cell's bits depend only on (case, yaw). */
+void ys__pstore_free(ys__pstore *ps)
+{
+  if (ps == NULL)
+    return;
+  free(ps->phi);
+  free(ps->drho);
+  free(ps->g);
+  free(ps->gd);
+  free(ps);
+}
+
+/* @retval 1 the case keeps solutions, 0 it does not (no sector BEM), -1 out
+ * of memory */
+static int ps_ready(ys_case *c)
+{
+  if (c->sec == NULL)
+    return 0;
+  if (c->ps != NULL)
+    return 1;
+  const size_t n = ys_rotor_n_radial(c->rt) * ys_rotor_n_azimuth(c->rt);
+  const size_t slots = YS__PS_NODES + YS__PS_REFINE;
+  ys__pstore *ps = calloc(1, sizeof(*ps));
+  if (ps == NULL)
+    return -1;
+  ps->n = n;
+  ps->phi = malloc(slots * n * sizeof(double));
+  ps->drho = malloc(slots * n * sizeof(double));
+  ps->g = malloc(n * sizeof(double));
+  ps->gd = malloc(n * sizeof(double));
+  if (!ps->phi || !ps->drho || !ps->g || !ps->gd) {
+    ys__pstore_free(ps);
+    return -1;
+  }
+  c->ps = ps;
+  return 1;
+}
+
+/* The last evaluation's solution into slot k. */
+static void ps_put(ys_case *c, int k)
+{
+  const double *phi, *drho;
+  ys__sector_work_solution(c->sec, &phi, &drho);
+  const size_t n = c->ps->n;
+  memcpy(c->ps->phi + (size_t)k * n, phi, n * sizeof(double));
+  memcpy(c->ps->drho + (size_t)k * n, drho, n * sizeof(double));
+}
+
+static void ps_put_node(ys_case *c, int i)
+{
+  ys__ycache *y = &c->yc;
+  const int k = y->ps_nn % YS__PS_NODES;
+  y->ps_nn++;
+  y->ps_node[k] = i + 1;
+  ps_put(c, k);
+}
+
+static int ps_node_slot(const ys_case *c, int i)
+{
+  for (int k = 0; k < YS__PS_NODES; k++)
+    if (c->yc.ps_node[k] == i + 1)
+      return k;
+  return -1;
+}
+
+/* The guesses at pitch x (ps->g, ps->gd) from nodes[0 .. nn) (kept) and
+ * the refinement's evaluations. @retval 1 made, 0 fewer than two points */
+static int ps_guess(ys_case *c, double x, const int *nodes, int nn)
+{
+  const ys__ycache *y = &c->yc;
+  const int nr = y->ps_nr < YS__PS_REFINE ? y->ps_nr : YS__PS_REFINE;
+  double px[YS__PS_NODES + YS__PS_REFINE];
+  int slot[YS__PS_NODES + YS__PS_REFINE], n = 0;
+  for (int q = 0; q < nn; q++) {
+    px[n] = node_pitch(nodes[q]);
+    slot[n++] = ps_node_slot(c, nodes[q]);
+  }
+  for (int q = 0; q < nr; q++) {
+    px[n] = y->ps_rx[q];
+    slot[n++] = YS__PS_NODES + q;
+  }
+  int pick[4], np = 0;
+  while (np < 4) {
+    int best = -1;
+    for (int k = 0; k < n; k++) {
+      int dup = slot[k] < 0;
+      for (int q = 0; q < np; q++)
+        dup |= px[k] == px[pick[q]];
+      if (!dup && (best < 0 || fabs(px[k] - x) < fabs(px[best] - x)))
+        best = k;
+    }
+    if (best < 0)
+      break;
+    pick[np++] = best;
+  }
+  if (np < 2)
+    return 0;
+  double w[4];
+  for (int a = 0; a < np; a++) {
+    w[a] = 1.0;
+    for (int q = 0; q < np; q++)
+      if (q != a)
+        w[a] *= (x - px[pick[q]]) / (px[pick[a]] - px[pick[q]]);
+  }
+  const ys__pstore *ps = c->ps;
+  const size_t ne = ps->n;
+  for (size_t e = 0; e < ne; e++) {
+    double g = 0.0, gd = 0.0;
+    for (int a = 0; a < np; a++) {
+      const size_t at = (size_t)slot[pick[a]] * ne + e;
+      g += w[a] * ps->phi[at];
+      gd += w[a] * ps->drho[at];
+    }
+    ps->g[e] = g;
+    ps->gd[e] = gd;
+  }
+  return 1;
+}
+
 /* The torque, thrust (and induction) at node i at the pitch loop's speed,
  * once per yaw. */
 static int node_at(ys_case *c, double omega, int i, double *t, double *f)
@@ -38,6 +170,8 @@ static int node_at(ys_case *c, double omega, int i, double *t, double *f)
     int rc = ys__loads_pitch(c, omega, node_pitch(i), &l);
     if (rc != YS_OK)
       return rc;
+    if (c->ps != NULL)
+      ps_put_node(c, i);
     if (!isfinite(l.torque) || !isfinite(l.thrust))
       return YS_ERR_NONFINITE;
     y->pt[i] = l.torque;
@@ -199,11 +333,43 @@ static int refine_fast(ys_case *c, double omega, double target, bracket b, ys__o
   int rc = first_estimate(c, omega, target, &b, &x);
   if (rc != YS_OK)
     return rc;
+  /* the nodes whose kept solutions start the refinement's elements: the
+   * bracket's (and their neighbours', which the first estimate read), kept
+   * again where a long search gave up their slots */
+  int nodes[4], nn = 0;
+  if (c->ps != NULL) {
+    if (b.ia >= 1 && b.ib + 1 < YS__PITCH_NODES)
+      for (int j = b.ia - 1; j <= b.ib + 1; j++)
+        nodes[nn++] = j;
+    else {
+      if (b.ia >= 0)
+        nodes[nn++] = b.ia;
+      nodes[nn++] = b.ib;
+    }
+    for (int q = 0; q < nn; q++)
+      if (ps_node_slot(c, nodes[q]) < 0) {
+        ys_loads ln;
+        if ((rc = ys__loads_pitch(c, omega, node_pitch(nodes[q]), &ln)) != YS_OK)
+          return rc;
+        ps_put_node(c, nodes[q]);
+      }
+    c->yc.ps_nr = 0;
+  }
   double x_prev = NAN, r_prev = NAN;
   for (int it = 0; it < PITCH_MAX_ITER; it++) {
     ys_loads l;
-    if ((rc = ys__loads_pitch(c, omega, x, &l)) != YS_OK)
+    const int guessed = c->ps != NULL && ps_guess(c, x, nodes, nn);
+    rc = guessed ? ys__loads_pitch_g(c, omega, x, c->ps->g, c->ps->gd, &l)
+                 : ys__loads_pitch(c, omega, x, &l);
+    if (rc != YS_OK)
       return rc;
+    if (c->ps != NULL) {
+      ys__ycache *y = &c->yc;
+      const int q = y->ps_nr % YS__PS_REFINE;
+      y->ps_nr++;
+      y->ps_rx[q] = x;
+      ps_put(c, YS__PS_NODES + q);
+    }
     const double r = l.torque - target;
     if (!isfinite(r) || !isfinite(l.thrust))
       return YS_ERR_NONFINITE;
@@ -214,20 +380,23 @@ static int refine_fast(ys_case *c, double omega, double target, bracket b, ys__o
                "region 3: pitch %.4g deg, secant, residual %.1e", x * 180.0 / M_PI, info->residual);
       return YS_OK;
     }
-    if (it == 0) {
-      /* one inverse quadratic step through this and the two bracket ends */
-      const double rr[3] = {b.ra, b.rb, r}, xx[3] = {b.xa, b.xb, x}, ff[3] = {b.fa, b.fb, l.thrust};
-      const double star = lagrange3(rr, xx, 0.0);
-      if (isfinite(star) && star > b.xa && star < b.xb && fabs(star - x) <= PITCH_IQI_STEP) {
-        const double aa[3] = {b.aa, b.ab, l.induction};
-        const double thrust = lagrange3(xx, ff, star), induction = lagrange3(xx, aa, star);
-        state(op, omega, star, target, thrust, induction, l.unsolved);
-        info->residual = fabs(star - x) * YS__PITCH_NODE * YS__PITCH_NODE;
-        snprintf(info->reason, sizeof(info->reason),
-                 "region 3: pitch %.4g deg, inverse quadratic step, error %.1e rad",
-                 star * 180.0 / M_PI, info->residual);
-        return YS_OK;
-      }
+    /* an inverse quadratic step through this point and the two bracket
+     * ends: taken without an evaluation when it is short, else the next
+     * point (from the second on, two of its three points lie near the
+     * root, so the step is far more accurate than the secant's) */
+    const double rr[3] = {b.ra, b.rb, r}, xx[3] = {b.xa, b.xb, x};
+    const double star = lagrange3(rr, xx, 0.0);
+    const int star_in = isfinite(star) && star > b.xa && star < b.xb;
+    if (star_in && fabs(star - x) <= PITCH_IQI_STEP) {
+      const double ff[3] = {b.fa, b.fb, l.thrust}, aa[3] = {b.aa, b.ab, l.induction};
+      const double thrust = lagrange3(xx, ff, star), induction = lagrange3(xx, aa, star);
+      state(op, omega, star, target, thrust, induction, l.unsolved);
+      const double d = fmax(fabs(star - b.xa), fabs(star - b.xb));
+      info->residual = fabs(star - x) * d * d;
+      snprintf(info->reason, sizeof(info->reason),
+               "region 3: pitch %.4g deg, inverse quadratic step, error %.1e rad",
+               star * 180.0 / M_PI, info->residual);
+      return YS_OK;
     }
     if (r > 0.0) {
       b.xa = x;
@@ -240,7 +409,9 @@ static int refine_fast(ys_case *c, double omega, double target, bracket b, ys__o
       b.fb = l.thrust;
       b.ab = l.induction;
     }
-    double next = isfinite(x_prev) && r != r_prev ? x - r * (x - x_prev) / (r - r_prev) : NAN;
+    double next = star_in && star > b.xa && star < b.xb ? star : NAN;
+    if (!(next > b.xa && next < b.xb) && isfinite(x_prev) && r != r_prev)
+      next = x - r * (x - x_prev) / (r - r_prev);
     if (!(next > b.xa && next < b.xb))
       next = b.xa + b.ra * (b.xb - b.xa) / (b.ra - b.rb);
     if (!(next > b.xa && next < b.xb))
@@ -296,6 +467,8 @@ int ys__solve_pitch(ys_case *c, double omega, double target, double hint, int fa
   info->status = YS_OK;
   bracket b;
   memset(&b, 0, sizeof(b));
+  if (fast && ps_ready(c) < 0)
+    return info->status = YS_ERR_NOMEM;
   int rc = search(c, omega, target, hint, &b);
   if (rc == YS_ERR_NO_ROOT) {
     /* Even the highest pitch leaves the torque above the region-3 torque:

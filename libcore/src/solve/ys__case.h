@@ -56,7 +56,23 @@ typedef struct ys__ycache {
   /* the pitch nodes at the pitch loop's speed: torque and thrust */
   double pt[YS__PITCH_NODES], pf[YS__PITCH_NODES], pa[YS__PITCH_NODES];
   unsigned char pok[YS__PITCH_NODES];
+  /* The sector BEM's element solutions of this yaw's pitch solve, kept in
+   * the case's ys__pstore (pitch.c): slot k < YS__PS_NODES holds node
+   * ps_node[k] - 1 (0: empty), the others the refinement's evaluations at
+   * pitches ps_rx, the latest ps_nr of them. */
+  int ps_node[12];
+  int ps_nn, ps_nr;
+  double ps_rx[4];
 } ys__ycache;
+#define YS__PS_NODES  12
+#define YS__PS_REFINE 4
+/* The slots' arrays: phi and the starting slope per element, n each, and
+ * the guesses made from them. */
+typedef struct ys__pstore {
+  size_t n;
+  double *phi, *drho; /* (YS__PS_NODES + YS__PS_REFINE) * n */
+  double *g, *gd;
+} ys__pstore;
 
 typedef struct ys__grid {
   double base;      /* rad/s: Omega_0 for the yawed points, u_h / R for the reference */
@@ -88,6 +104,7 @@ struct ys_case {
   double bem_tsr;      /* tsr the BEM arrays hold, NAN if none */
   double bem_pitch;    /* and the pitch */
   ys_sector_work *sec; /* sector BEM scratch */
+  ys__pstore *ps;      /* with it, the pitch solve's kept solutions (pitch.c), or NULL */
   /* The controller (full: the model asks for it, the turbine gives it and
    * the speed comes from the torque balance). pitch above is the lowest
    * pitch at this wind speed (fine pitch, or the minimum-pitch schedule). */
@@ -124,6 +141,13 @@ int ys__case_new(const ys_rotor *rotor, double k0, const ys_model *m, const ys_p
  * @retval YS_OK, YS_ERR_NONFINITE, YS_ERR_NO_ROOT (axisymmetric BEM), YS_ERR_MAXEVAL */
 int ys__loads_at(ys_case *c, double omega, ys_loads *l);
 int ys__loads_pitch(ys_case *c, double omega, double pitch, ys_loads *l);
+/* ys__loads_pitch with the sector BEM's elements started from guess[e],
+ * with slopes guess_drho[e] (ys__rotor_loads_sector_g), where both are
+ * given; else as ys__loads_pitch. */
+int ys__loads_pitch_g(ys_case *c, double omega, double pitch, const double *guess,
+                      const double *guess_drho, ys_loads *l);
+/* Frees a case's kept pitch-solve solutions (NULL: nothing). */
+void ys__pstore_free(ys__pstore *ps);
 
 /* Puts the grid on `base` (rad/s) and forgets every node. */
 void ys__grid_set(ys_case *c, double base);
