@@ -495,7 +495,8 @@ size_t ys__ktable_bytes(void)
  * (2n + 1 each, zeroed) or, when phi is NULL, in mem too. */
 static int kt_build_at(ys__ktable *t, const ys__kernel_ops *k, const ys__kstation *st,
                        const ys__kcfg *cfg, void *mem, double *phi, double *dphi, double *dphis,
-                       double *dsu, uint8_t *ok, ys__kcache *cache, size_t cache_table)
+                       double *dsu, uint8_t *ok, _Atomic uint8_t *marks, ys__kcache *cache,
+                       size_t cache_table)
 {
   memset(t, 0, sizeof(*t));
   const int32_t n = YS__KTABLE_N;
@@ -516,7 +517,7 @@ static int kt_build_at(ys__ktable *t, const ys__kernel_ops *k, const ys__kstatio
   t->ok = phi ? ok : b + KT_AT_OK;
   t->dphis = phi ? dphis : NULL;
   t->dsu = phi ? dsu : NULL;
-  z->built = (_Atomic uint8_t *)(void *)(b + KT_AT_BUILT);
+  z->built = marks ? marks : (_Atomic uint8_t *)(void *)(b + KT_AT_BUILT);
   for (size_t c = 0; c < KT_CHUNKS; c++)
     atomic_init(&z->built[c], 0);
   static _Atomic uint64_t next_id = 1;
@@ -553,12 +554,12 @@ int ys__ktable_build(ys__ktable *t, const ys__kernel_ops *k, const ys__kstation 
                      const ys__kcfg *cfg, void *mem, ys__kcache *cache, size_t cache_table)
 {
   if (cache == NULL)
-    return kt_build_at(t, k, st, cfg, mem, NULL, NULL, NULL, NULL, NULL, NULL, 0);
+    return kt_build_at(t, k, st, cfg, mem, NULL, NULL, NULL, NULL, NULL, NULL, NULL, 0);
   /* the nodes in the cache file's mapping (station cache_table's block) */
   double *phi, *dphi;
   uint8_t *ok;
   ys__kcache_arrays(cache, cache_table, &phi, &dphi, NULL, NULL, &ok);
-  return kt_build_at(t, k, st, cfg, mem, phi, dphi, NULL, NULL, ok, cache, cache_table);
+  return kt_build_at(t, k, st, cfg, mem, phi, dphi, NULL, NULL, ok, NULL, cache, cache_table);
 }
 
 /* ---- the skew families ---- */
@@ -590,12 +591,14 @@ int ys__kfamily_init(ys__kfamily *f, const ys__kernel_ops *k, const ys__kstation
     f->ok = ys__kpages_alloc(nsk * nn);
   }
   f->lazy_mem = ys__kpages_alloc(nsk * KT_BYTES);
+  f->chunks = KT_CHUNKS;
+  f->marks = calloc(nsk * KT_CHUNKS, sizeof(*f->marks));
   for (size_t j = 0; j < nsk; j++)
     atomic_init(&f->ready[j], 0);
   f->lock_ok = pthread_mutex_init(&f->lock, NULL) == 0;
   f->id = atomic_fetch_add_explicit(&next_family_id, 1, memory_order_relaxed);
   if (!f->tab || !f->phi || !f->dphi || !f->dphis || !f->dsu || !f->ok || !f->lazy_mem ||
-      !f->lock_ok) {
+      !f->marks || !f->lock_ok) {
     ys__kfamily_free(f);
     return YS_ERR_NOMEM;
   }
@@ -620,6 +623,7 @@ void ys__kfamily_free(ys__kfamily *f)
     ys__kpages_free(f->ok, nsk * nn);
   }
   ys__kpages_free(f->lazy_mem, nsk * KT_BYTES);
+  free(f->marks);
   if (f->lock_ok)
     pthread_mutex_destroy(&f->lock);
   memset(f, 0, sizeof(*f));
@@ -642,7 +646,7 @@ int ys__kfamily_ensure(const ys__kfamily *cf, int32_t j_lo, int32_t j_hi, int64_
         const size_t at = (size_t)j * (size_t)f->nn;
         rc = kt_build_at(&f->tab[j], f->k, &f->st, &c, f->lazy_mem + (size_t)j * KT_BYTES,
                          f->phi + at, f->dphi + at, f->dphis + at, f->dsu + at, f->ok + at,
-                         f->cache, f->cache_table + (size_t)j);
+                         f->marks + (size_t)j * KT_CHUNKS, f->cache, f->cache_table + (size_t)j);
         if (rc == YS_OK)
           atomic_store_explicit(&f->ready[j], 1, memory_order_release);
       }
@@ -650,7 +654,14 @@ int ys__kfamily_ensure(const ys__kfamily *cf, int32_t j_lo, int32_t j_hi, int64_
       if (rc != YS_OK)
         break;
     }
-    rc = ys__ktable_ensure(&f->tab[j], m_lo, m_hi);
+    /* the node's marks first: most ensures find every chunk built */
+    const _Atomic uint8_t *mk = f->marks + (size_t)j * KT_CHUNKS;
+    const int64_t top = 2 * (int64_t)f->n, lo = m_lo < 0 ? 0 : m_lo, hi = m_hi > top ? top : m_hi;
+    int all = 1;
+    for (int64_t c = lo / YS__KCHUNK; all && c <= hi / YS__KCHUNK && lo <= hi; c++)
+      all = atomic_load_explicit(&mk[c], memory_order_acquire) != 0;
+    if (!all)
+      rc = ys__ktable_ensure(&f->tab[j], m_lo, m_hi);
   }
   return rc;
 }
@@ -659,7 +670,10 @@ int ys__kfamily_built(const ys__kfamily *f, int32_t j, int64_t m)
 {
   if (j < 0 || j > YS__KSKEW_N || !atomic_load_explicit(&f->ready[j], memory_order_acquire))
     return 0;
-  return ys__ktable_built(&f->tab[j], m);
+  if (m < 0 || m > 2 * (int64_t)f->n)
+    return 0;
+  return atomic_load_explicit(&f->marks[(size_t)j * KT_CHUNKS + (size_t)(m / YS__KCHUNK)],
+                              memory_order_acquire) != 0;
 }
 
 void ys__ktable_free(ys__ktable *t)

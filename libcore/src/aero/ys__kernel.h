@@ -133,9 +133,14 @@ typedef struct ys__kfamily {
   ys__kcfg cfg;                   /* s2 unused: each node's table has its own */
   const struct ys__kernel_ops *k; /* the kernel that builds the nodes */
   unsigned char *lazy_mem;        /* the nodes' build states, ys__ktable_bytes() each */
-  uint64_t id;                    /* unique, never 0 (ys__kbounds) */
-  struct ys__kcache *cache;       /* the host's store (ys__kcache.h) or NULL */
-  size_t cache_table;             /* skew node 0's table there */
+  /* every node table's chunk marks, side by side (skew node j's at
+   * j * chunks): what ys__kfamily_ensure reads first, a few cache lines
+   * for a ring's skew nodes instead of a page of each node's build state */
+  _Atomic uint8_t *marks;
+  size_t chunks;
+  uint64_t id;              /* unique, never 0 (ys__kbounds) */
+  struct ys__kcache *cache; /* the host's store (ys__kcache.h) or NULL */
+  size_t cache_table;       /* skew node 0's table there */
 } ys__kfamily;
 
 /* An element solve carried over to the second phase of ring_solve. */
