@@ -172,8 +172,9 @@ static double torque_at_pitch(const fixture *f, double u, double yaw_deg, double
 }
 
 /* A region-3 state's pitch makes the region-3 torque: the rotor evaluated
- * afresh at the pitch the controller found (a case of its own, its
- * elements started from the nearest node's root table) gives it within
+ * afresh at the pitch the controller found (a case of its own whose lowest
+ * pitch it is, its elements started from root tables built at that pitch)
+ * gives it within
  * 1e-9 of itself. Two evaluations of one state differ by up to about 4e-10
  * here (the elements' tolerance of 1e-11 rad moves a torque by about
  * 1e-10), before and after the refinement started its elements from the
@@ -217,10 +218,10 @@ static void region3_pitch_balances(void **s)
 }
 
 /* A region-3 cell's bits do not depend on what its case solved before: the
- * same yaws taken right after the case is made (yaw 0 then reuses the
- * aligned reference's own pitch solve), in reverse, and one by one in fresh
- * cases. The kept element solutions that start the refinement come from the
- * bracket's nodes and the refinement itself, never from whatever nodes an
+ * same yaws taken right after the case is made (yaw 0 first, on the field
+ * and yaw cache the aligned reference's NLopt solve left, which must not
+ * be reused), in reverse, and one by one in fresh cases. The kept element solutions that start the
+ * refinement come from the bracket's nodes and the refinement itself, never from whatever nodes an
  * earlier search visited. */
 static void region3_any_order(void **s)
 {

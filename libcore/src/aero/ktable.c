@@ -591,7 +591,6 @@ int ys__kfamily_init(ys__kfamily *f, const ys__kernel_ops *k, const ys__kstation
     f->ok = ys__kpages_alloc(nsk * nn);
   }
   f->lazy_mem = ys__kpages_alloc(nsk * KT_BYTES);
-  f->chunks = KT_CHUNKS;
   f->marks = calloc(nsk * KT_CHUNKS, sizeof(*f->marks));
   for (size_t j = 0; j < nsk; j++)
     atomic_init(&f->ready[j], 0);

@@ -432,6 +432,10 @@ int ys__rotor_loads_sector_g(const ys_rotor *rt, const ys__geom *g, const double
       for (size_t k = 0; k < nt; k++)
         w->vx[k] += omega * c->vxr;
     double *phi = w->phi + e0, *a = w->a + e0, *ap = w->ap + e0;
+    /* NaN unless the kernel's phase one starts the element (it may return
+     * before, when a table cannot be had) */
+    for (size_t k = 0; k < nt; k++)
+      w->drho[e0 + k] = NAN;
     if (tabs || fams) {
       const ys__kring ring = {.st = &ks,
                               .tab = tabs ? &tabs[j] : NULL,
@@ -458,10 +462,8 @@ int ys__rotor_loads_sector_g(const ys_rotor *rt, const ys__geom *g, const double
                               .ends_ok = w->ends_ok + e0};
       kern->ring_solve(&ring);
     } else {
-      for (size_t k = 0; k < nt; k++) {
+      for (size_t k = 0; k < nt; k++)
         w->todo[k] = 1;
-        w->drho[e0 + k] = NAN;
-      }
     }
     /* what the tables do not cover */
     const int rc = ring_bracket(rt, s, &cfg, e0, nt, phi, a, ap, w, &unsolved);

@@ -137,7 +137,6 @@ typedef struct ys__kfamily {
    * j * chunks): what ys__kfamily_ensure reads first, a few cache lines
    * for a ring's skew nodes instead of a page of each node's build state */
   _Atomic uint8_t *marks;
-  size_t chunks;
   uint64_t id;              /* unique, never 0 (ys__kbounds) */
   struct ys__kcache *cache; /* the host's store (ys__kcache.h) or NULL */
   size_t cache_table;       /* skew node 0's table there */

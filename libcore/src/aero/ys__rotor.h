@@ -200,9 +200,10 @@ int ys__rotor_loads_sector_g(const ys_rotor *rt, const ys__geom *g, const double
                              const double *guess_drho, const ys_bem_options *opt, int skew_model,
                              ys_sector_work *w, ys_loads *out);
 
-/* The last evaluation's root per element (phi, rad) and the slope its solve
- * started from (ys__kring.drho_out; NaN where the tables were not used):
- * n_radial * n_azimuth each, ring by ring. */
+/* The last evaluation's root per element (phi, rad) and the slope the
+ * kernel's phase one started its solve from (ys__kring.drho_out: the
+ * table's or the guess's; NaN where phase one did not run, no table could
+ * be had): n_radial * n_azimuth each, ring by ring. */
 void ys__sector_work_solution(const ys_sector_work *w, const double **phi, const double **drho);
 
 /* What a sector work keeps of the propeller-brake test (ys__kring.ends):

@@ -5,9 +5,10 @@
  * pitch grid (whole degrees, ys__case.h), whose nodes have root tables of
  * their own that every state of the rotor shares; the bracket between two
  * nodes comes from a secant-guided search over the nodes, then the fast
- * path refines it as the speed balance's does (inverse cubic interpolation
- * through four nodes, one exact evaluation and an inverse quadratic step,
- * else a safeguarded secant), the reference path with NLopt. The search
+ * path refines it (inverse cubic interpolation through four nodes for the
+ * first point, then from each exact evaluation an inverse quadratic step,
+ * taken unevaluated when short, else evaluated next, with a safeguarded
+ * secant behind it), the reference path with NLopt. The search
  * assumes the torque falls with pitch between the lowest pitch and the
  * answer (attached flow); the nodes it visits are checked. */
 #include <math.h>
@@ -35,7 +36,10 @@ static double node_pitch(int i)
  * its elements from the Lagrange interpolation in pitch, at its own pitch,
  * of the kept roots (and of the slopes their solves started from) at the
  * up to four nearest of: the nodes of the bracket and its neighbours (those
- * the first estimate reads), and the refinement's earlier evaluations. A
+ * the first estimate reads; the bracket's two alone at the ends of the
+ * pitch grid, its upper one alone above the lowest pitch), copied into
+ * slots of their own when the refinement starts, and the refinement's
+ * earlier evaluations. A
  * root moves smoothly with the pitch, so these guesses are far closer than
  * those of the nearest node's root table, half a degree away at worst
  * (on the built-in turbine at 14 and 20 m/s, 1.9-2.0 residuals an element
@@ -62,7 +66,7 @@ static int ps_ready(ys_case *c)
   if (c->ps != NULL)
     return 1;
   const size_t n = ys_rotor_n_radial(c->rt) * ys_rotor_n_azimuth(c->rt);
-  const size_t slots = YS__PS_NODES + YS__PS_REFINE;
+  const size_t slots = YS__PS_SLOTS;
   ys__pstore *ps = calloc(1, sizeof(*ps));
   if (ps == NULL)
     return -1;
@@ -106,27 +110,61 @@ static int ps_node_slot(const ys_case *c, int i)
   return -1;
 }
 
-/* The guesses at pitch x (ps->g, ps->gd) from nodes[0 .. nn) (kept) and
- * the refinement's evaluations. @retval 1 made, 0 fewer than two points */
-static int ps_guess(ys_case *c, double x, const int *nodes, int nn)
+/* Slot k's solution into slot to. */
+static void ps_copy(ys_case *c, int k, int to)
+{
+  const size_t n = c->ps->n;
+  memcpy(c->ps->phi + (size_t)to * n, c->ps->phi + (size_t)k * n, n * sizeof(double));
+  memcpy(c->ps->drho + (size_t)to * n, c->ps->drho + (size_t)k * n, n * sizeof(double));
+}
+
+/* The refinement's start: the bracket's nodes[0 .. nn) into the bracket's
+ * slots, from their node slots or evaluated again where a long search gave
+ * those up (a node's solution is a function of (yaw, node)).
+ * @retval YS_OK or the evaluation's failure */
+static int ps_bracket(ys_case *c, double omega, const int *nodes, int nn)
+{
+  ys__ycache *y = &c->yc;
+  y->ps_nb = 0;
+  y->ps_nr = 0;
+  for (int q = 0; q < nn; q++) {
+    const int k = ps_node_slot(c, nodes[q]);
+    if (k >= 0) {
+      ps_copy(c, k, YS__PS_NODES + q);
+    } else {
+      ys_loads l;
+      const int rc = ys__loads_pitch(c, omega, node_pitch(nodes[q]), &l);
+      if (rc != YS_OK)
+        return rc;
+      ps_put(c, YS__PS_NODES + q);
+    }
+    y->ps_bnode[q] = nodes[q];
+  }
+  y->ps_nb = nn;
+  return YS_OK;
+}
+
+/* The guesses at pitch x (ps->g, ps->gd) from the bracket's slots and the
+ * refinement's. @retval 1 made, 0 fewer than two points */
+static int ps_guess(ys_case *c, double x)
 {
   const ys__ycache *y = &c->yc;
   const int nr = y->ps_nr < YS__PS_REFINE ? y->ps_nr : YS__PS_REFINE;
-  double px[YS__PS_NODES + YS__PS_REFINE];
-  int slot[YS__PS_NODES + YS__PS_REFINE], n = 0;
-  for (int q = 0; q < nn; q++) {
-    px[n] = node_pitch(nodes[q]);
-    slot[n++] = ps_node_slot(c, nodes[q]);
+  double px[YS__PS_BRACKET + YS__PS_REFINE];
+  int slot[YS__PS_BRACKET + YS__PS_REFINE], n = 0;
+  for (int q = 0; q < y->ps_nb; q++) {
+    px[n] = node_pitch(y->ps_bnode[q]);
+    slot[n++] = YS__PS_NODES + q;
   }
   for (int q = 0; q < nr; q++) {
     px[n] = y->ps_rx[q];
-    slot[n++] = YS__PS_NODES + q;
+    slot[n++] = YS__PS_NODES + YS__PS_BRACKET + q;
   }
   int pick[4], np = 0;
   while (np < 4) {
     int best = -1;
     for (int k = 0; k < n; k++) {
-      int dup = slot[k] < 0;
+      int dup = 0;
       for (int q = 0; q < np; q++)
         dup |= px[k] == px[pick[q]];
       if (!dup && (best < 0 || fabs(px[k] - x) < fabs(px[best] - x)))
@@ -334,10 +372,9 @@ static int refine_fast(ys_case *c, double omega, double target, bracket b, ys__o
   if (rc != YS_OK)
     return rc;
   /* the nodes whose kept solutions start the refinement's elements: the
-   * bracket's (and their neighbours', which the first estimate read), kept
-   * again where a long search gave up their slots */
-  int nodes[4], nn = 0;
+   * bracket's, and their neighbours' where the first estimate read them */
   if (c->ps != NULL) {
+    int nodes[4], nn = 0;
     if (b.ia >= 1 && b.ib + 1 < YS__PITCH_NODES)
       for (int j = b.ia - 1; j <= b.ib + 1; j++)
         nodes[nn++] = j;
@@ -346,19 +383,13 @@ static int refine_fast(ys_case *c, double omega, double target, bracket b, ys__o
         nodes[nn++] = b.ia;
       nodes[nn++] = b.ib;
     }
-    for (int q = 0; q < nn; q++)
-      if (ps_node_slot(c, nodes[q]) < 0) {
-        ys_loads ln;
-        if ((rc = ys__loads_pitch(c, omega, node_pitch(nodes[q]), &ln)) != YS_OK)
-          return rc;
-        ps_put_node(c, nodes[q]);
-      }
-    c->yc.ps_nr = 0;
+    if ((rc = ps_bracket(c, omega, nodes, nn)) != YS_OK)
+      return rc;
   }
   double x_prev = NAN, r_prev = NAN;
   for (int it = 0; it < PITCH_MAX_ITER; it++) {
     ys_loads l;
-    const int guessed = c->ps != NULL && ps_guess(c, x, nodes, nn);
+    const int guessed = c->ps != NULL && ps_guess(c, x);
     rc = guessed ? ys__loads_pitch_g(c, omega, x, c->ps->g, c->ps->gd, &l)
                  : ys__loads_pitch(c, omega, x, &l);
     if (rc != YS_OK)
@@ -368,7 +399,7 @@ static int refine_fast(ys_case *c, double omega, double target, bracket b, ys__o
       const int q = y->ps_nr % YS__PS_REFINE;
       y->ps_nr++;
       y->ps_rx[q] = x;
-      ps_put(c, YS__PS_NODES + q);
+      ps_put(c, YS__PS_NODES + YS__PS_BRACKET + q);
     }
     const double r = l.torque - target;
     if (!isfinite(r) || !isfinite(l.thrust))
@@ -467,8 +498,11 @@ int ys__solve_pitch(ys_case *c, double omega, double target, double hint, int fa
   info->status = YS_OK;
   bracket b;
   memset(&b, 0, sizeof(b));
-  if (fast && ps_ready(c) < 0)
+  if (fast && ps_ready(c) < 0) {
+    snprintf(info->reason, sizeof(info->reason),
+             "out of memory for the pitch solve's element solutions");
     return info->status = YS_ERR_NOMEM;
+  }
   int rc = search(c, omega, target, hint, &b);
   if (rc == YS_ERR_NO_ROOT) {
     /* Even the highest pitch leaves the torque above the region-3 torque:

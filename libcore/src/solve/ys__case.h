@@ -48,6 +48,10 @@ typedef struct ys__op {
 /* What the controller's solves of one yaw share across gains: loads at
  * the fixed speeds at the lowest pitch, and the region-3 state (which no
  * gain changes). Forgotten with the yaw. */
+#define YS__PS_NODES   12
+#define YS__PS_BRACKET 4
+#define YS__PS_REFINE  4
+#define YS__PS_SLOTS   (YS__PS_NODES + YS__PS_BRACKET + YS__PS_REFINE)
 typedef struct ys__ycache {
   int have_min, have_ref, have_pc, have_r3;
   ys_loads at_min, at_ref, at_pc;
@@ -57,20 +61,21 @@ typedef struct ys__ycache {
   double pt[YS__PITCH_NODES], pf[YS__PITCH_NODES], pa[YS__PITCH_NODES];
   unsigned char pok[YS__PITCH_NODES];
   /* The sector BEM's element solutions of this yaw's pitch solve, kept in
-   * the case's ys__pstore (pitch.c): slot k < YS__PS_NODES holds node
-   * ps_node[k] - 1 (0: empty), the others the refinement's evaluations at
-   * pitches ps_rx, the latest ps_nr of them. */
-  int ps_node[12];
-  int ps_nn, ps_nr;
-  double ps_rx[4];
+   * the case's ys__pstore (pitch.c): node slot k holds node ps_node[k] - 1
+   * (0: empty), the last YS__PS_NODES nodes evaluated; the bracket's slots
+   * its nodes ps_bnode[0 .. ps_nb) once the refinement starts; the
+   * refinement's slots its evaluations at pitches ps_rx, the latest ps_nr. */
+  int ps_node[YS__PS_NODES];
+  int ps_nn, ps_nb, ps_nr;
+  int ps_bnode[YS__PS_BRACKET];
+  double ps_rx[YS__PS_REFINE];
 } ys__ycache;
-#define YS__PS_NODES  12
-#define YS__PS_REFINE 4
-/* The slots' arrays: phi and the starting slope per element, n each, and
- * the guesses made from them. */
+/* The slots' arrays: phi and the starting slope per element, n each
+ * (slot k at k * n: the node slots, then the bracket's, then the
+ * refinement's), and the guesses made from them. */
 typedef struct ys__pstore {
   size_t n;
-  double *phi, *drho; /* (YS__PS_NODES + YS__PS_REFINE) * n */
+  double *phi, *drho; /* YS__PS_SLOTS * n */
   double *g, *gd;
 } ys__pstore;
 
