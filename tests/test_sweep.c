@@ -20,6 +20,7 @@
 #include "yawsweep/sweep.h"
 #include "yawsweep/table.h"
 #include "ys__case_ref.h"
+#include "ys__scale.h"
 #include "ys_test.h"
 
 static char g_dir[64];
@@ -303,7 +304,8 @@ static int same_cell_point(const ys_cell *x, const ys_point *p)
   return memcmp(a, b, sizeof(a)) == 0 && x->flags == p->flags;
 }
 
-static ys_sweep_memo_stats check_reuse(const char *model, size_t *canon_scaled, size_t *held)
+static ys_sweep_memo_stats check_reuse(const char *model, size_t *canon_scaled, size_t *held,
+                                       size_t *scaled_alone)
 {
   size_t n_canon_scaled = 0;
   ys_job job = job_winds(model, "[0.75, 1.0, 1.25]", "[4, 5, 6.5, 8, 10, 11, 14, 20]");
@@ -348,7 +350,8 @@ static ys_sweep_memo_stats check_reuse(const char *model, size_t *canon_scaled, 
                                   ys_profile_power_law(job.shear.v[0], job.veer.v[1])},
                                  {ys_profile_power_law(job.shear.v[1], job.veer.v[0]),
                                   ys_profile_power_law(job.shear.v[1], job.veer.v[1])}};
-  size_t region2 = 0, other = 0, held_above = 0;
+  size_t region2 = 0, other = 0, held_above = 0, yawed_scaled = 0;
+  double worst_r = 0.0, worst_pr = 0.0;
   for (size_t p = 0; p < np; p++) {
     size_t is, iv, iw;
     ys_job_pair_split(&job, p, &is, &iv, &iw);
@@ -356,8 +359,9 @@ static ys_sweep_memo_stats check_reuse(const char *model, size_t *canon_scaled, 
     /* ys_case_create() (yawsweep point, lookup --check) makes the table's
      * bits; without the canonical case (cc NULL) a case solves every point
      * at its own wind speed. */
-    ys_case *pc, *c;
+    ys_case *pc, *c, *cc;
     assert_int_equal(ys_case_create(rotor, job.turbine.k0, &m, &prof[is][iv], &pc, NULL), YS_OK);
+    assert_int_equal(ys__canon_case(rotor, job.turbine.k0, &m, &prof[is][iv], &cc), YS_OK);
     assert_int_equal(
         ys__case_create_canon(rotor, job.turbine.k0, &m, &prof[is][iv], NULL, NULL, &c, NULL),
         YS_OK);
@@ -395,22 +399,65 @@ static ys_sweep_memo_stats check_reuse(const char *model, size_t *canon_scaled, 
       if (m.u_hub == 8.0 && !same_cell_point(x, &pt))
         fail_msg("pair %zu (8 m/s) point %zu: P_r %.17g against %.17g solved at 8 m/s", p, k,
                  x->power_ratio, pt.power_ratio);
-      if (fabs(x->power_ratio - pt.power_ratio) > 1e-8 ||
-          fabs(x->rotor_speed_ratio - pt.rotor_speed_ratio) > 1e-8 ||
-          fabs(x->thrust_ratio - pt.thrust_ratio) > 1e-8 ||
-          fabs(x->power / pt.yawed.power - 1.0) > 1e-8 ||
-          fabs(x->thrust / pt.yawed.thrust - 1.0) > 1e-8 ||
+      /* Two fast solves of the same balance (the canonical one scaled, and
+       * one at this speed), each taking its inverse quadratic step
+       * unverified: at this test's coarse resolution their torque
+       * residuals, evaluated afresh, reach 7.5e-8; the speed moves by
+       * r / |d ln q / d ln Omega| and the power, K Omega^3, by three times
+       * that. */
+      if (fabs(x->power_ratio - pt.power_ratio) > 3e-7 ||
+          fabs(x->rotor_speed_ratio - pt.rotor_speed_ratio) > 1e-7 ||
+          fabs(x->thrust_ratio - pt.thrust_ratio) > 3e-7 ||
+          fabs(x->power / pt.yawed.power - 1.0) > 3e-7 ||
+          fabs(x->thrust / pt.yawed.thrust - 1.0) > 3e-7 ||
           fabs(x->region * 10.0 - pt.yawed.region) > 1e-9 || x->flags != pt.flags)
         fail_msg("pair %zu (%g m/s) point %zu: P_r %.12g against %.12g at its own speed, region "
                  "%g against %d, flags %#x against %#x",
                  p, m.u_hub, k, x->power_ratio, pt.power_ratio, x->region * 10.0, pt.yawed.region,
                  (unsigned)x->flags, (unsigned)pt.flags);
-      /* A pair whose aligned state is solved at its own speed: every cell
-       * is the solve at that speed bit for bit. */
-      if (!ys__case_scaled(pc) && !same_cell_point(x, &pt))
+      /* A pair whose aligned state is solved at its own speed (regions 1.5
+       * to 3): a cell whose yawed state is in region 2 is the canonical
+       * state scaled, bit for bit, and a balance at its own wind speed
+       * (T = K Omega^2 there, evaluated afresh); every other cell is the
+       * solve at that speed bit for bit. */
+      if (!ys__case_scaled(pc) && x->region == 2.0 && m.u_hub != 8.0) {
+        ys_point cpt;
+        assert_int_equal(ys_case_point(cc, job.yaw.v[k / ng], ys_job_gain_abs(&job, k % ng), &cpt),
+                         YS_OK);
+        const double s = m.u_hub / 8.0;
+        const double sa[] = {cpt.yawed.omega * s, cpt.yawed.power * (s * s * s),
+                             cpt.yawed.thrust * (s * s)};
+        const double sb[] = {x->omega, x->power, x->thrust};
+        if (memcmp(sa, sb, sizeof(sa)) != 0)
+          fail_msg("pair %zu (%g m/s, aligned not scaled) point %zu in region 2: not the "
+                   "canonical state scaled",
+                   p, m.u_hub, k);
+        /* The balance holds at this wind speed as it held at the canonical
+         * one: the torque residual of the state, evaluated afresh at each
+         * speed, is the same to rounding (the model has no Reynolds
+         * number), and within the fast path's tolerance (its inverse
+         * quadratic step is taken unverified: up to 7.5e-8 at this test's
+         * coarse resolution, whose torque curve has more kinks between the
+         * nodes; the thrust is interpolated there too). */
+        ys_state ev, ec;
+        assert_int_equal(ys_case_eval(c, job.yaw.v[k / ng], x->omega, &ev), YS_OK);
+        assert_int_equal(ys_case_eval(cc, job.yaw.v[k / ng], cpt.yawed.omega, &ec), YS_OK);
+        const double gk = ys_job_gain_abs(&job, k % ng);
+        const double r_u = ev.torque / (gk * x->omega * x->omega) - 1.0;
+        const double r_c = ec.torque / (gk * cpt.yawed.omega * cpt.yawed.omega) - 1.0;
+        if (fabs(r_u - r_c) > 1e-12 || fabs(r_u) > 2e-7 || fabs(ev.thrust / x->thrust - 1.0) > 2e-7)
+          fail_msg("pair %zu (%g m/s) point %zu: the scaled state's torque residual %.3e there, "
+                   "%.3e at the canonical speed (thrust %.17g against %.17g)",
+                   p, m.u_hub, k, r_u, r_c, ev.thrust, x->thrust);
+        worst_r = fmax(worst_r, fabs(r_u));
+        worst_pr = fmax(worst_pr, fabs(x->power_ratio - pt.power_ratio));
+        yawed_scaled++;
+      } else if (!ys__case_scaled(pc) && !same_cell_point(x, &pt)) {
         fail_msg("pair %zu (%g m/s, aligned not scaled) point %zu: P_r %.17g against %.17g "
-                 "solved at its speed",
-                 p, m.u_hub, k, x->power_ratio, pt.power_ratio);
+                 "solved at its speed (region %g, %d; omega %.17g, %.17g; %s / %s)",
+                 p, m.u_hub, k, x->power_ratio, pt.power_ratio, x->region * 10, pt.yawed.region,
+                 x->omega, pt.yawed.omega, pp.info.reason, pt.info.reason);
+      }
       /* A point the canonical solve puts above the region-2 law, made
        * without the balance's search at its speed (fewer evaluations): its
        * state is the solve's at that speed bit for bit (its ratios are to
@@ -433,25 +480,35 @@ static ys_sweep_memo_stats check_reuse(const char *model, size_t *canon_scaled, 
     }
     ys_case_destroy(c);
     ys_case_destroy(pc);
+    ys_case_destroy(cc);
   }
   assert_true(region2 > 0);
-  /* A region-2 point's ratios: the same bits at every scaled wind speed. */
+  /* A region-2 point's ratios: the same bits at every scaled wind speed
+   * (region 2.0 in a cell: the region over 10). */
+  size_t same_ratio = 0;
   for (size_t p = 0; p < np; p++)
     for (size_t q = p + 1; q < np; q++) {
       size_t is, iv, iw, js, jv, jw;
       ys_job_pair_split(&job, p, &is, &iv, &iw);
       ys_job_pair_split(&job, q, &js, &jv, &jw);
       if (is != js || iv != jv || job.wind_speed.v[iw] == 8.0 || job.wind_speed.v[jw] == 8.0 ||
-          ra[p].region != 0.2 || ra[q].region != 0.2)
+          ra[p].region != 2.0 || ra[q].region != 2.0)
         continue;
       for (size_t k = 0; k < ppp; k++) {
         const ys_cell *x = &a[p * ppp + k], *y = &a[q * ppp + k];
-        if (x->status == YS_OK && y->status == YS_OK && x->region == 0.2 && y->region == 0.2)
+        if (x->status == YS_OK && y->status == YS_OK && x->region == 2.0 && y->region == 2.0) {
           assert_memory_equal(&x->power_ratio, &y->power_ratio, sizeof(double));
+          same_ratio++;
+        }
       }
     }
+  assert_true(same_ratio > 0);
   (void)other;
+  print_message("    %zu yawed states in region 2 scaled where the aligned state is not (torque "
+                "residual at most %.1e, P_r within %.1e of the solve at their speed)\n",
+                yawed_scaled, worst_r, worst_pr);
   *canon_scaled = n_canon_scaled;
+  *scaled_alone = yawed_scaled;
   *held = held_above;
   free(a);
   free(b);
@@ -465,8 +522,8 @@ static ys_sweep_memo_stats check_reuse(const char *model, size_t *canon_scaled, 
 static void wind_speeds_default(void **state)
 {
   (void)state;
-  size_t canon_scaled, held;
-  const ys_sweep_memo_stats st = check_reuse("", &canon_scaled, &held);
+  size_t canon_scaled, held, scaled_alone;
+  const ys_sweep_memo_stats st = check_reuse("", &canon_scaled, &held, &scaled_alone);
   print_message("    pairs %llu scaled, %llu solved; points %llu scaled, %llu solved at their "
                 "speed; canonical points %llu solved, %llu kept\n",
                 st.pairs_scaled, st.pairs_direct, st.points_scaled, st.points_direct,
@@ -485,23 +542,74 @@ static void wind_speeds_default(void **state)
    * at their speed */
   print_message("    %zu points held above the region-2 law\n", held);
   assert_true(held > 0);
+  /* yawed states in region 2 at 11 m/s (aligned in region 2.5) and at 14
+   * m/s (aligned in region 3, a large yaw below rated), scaled */
+  assert_true(scaled_alone > 0);
 }
 
 static void wind_speeds_paper(void **state)
 {
   (void)state;
-  size_t canon_scaled, held;
+  size_t canon_scaled, held, scaled_alone;
   const ys_sweep_memo_stats st =
-      check_reuse("  preset: paper\n  controller: region2\n", &canon_scaled, &held);
+      check_reuse("  preset: paper\n  controller: region2\n", &canon_scaled, &held, &scaled_alone);
   /* T = K Omega^2 everywhere: every pair but 8 m/s's is scaled (at 8 m/s
    * the case is the canonical one itself), and each canonical point is
    * solved once. */
   assert_int_equal(canon_scaled, 0);
   assert_int_equal(held, 0);
+  assert_int_equal(scaled_alone, 0);
   assert_int_equal(st.pairs_scaled, 4 * 7);
   assert_int_equal(st.points_solved, 4 * 7 * 3);
   assert_int_equal(st.points_kept, 4 * 6 * 7 * 3);
   assert_int_equal(st.points_direct, 0);
+}
+
+/* Above rated, a yaw whose torque at the pitch loop's speed is above the
+ * region-3 torque is region 3 at its own wind speed before any canonical
+ * point is asked for: a job at 14 and 20 m/s solves no canonical point for
+ * such yaws (a standalone table above rated costs no region-2 solve), and
+ * at 12 m/s only the points that leave region 3 take one. */
+static void region3_no_canonical(void **state)
+{
+  (void)state;
+  ys_job job = job_winds("", "[0.75, 1.0, 1.25]", "[12, 14, 20]");
+  ys_rotor *rotor;
+  assert_int_equal(ys_rotor_create(&job.turbine, job.model.n_radial, job.model.n_azimuth, &rotor),
+                   YS_OK);
+  const size_t ny = job.yaw.n, ng = job.gain.n, ppp = ny * ng, np = ys_job_pairs(&job);
+  ys_cell *a = calloc(ppp, sizeof(ys_cell));
+  assert_non_null(a);
+  size_t r3 = 0, off_r3_12 = 0;
+  for (size_t p = 0; p < np; p++) {
+    size_t is, iv, iw;
+    ys_job_pair_split(&job, p, &is, &iv, &iw);
+    ys_sweep_memo *memo;
+    assert_int_equal(ys_sweep_memo_create(&memo), YS_OK);
+    ys_cell ref;
+    assert_int_equal(ys_sweep_yaws_memo(rotor, &job, p, 0, ny, NULL, memo, a, &ref), YS_OK);
+    ys_sweep_memo_stats st;
+    ys_sweep_memo_get_stats(memo, &st);
+    ys_sweep_memo_destroy(memo);
+    size_t n3 = 0;
+    for (size_t k = 0; k < ppp; k++) {
+      assert_int_equal(a[k].status, YS_OK);
+      n3 += a[k].region == 3.0;
+    }
+    r3 += n3;
+    if (job.wind_speed.v[iw] == 12.0)
+      off_r3_12 += ppp - n3;
+    /* every point not in region 3 took its canonical point, the others
+     * none (a yaw's gains share its region-3 test) */
+    if (st.points_solved != ppp - n3)
+      fail_msg("pair %zu (%g m/s): %llu canonical points solved for %zu points off region 3", p,
+               job.wind_speed.v[iw], (unsigned long long)st.points_solved, ppp - n3);
+  }
+  print_message("    %zu points in region 3, %zu off it at 12 m/s\n", r3, off_r3_12);
+  assert_true(r3 > 0 && off_r3_12 > 0);
+  free(a);
+  ys_rotor_destroy(rotor);
+  ys_job_free(&job);
 }
 
 /* A memo outlives the rotor it was used with: a new rotor of the same job
@@ -552,6 +660,7 @@ int main(int argc, char **argv)
       T(sub_ranges_bad_input),
       T(wind_speeds_default),
       T(wind_speeds_paper),
+      T(region3_no_canonical),
       T(memo_outlives_rotor),
   };
 #undef T

@@ -177,14 +177,18 @@ out:
   return rc;
 }
 
-/* The aligned state from the canonical case cc: scaled from it where it is
- * in region 2 at the case's wind speed (YS__CANON_REGION2), or
- * YS__CANON_BELOW (cc is kept for the yawed points, which are mostly held
- * at the minimum speed too; the state is the caller's to make), or
- * YS__CANON_ABOVE or YS__CANON_OTHER (nothing changed: the yawed points of
- * an aligned state in region 2.5 or 3 are solved at their own speed, since
- * a canonical solve would cost those that land in region 2 or are
- * decided before any balance more than it saves). */
+/* The aligned state from the canonical case cc: scaled from it where it
+ * is in region 2 at the case's wind speed (YS__CANON_REGION2), or
+ * YS__CANON_BELOW, YS__CANON_ABOVE or YS__CANON_OTHER (region 3 by the
+ * canonical torque at the pitch loop's speed), the state then the
+ * caller's to make. cc is kept for the yawed points in every one of these:
+ * a yawed state that the canonical solve puts in region 2 at this wind
+ * speed is scaled from it, whatever the aligned state's region, and one it
+ * puts below or above the law is held there without the balance's search
+ * (ys_case_point(): where the aligned state is past region 2 a yaw whose
+ * torque at the pitch loop's speed is above the region-3 torque is region
+ * 3 first, without the canonical point). A canonical torque that cannot be
+ * had (a failure) leaves every point to its own wind speed. */
 static int scale_aligned(ys_case *c, ys_case *cc, ys_solve_info *ref_info)
 {
   ys_state a;
@@ -204,10 +208,8 @@ static int scale_aligned(ys_case *c, ys_case *cc, ys_solve_info *ref_info)
   }
   const int cls =
       ys__canon_aligned(c->rt, &c->m, c->k0, &cc->aligned, cc->aligned_unsolved, t_pc, &a, &flags);
-  if (cls == YS__CANON_BELOW) {
-    c->cc = cc;
-    c->canon = 1;
-  }
+  c->cc = cc;
+  c->canon = 1;
   if (cls != YS__CANON_REGION2)
     return cls;
   c->aligned = a;
@@ -226,9 +228,7 @@ static int scale_aligned(ys_case *c, ys_case *cc, ys_solve_info *ref_info)
   if (ref_info)
     *ref_info = cc->aligned_info;
   ys__grid_set(c, a.omega);
-  c->cc = cc;
   c->scaled = 1;
-  c->canon = 1;
   return cls;
 }
 
@@ -357,12 +357,35 @@ static int point_direct(ys_case *c, double yaw, double gain, int cls, ys_point *
 int ys_case_point(ys_case *c, double yaw, double gain, ys_point *out)
 {
   if (c->canon) {
+    int rc;
+    if (ys__case_point_own(c, yaw, gain, out, &rc))
+      return rc;
     ys_point cp;
     const int cst = ys_case_point(c->cc, yaw, gain, &cp);
     int scaled;
     return ys__case_point_from(c, yaw, gain, cst, &cp, out, &scaled);
   }
   return point_direct(c, yaw, gain, YS__CANON_OTHER, out);
+}
+
+int ys__case_point_own(ys_case *c, double yaw, double gain, ys_point *out, int *rc)
+{
+  /* the yaw and gain as point_direct() checks them: a bad one fails there,
+   * before anything is evaluated */
+  const int valid = isfinite(yaw) && fabs(yaw) < M_PI / 2 &&
+                    (c->m.speed_mode != YS_SPEED_TORQUE || (isfinite(gain) && gain > 0.0));
+  if (c->canon && valid && (c->scaled || c->aligned_op.region < YS_REGION_2_5))
+    return 0;
+  const int eval0 = c->n_eval;
+  int region3 = 0;
+  if (c->canon && valid && set_yaw(c, yaw) == YS_OK &&
+      ys__control_region3_first(c, &region3) == YS_OK && !region3)
+    return 0;
+  /* region 3 at this yaw, else a bad input or a failure that the solve at
+   * this wind speed reports as its own */
+  *rc = point_direct(c, yaw, gain, region3 ? YS__CANON_ABOVE : YS__CANON_OTHER, out);
+  out->info.n_eval = c->n_eval - eval0; /* the test's evaluation too */
+  return 1;
 }
 
 int ys__case_point_from(ys_case *c, double yaw, double gain, int cst, const ys_point *cp,
@@ -374,9 +397,9 @@ int ys__case_point_from(ys_case *c, double yaw, double gain, int cst, const ys_p
     *out = *cp;
     return cst;
   }
-  const int cls = ys__canon_point(c->rt, &c->m, cst, cp, gain, c->scaled ? &c->aligned : NULL,
-                                  c->aligned_flags, out);
-  *scaled = cls == YS__CANON_REGION2 && c->scaled;
+  const int cls =
+      ys__canon_point(c->rt, &c->m, cst, cp, gain, &c->aligned, c->scaled, c->aligned_flags, out);
+  *scaled = cls == YS__CANON_REGION2;
   return *scaled ? YS_OK : point_direct(c, yaw, gain, cls, out);
 }
 

@@ -199,6 +199,28 @@ int ys__control_held(ys_case *c, int above_law, double gain, int fast, ys__op *o
   return info->status = rc;
 }
 
+/* ys__control_state()'s first test: near or above rated (the aligned state,
+ * or a yaw of an aligned state past region 2) with the pitch loop at the
+ * torque loop's speed. */
+static int pc_first(const ys_case *c)
+{
+  const ys_controller *k = c->ctrl;
+  const int aligned = c->aligned_op.region == 0;
+  return k->pitch_speed == k->rated_speed && (aligned || c->aligned_op.region >= YS_REGION_2_5);
+}
+
+int ys__control_region3_first(ys_case *c, int *region3)
+{
+  *region3 = 0;
+  if (!pc_first(c))
+    return YS_OK;
+  ys_loads l_pc;
+  const int rc = fixed_loads(c, c->ctrl->pitch_speed, &c->yc.have_pc, &c->yc.at_pc, &l_pc);
+  if (rc == YS_OK)
+    *region3 = l_pc.torque > ys_controller_region3_torque(c->ctrl);
+  return rc;
+}
+
 int ys__control_state(ys_case *c, double gain, int fast, ys__op *op, ys_solve_info *info)
 {
   const ys_controller *k = c->ctrl;
@@ -213,8 +235,7 @@ int ys__control_state(ys_case *c, double gain, int fast, ys__op *op, ys_solve_in
    * speed is above the region-3 torque no balance on K Omega^2 holds
    * below it (the root rule's balance has q <= K above it), so the
    * answer is the same and the search for one is saved. */
-  const int aligned = c->aligned_op.region == 0;
-  if (k->pitch_speed == k->rated_speed && (aligned || c->aligned_op.region >= YS_REGION_2_5)) {
+  if (pc_first(c)) {
     ys_loads l_pc;
     if ((rc = fixed_loads(c, k->pitch_speed, &c->yc.have_pc, &c->yc.at_pc, &l_pc)) != YS_OK) {
       info->n_eval = c->n_eval - eval0;

@@ -128,7 +128,7 @@ int ys__canon_aligned(const ys_rotor *rt, const ys_model *m, double k0, const ys
 }
 
 int ys__canon_point(const ys_rotor *rt, const ys_model *m, int st, const ys_point *cp, double gain,
-                    const ys_state *a, uint32_t a_flags, ys_point *out)
+                    const ys_state *a, int a_scaled, uint32_t a_flags, ys_point *out)
 {
   if (st != YS_OK)
     return YS__CANON_OTHER;
@@ -140,6 +140,14 @@ int ys__canon_point(const ys_rotor *rt, const ys_model *m, int st, const ys_poin
     *out = *cp;
     out->aligned = *a;
     out->yawed = y;
+    if (!a_scaled) {
+      /* the ratios against an aligned state solved at m's wind speed, as
+       * case.c's point_direct() takes them */
+      out->power_ratio = y.power / a->power;
+      out->rotor_speed_ratio = y.omega / a->omega;
+      out->torque_ratio = y.torque / a->torque;
+      out->thrust_ratio = y.thrust / a->thrust;
+    }
     out->flags = flags_at(rt, m, &y, (cp->flags & YS_FLAG_MOMENTUM_UNSOLVED) != 0);
     if (a_flags)
       out->flags |= YS_FLAG_REFERENCE_FLAGGED;

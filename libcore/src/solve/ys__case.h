@@ -202,6 +202,13 @@ int ys__control_state(ys_case *c, double gain, int fast, ys__op *op, ys_solve_in
  * @retval info->status */
 int ys__control_held(ys_case *c, int above_law, double gain, int fast, ys__op *op,
                      ys_solve_info *info);
+/* ys__control_state()'s first test for the current field: where the
+ * aligned state is past region 2 (or being solved) and the pitch loop runs
+ * at the torque loop's speed, *region3 = 1 when the aerodynamic torque at
+ * that speed is above the region-3 torque (the state is region 3 without a
+ * balance), else 0; 0 where the test is not made. The loads are kept for
+ * the yaw (ys__ycache). @retval YS_OK, or the loads' failure */
+int ys__control_region3_first(ys_case *c, int *region3);
 /* Region 3: the smallest pitch at or above the case's pitch at which the
  * aerodynamic torque at speed omega falls to `target` (solve/pitch.c);
  * `hint` (rad, NAN: none) is where to start looking. On success op holds

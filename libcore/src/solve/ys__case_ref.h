@@ -29,15 +29,27 @@ int ys__case_create_canon(const ys_rotor *rotor, double k0, const ys_model *m, c
  * scaled from its canonical case. */
 int ys__case_scaled(const ys_case *c);
 
-/* 1 if c's yawed points are decided from its canonical case (its aligned
- * state scaled, or held at the minimum speed by the canonical solve). */
+/* 1 if c's yawed points are decided from its canonical case: its yawed
+ * states in region 2 scaled from it, the others held where it puts them
+ * (after ys__case_point_own()). */
 int ys__case_canon(const ys_case *c);
 
-/* ys_case_point() of a case with ys__case_canon(), given the canonical
- * point cp of (yaw, gain) (ys_case_point() of the canonical case, status
- * cst): scaled where both states are in region 2 (*scaled = 1), else
- * solved at c's wind speed (held at the minimum speed without a search
- * for the balance where the canonical solve puts it below). */
+/* ys_case_point() of a case with ys__case_canon(), the part made at c's
+ * own wind speed before any canonical point: 1 (*rc and *out set) where
+ * the point is decided there (region 3 by the torque at the pitch loop's
+ * speed where the aligned state is past region 2, the test
+ * ys__control_state() makes first; a bad yaw or gain; a failure of that
+ * test), 0 where the canonical point decides (ys__case_point_from()). */
+int ys__case_point_own(ys_case *c, double yaw, double gain, ys_point *out, int *rc);
+
+/* ys_case_point() of a case with ys__case_canon() where
+ * ys__case_point_own() gave 0, given the canonical point cp of (yaw, gain)
+ * (ys_case_point() of the canonical case, status cst): the yawed state
+ * scaled where the canonical solve puts it in region 2 at c's wind speed
+ * (*scaled = 1; the ratios the canonical point's where the aligned state
+ * is scaled too, else taken against c's own), else solved at c's wind
+ * speed (held below or above the law without a search for the balance
+ * where the canonical solve puts it there). */
 int ys__case_point_from(ys_case *c, double yaw, double gain, int cst, const ys_point *cp,
                         ys_point *out, int *scaled);
 

@@ -9,10 +9,12 @@
  * same at every U (the model has no Reynolds number), and the speed scales
  * as U, torque and thrust as U^2, power as U^3. A sweep therefore solves the
  * region-2 law once, at YS__CANON_WIND_SPEED (the canonical case), and takes
- * a point's cells at wind speed U from it wherever the point's controller is
- * in region 2 at U (both its aligned and its yawed state); everywhere else
- * it solves at U. Which of the two holds is decided from the canonical
- * solution alone, so a cell's bits depend only on its own coordinates. */
+ * a state at wind speed U from it wherever the controller is in region 2 at
+ * U for that state (the aligned one, a yawed one: each on its own; a yawed
+ * state of an aligned state past region 2 after the region-3 test at U);
+ * everywhere else it solves at U. Which of the two holds is decided from
+ * the canonical solution (and that test) alone, so a cell's bits depend
+ * only on its own coordinates. */
 #ifndef YS__SCALE_H
 #define YS__SCALE_H
 
@@ -60,11 +62,12 @@ int ys__canon_aligned(const ys_rotor *rt, const ys_model *m, double k0, const ys
 /* A point at m's wind speed from the canonical point cp (ys_case_point()
  * of the canonical case, status st) with absolute gain `gain`: where its
  * yawed state is (YS__CANON_*; OTHER if st is a failure). On
- * YS__CANON_REGION2 with the scaled aligned state a (and its flags) given,
- * *out holds the point; a NULL: the aligned state was not scaled, nothing
- * written. */
+ * YS__CANON_REGION2 with the aligned state a at m's wind speed (and its
+ * flags) given, *out holds the point: the yawed state scaled, the ratios
+ * the canonical point's where a is scaled too (a_scaled: the same bits),
+ * else taken against a; a NULL: nothing written. */
 int ys__canon_point(const ys_rotor *rt, const ys_model *m, int st, const ys_point *cp, double gain,
-                    const ys_state *a, uint32_t a_flags, ys_point *out);
+                    const ys_state *a, int a_scaled, uint32_t a_flags, ys_point *out);
 
 /* The canonical case of model m and profile p (case.c): m at
  * YS__CANON_WIND_SPEED under T = K Omega^2 at the fine pitch, its aligned

@@ -221,7 +221,10 @@ int ys_sweep_yaws_memo(const ys_rotor *rotor, const ys_job *job, size_t pair, si
       const double yaw = job->yaw.v[yaw_begin + k], gain = ys_job_gain_abs(job, ig);
       ys_point pt;
       int st;
-      if (from_cc) {
+      if (from_cc && ys__case_point_own(c, yaw, gain, &pt, &st)) {
+        /* decided at this wind speed (region 3), no canonical point */
+        mo->stats.points_direct++;
+      } else if (from_cc) {
         const size_t idx = (yaw_begin + k) * ng + ig;
         ys_point cp;
         int cst, from_canon;
