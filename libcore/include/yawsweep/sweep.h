@@ -67,10 +67,12 @@ typedef struct ys_sweep_memo_stats {
  * T = K Omega^2 at the fine pitch a point's ratios, tip-speed ratio, C_p
  * and C_t do not depend on the wind speed, so a sweep solves that law once,
  * at a fixed canonical wind speed (8 m/s), and scales speed, torque, thrust
- * and power to the pair's wind speed wherever the point's controller is in
- * region 2 there (docs/model.md, "One solve for every wind speed of region
- * 2"; a state the canonical solve puts below the minimum speed is held
- * there without a search). A memo keeps those canonical solves of the last
+ * and power to the pair's wind speed wherever the controller is in region
+ * 2 there, for the aligned and for each yawed state on its own (docs/model.md,
+ * "One solve for every wind speed of region 2"; a state the canonical solve
+ * puts below the minimum speed or above the region-2 law is held there
+ * without a search, and above rated a yaw in region 3 at its own speed asks
+ * for no canonical solve). A memo keeps those canonical solves of the last
  * (job, rotor, shear, veer) it saw for every yaw and gain (at most 64 MB;
  * a larger grid solves them where needed), so the next pair of the same
  * profile at another wind speed reuses them. The cells are the same bits
