@@ -18,6 +18,10 @@
 #                               minutes): the same 5-axis table with each worker building
 #                               its own (--no-table-cache), sharing a cold cache folder,
 #                               and on the warm folder a cold run left, 2 repeats each
+#   scripts/bench.sh --five-axis  issue 22's target only (about 4 minutes): the 5-axis
+#                               table of 21 shear x 26 veer x 61 yaws x 10 gains x 12 wind
+#                               speeds (3,996,720 points), default model, yawsweep run on
+#                               the machine's cores, a fresh shared root-table folder, once
 # The service section's runs share their workers' root tables as by default, each in a
 # cache folder of its own, removed after it; every other section but --tables runs with
 # the shared root-table cache off (YAWSWEEP_TABLE_CACHE=off). Either way no run reads what
@@ -31,6 +35,7 @@ service_only=0
 journal_only=0
 winds_only=0
 tables_only=0
+five_only=0
 for a in "$@"; do
   case $a in
     --million) million=1 ;;
@@ -38,8 +43,10 @@ for a in "$@"; do
     --journal) journal_only=1 ;;
     --winds) winds_only=1 ;;
     --tables) tables_only=1 ;;
+    --five-axis) five_only=1 ;;
     *)
-      echo "usage: scripts/bench.sh [--service] [--million] [--journal] [--winds] [--tables]" >&2
+      echo "usage: scripts/bench.sh [--service] [--million] [--journal] [--winds] [--tables]" \
+        "[--five-axis]" >&2
       exit 2
       ;;
   esac
@@ -194,6 +201,27 @@ if [ $tables_only -eq 1 ]; then
   same_tables "$work/tables_own.nc" "$work/tables_cold.nc"
   same_tables "$work/tables_own.nc" "$work/tables_warm.nc"
   awk '{ w[$1] += $3; n[$1]++ } END { printf "a cold shared folder against each worker its own: %.2fx faster; a warm folder: %.2fx (mean wall of %d runs each)\n", (w["own"] / n["own"]) / (w["cold"] / n["cold"]), (w["own"] / n["own"]) / (w["warm"] / n["warm"]), n["own"] }' "$work/tables.txt"
+  exit 0
+fi
+# ---- issue 22's target: the 4 M-point 5-axis table ----
+# 21 shear x 26 veer x 12 wind speeds x 61 yaws x 10 gains, default model,
+# yawsweep run on $jobs workers sharing a fresh root-table folder (the
+# first use of the tables included, as a new host pays it), once.
+if [ $five_only -eq 1 ]; then
+  echo "== the 5-axis target: 21 shear x 26 veer x 12 wind speeds x 61 yaws x 10 gains (3,996,720 points), default model, yawsweep run on $jobs workers"
+  cat >"$work/five.yaml" <<YAML
+name: five
+turbine: builtin
+grid:
+  shear: "-0.1:0.3:0.02"
+  veer_deg: "0:25:1"
+  wind_speed: [4, 5, 6, 7, 8, 9, 10, 11, 12, 14, 17, 20]
+  yaw_deg: "-30:30:1"
+  gain: "0.775:1.225:0.05"
+YAML
+  tcache=$(mktemp -d /dev/shm/yawsweep-bench-XXXXXX)
+  trap 'rm -rf "$work" "$tcache"' EXIT INT TERM
+  timed_run five cold 1 --table-cache "$tcache"
   exit 0
 fi
 if [ $service_only -eq 0 ]; then
