@@ -308,7 +308,7 @@ static ys_sweep_memo_stats check_reuse(const char *model, size_t *canon_scaled, 
                                        size_t *scaled_alone)
 {
   size_t n_canon_scaled = 0;
-  ys_job job = job_winds(model, "[0.75, 1.0, 1.25]", "[4, 5, 6.5, 8, 10, 11, 14, 20]");
+  ys_job job = job_winds(model, "[0.75, 1.0, 1.25]", "[4, 5, 6.5, 8, 10, 11, 12, 14, 20]");
   ys_rotor *rotor;
   assert_int_equal(ys_rotor_create(&job.turbine, job.model.n_radial, job.model.n_azimuth, &rotor),
                    YS_OK);
@@ -400,16 +400,20 @@ static ys_sweep_memo_stats check_reuse(const char *model, size_t *canon_scaled, 
         fail_msg("pair %zu (8 m/s) point %zu: P_r %.17g against %.17g solved at 8 m/s", p, k,
                  x->power_ratio, pt.power_ratio);
       /* Two fast solves of the same balance (the canonical one scaled, and
-       * one at this speed), each taking its inverse quadratic step
-       * unverified: at this test's coarse resolution their torque
-       * residuals, evaluated afresh, reach 7.5e-8; the speed moves by
-       * r / |d ln q / d ln Omega| and the power, K Omega^3, by three times
-       * that. */
-      if (fabs(x->power_ratio - pt.power_ratio) > 3e-7 ||
-          fabs(x->rotor_speed_ratio - pt.rotor_speed_ratio) > 1e-7 ||
-          fabs(x->thrust_ratio - pt.thrust_ratio) > 3e-7 ||
-          fabs(x->power / pt.yawed.power - 1.0) > 3e-7 ||
-          fabs(x->thrust / pt.yawed.thrust - 1.0) > 3e-7 ||
+       * one at this speed). Where the aligned state is scaled too, both
+       * grids start from the same aligned tip-speed ratio: within 1e-8.
+       * Where it is not, the grids differ, and each solve takes its inverse
+       * quadratic step unverified: at this test's coarse resolution their
+       * torque residuals, evaluated afresh, reach 7.5e-8; the speed moves
+       * by r / |d ln q / d ln Omega| and the power, K Omega^3, by three
+       * times that. */
+      const double tol = ys__case_scaled(pc) ? 1e-8 : 3e-7,
+                   tol_w = ys__case_scaled(pc) ? 1e-8 : 1e-7;
+      if (fabs(x->power_ratio - pt.power_ratio) > tol ||
+          fabs(x->rotor_speed_ratio - pt.rotor_speed_ratio) > tol_w ||
+          fabs(x->thrust_ratio - pt.thrust_ratio) > tol ||
+          fabs(x->power / pt.yawed.power - 1.0) > tol ||
+          fabs(x->thrust / pt.yawed.thrust - 1.0) > tol ||
           fabs(x->region * 10.0 - pt.yawed.region) > 1e-9 || x->flags != pt.flags)
         fail_msg("pair %zu (%g m/s) point %zu: P_r %.12g against %.12g at its own speed, region "
                  "%g against %d, flags %#x against %#x",
@@ -528,7 +532,7 @@ static void wind_speeds_default(void **state)
                 "speed; canonical points %llu solved, %llu kept\n",
                 st.pairs_scaled, st.pairs_direct, st.points_scaled, st.points_direct,
                 st.points_solved, st.points_kept);
-  /* 4 (shear, veer) x 8 wind speeds: regions 1.5 to 3 of the built-in
+  /* 4 (shear, veer) x 9 wind speeds: regions 1.5 to 3 of the built-in
    * turbine under its controller, so some pairs and points are scaled and
    * some solved at their own speed. */
   assert_true(st.pairs_scaled > 0 && st.pairs_direct > 0);
@@ -559,17 +563,18 @@ static void wind_speeds_paper(void **state)
   assert_int_equal(canon_scaled, 0);
   assert_int_equal(held, 0);
   assert_int_equal(scaled_alone, 0);
-  assert_int_equal(st.pairs_scaled, 4 * 7);
+  /* 4 profiles x 9 wind speeds, 7 yaws x 3 gains */
+  assert_int_equal(st.pairs_scaled, 4 * 8);
   assert_int_equal(st.points_solved, 4 * 7 * 3);
-  assert_int_equal(st.points_kept, 4 * 6 * 7 * 3);
+  assert_int_equal(st.points_kept, 4 * 7 * 7 * 3);
   assert_int_equal(st.points_direct, 0);
 }
 
 /* Above rated, a yaw whose torque at the pitch loop's speed is above the
  * region-3 torque is region 3 at its own wind speed before any canonical
- * point is asked for: a job at 14 and 20 m/s solves no canonical point for
- * such yaws (a standalone table above rated costs no region-2 solve), and
- * at 12 m/s only the points that leave region 3 take one. */
+ * point is asked for: a job at 14 and 20 m/s asks for no canonical point
+ * for such yaws, and at 12 m/s only the points that leave region 3 take
+ * one. A bad yaw or gain of such a pair fails as it fails at any speed. */
 static void region3_no_canonical(void **state)
 {
   (void)state;
@@ -607,6 +612,22 @@ static void region3_no_canonical(void **state)
   }
   print_message("    %zu points in region 3, %zu off it at 12 m/s\n", r3, off_r3_12);
   assert_true(r3 > 0 && off_r3_12 > 0);
+  /* bad input on a pair above rated: the statuses and reasons of any
+   * speed, no number */
+  ys_model m = ys_job_pair_model(&job, np - 1);
+  const ys_profile pr = ys_profile_power_law(job.shear.v[0], job.veer.v[0]);
+  ys_case *c;
+  assert_int_equal(ys_case_create(rotor, job.turbine.k0, &m, &pr, &c, NULL), YS_OK);
+  const double bad[][2] = {{ys_angle_rad(95.0), 1.0}, {NAN, 1.0}, {0.1, -1.0}, {0.1, NAN}};
+  const int want[] = {YS_ERR_RANGE, YS_ERR_NONFINITE, YS_ERR_RANGE, YS_ERR_NONFINITE};
+  for (size_t i = 0; i < 4; i++) {
+    ys_point pt;
+    assert_int_equal(ys_case_point(c, bad[i][0], bad[i][1] * job.turbine.k0, &pt), want[i]);
+    assert_int_equal(pt.info.status, want[i]);
+    assert_true(isnan(pt.power_ratio) && isnan(pt.yawed.power));
+    assert_non_null(strstr(pt.info.reason, bad[i][1] > 0.0 ? "yaw" : "gain"));
+  }
+  ys_case_destroy(c);
   free(a);
   ys_rotor_destroy(rotor);
   ys_job_free(&job);

@@ -354,6 +354,27 @@ int ys_case_eval(ys_case *c, double yaw, double omega, ys_state *state)
 
 static int point_direct(ys_case *c, double yaw, double gain, int cls, ys_point *out);
 
+/* A failed point carries no number that could pass for a result. */
+static void fail_yawed(ys_point *out, double gain)
+{
+  out->yawed.omega = out->yawed.tsr = out->yawed.torque = out->yawed.thrust = NAN;
+  out->yawed.power = out->yawed.cp = out->yawed.ct = NAN;
+  out->yawed.pitch = out->yawed.power_el = out->yawed.induction = NAN;
+  out->yawed.gain = gain;
+}
+
+/* A point that failed before any solve: the aligned state, every ratio
+ * NaN, the yawed state failed. */
+static void point_failed(const ys_case *c, double yaw, double gain, ys_point *out)
+{
+  memset(out, 0, sizeof(*out));
+  out->yaw = yaw;
+  out->aligned = c->aligned;
+  out->power_ratio = out->rotor_speed_ratio = out->torque_ratio = out->thrust_ratio = NAN;
+  out->info.residual = NAN;
+  fail_yawed(out, gain);
+}
+
 int ys_case_point(ys_case *c, double yaw, double gain, ys_point *out)
 {
   if (c->canon) {
@@ -377,10 +398,20 @@ int ys__case_point_own(ys_case *c, double yaw, double gain, ys_point *out, int *
   if (c->canon && valid && (c->scaled || c->aligned_op.region < YS_REGION_2_5))
     return 0;
   const int eval0 = c->n_eval;
-  int region3 = 0;
-  if (c->canon && valid && set_yaw(c, yaw) == YS_OK &&
-      ys__control_region3_first(c, &region3) == YS_OK && !region3)
+  int region3 = 0, trc = YS_ERR_INVAL;
+  if (c->canon && valid && (trc = set_yaw(c, yaw)) == YS_OK &&
+      (trc = ys__control_region3_first(c, &region3)) == YS_OK && !region3) {
+    c->pending_eval = c->n_eval - eval0; /* counted with the canonical point */
     return 0;
+  }
+  if (trc == YS_ERR_NOMEM) {
+    /* a failed point, not one solved by the other rule (the rule must not
+     * depend on the memory a process has) */
+    point_failed(c, yaw, gain, out);
+    snprintf(out->info.reason, sizeof(out->info.reason), "out of memory");
+    *rc = out->info.status = YS_ERR_NOMEM;
+    return 1;
+  }
   /* region 3 at this yaw, else a bad input or a failure that the solve at
    * this wind speed reports as its own */
   *rc = point_direct(c, yaw, gain, region3 ? YS__CANON_ABOVE : YS__CANON_OTHER, out);
@@ -391,6 +422,8 @@ int ys__case_point_own(ys_case *c, double yaw, double gain, ys_point *out, int *
 int ys__case_point_from(ys_case *c, double yaw, double gain, int cst, const ys_point *cp,
                         ys_point *out, int *scaled)
 {
+  const int pending = c->pending_eval;
+  c->pending_eval = 0;
   if (cst == YS_ERR_NOMEM) {
     /* a failed point, not one solved by the other rule */
     *scaled = 0;
@@ -400,7 +433,9 @@ int ys__case_point_from(ys_case *c, double yaw, double gain, int cst, const ys_p
   const int cls =
       ys__canon_point(c->rt, &c->m, cst, cp, gain, &c->aligned, c->scaled, c->aligned_flags, out);
   *scaled = cls == YS__CANON_REGION2;
-  return *scaled ? YS_OK : point_direct(c, yaw, gain, cls, out);
+  const int rc = *scaled ? YS_OK : point_direct(c, yaw, gain, cls, out);
+  out->info.n_eval += pending;
+  return rc;
 }
 
 /* The point solved at the case's own wind speed; cls: where the canonical
@@ -483,12 +518,7 @@ static int point_direct(ys_case *c, double yaw, double gain, int cls, ys_point *
   rc = YS_OK;
 out:
   info->status = rc;
-  if (rc != YS_OK) {
-    /* A failed point carries no number that could pass for a result. */
-    out->yawed.omega = out->yawed.tsr = out->yawed.torque = out->yawed.thrust = NAN;
-    out->yawed.power = out->yawed.cp = out->yawed.ct = NAN;
-    out->yawed.pitch = out->yawed.power_el = out->yawed.induction = NAN;
-    out->yawed.gain = gain;
-  }
+  if (rc != YS_OK)
+    fail_yawed(out, gain);
   return rc;
 }

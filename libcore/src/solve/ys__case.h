@@ -118,13 +118,13 @@ struct ys_case {
   double fine_pitch; /* the below-rated pitch (the model's or the turbine's) */
   ys__ycache yc;
   int no_root; /* YS__NO_ROOT_* of the last ys__bracket */
-  /* Region 2 from the canonical case (ys__scale.h): cc when `scaled`, i.e.
-   * the aligned state was scaled from it; owned by a case ys_case_create()
-   * made, borrowed by a sweep's. */
+  /* Region 2 from the canonical case (ys__scale.h): cc, owned by a case
+   * ys_case_create() made, borrowed by a sweep's; `scaled` when the aligned
+   * state was scaled from it. */
   ys_case *cc;
   int cc_owned, scaled;
-  int canon; /* cc decides the yawed points' region (aligned scaled, or held at the minimum speed)
-              */
+  int canon;        /* cc decides the yawed points (whatever the aligned state's region) */
+  int pending_eval; /* evaluations of ys__case_point_own() for the next canonical point */
   ys_state aligned;
   ys__op aligned_op;
   ys_solve_info aligned_info;
