@@ -272,8 +272,9 @@ static void sub_ranges_bad_input(void **state)
  * order and cut into yaw runs; the memo is used (canonical points kept,
  * cells scaled, the rest solved at their own speed); each cell agrees with
  * a solve at its own wind speed (the old path: ys_case_create() at the
- * pair's model) to 1e-8 in every ratio and relative in every load, with the
- * same status, region and flags; ys_case_point() of a case from
+ * pair's model) to 1e-8 in every ratio and relative in every load where
+ * the aligned state is scaled (3e-7 where it is not, the grids differing),
+ * with the same status, region and flags; ys_case_point() of a case from
  * ys_case_create() gives the table's bits; and the ratios of a region-2 point are
  * the same bits at every wind speed that scales it. Returns the stats of
  * the forward memo. */
@@ -618,6 +619,9 @@ static void region3_no_canonical(void **state)
   const ys_profile pr = ys_profile_power_law(job.shear.v[0], job.veer.v[0]);
   ys_case *c;
   assert_int_equal(ys_case_create(rotor, job.turbine.k0, &m, &pr, &c, NULL), YS_OK);
+  /* the case of an aligned state past region 2 that consults its
+   * canonical case */
+  assert_true(ys__case_canon(c) && !ys__case_scaled(c));
   const double bad[][2] = {{ys_angle_rad(95.0), 1.0}, {NAN, 1.0}, {0.1, -1.0}, {0.1, NAN}};
   const int want[] = {YS_ERR_RANGE, YS_ERR_NONFINITE, YS_ERR_RANGE, YS_ERR_NONFINITE};
   for (size_t i = 0; i < 4; i++) {
@@ -625,6 +629,7 @@ static void region3_no_canonical(void **state)
     assert_int_equal(ys_case_point(c, bad[i][0], bad[i][1] * job.turbine.k0, &pt), want[i]);
     assert_int_equal(pt.info.status, want[i]);
     assert_true(isnan(pt.power_ratio) && isnan(pt.yawed.power));
+    assert_int_equal(pt.info.n_eval, 0); /* failed before any evaluation */
     assert_non_null(strstr(pt.info.reason, bad[i][1] > 0.0 ? "yaw" : "gain"));
   }
   ys_case_destroy(c);

@@ -371,7 +371,6 @@ static void point_failed(const ys_case *c, double yaw, double gain, ys_point *ou
   out->yaw = yaw;
   out->aligned = c->aligned;
   out->power_ratio = out->rotor_speed_ratio = out->torque_ratio = out->thrust_ratio = NAN;
-  out->info.residual = NAN;
   fail_yawed(out, gain);
 }
 
@@ -408,7 +407,9 @@ int ys__case_point_own(ys_case *c, double yaw, double gain, ys_point *out, int *
     /* a failed point, not one solved by the other rule (the rule must not
      * depend on the memory a process has) */
     point_failed(c, yaw, gain, out);
-    snprintf(out->info.reason, sizeof(out->info.reason), "out of memory");
+    snprintf(out->info.reason, sizeof(out->info.reason), "%s at the pitch loop's speed",
+             ys_strerror(trc));
+    out->info.n_eval = c->n_eval - eval0;
     *rc = out->info.status = YS_ERR_NOMEM;
     return 1;
   }
@@ -425,9 +426,12 @@ int ys__case_point_from(ys_case *c, double yaw, double gain, int cst, const ys_p
   const int pending = c->pending_eval;
   c->pending_eval = 0;
   if (cst == YS_ERR_NOMEM) {
-    /* a failed point, not one solved by the other rule */
+    /* a failed point, not one solved by the other rule (the canonical
+     * point's failure, with this case's aligned state) */
     *scaled = 0;
     *out = *cp;
+    out->aligned = c->aligned;
+    out->info.n_eval += pending;
     return cst;
   }
   const int cls =
