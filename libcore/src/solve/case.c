@@ -363,15 +363,30 @@ static void fail_yawed(ys_point *out, double gain)
   out->yawed.gain = gain;
 }
 
-/* A point that failed before any solve: the aligned state, every ratio
- * NaN, the yawed state failed. */
-static void point_failed(const ys_case *c, double yaw, double gain, ys_point *out)
+/* A point before its solve: the aligned state, every ratio NaN. */
+static void point_start(const ys_case *c, double yaw, ys_point *out)
 {
   memset(out, 0, sizeof(*out));
   out->yaw = yaw;
   out->aligned = c->aligned;
   out->power_ratio = out->rotor_speed_ratio = out->torque_ratio = out->thrust_ratio = NAN;
-  fail_yawed(out, gain);
+}
+
+/* YS_OK if a point at (yaw, gain) can be solved, else the status and, in
+ * why (may be NULL), the reason. */
+static int check_input(const ys_case *c, double yaw, double gain, char *why, size_t n)
+{
+  if (!isfinite(yaw) || !(fabs(yaw) < M_PI / 2)) {
+    if (why)
+      snprintf(why, n, "yaw must be inside (-90, 90) deg");
+    return isfinite(yaw) ? YS_ERR_RANGE : YS_ERR_NONFINITE;
+  }
+  if (c->m.speed_mode == YS_SPEED_TORQUE && (!isfinite(gain) || !(gain > 0.0))) {
+    if (why)
+      snprintf(why, n, "torque gain must be positive and finite");
+    return isfinite(gain) ? YS_ERR_RANGE : YS_ERR_NONFINITE;
+  }
+  return YS_OK;
 }
 
 int ys_case_point(ys_case *c, double yaw, double gain, ys_point *out)
@@ -390,10 +405,9 @@ int ys_case_point(ys_case *c, double yaw, double gain, ys_point *out)
 
 int ys__case_point_own(ys_case *c, double yaw, double gain, ys_point *out, int *rc)
 {
-  /* the yaw and gain as point_direct() checks them: a bad one fails there,
-   * before anything is evaluated */
-  const int valid = isfinite(yaw) && fabs(yaw) < M_PI / 2 &&
-                    (c->m.speed_mode != YS_SPEED_TORQUE || (isfinite(gain) && gain > 0.0));
+  /* a bad yaw or gain fails in point_direct(), before anything is
+   * evaluated */
+  const int valid = check_input(c, yaw, gain, NULL, 0) == YS_OK;
   if (c->canon && valid && (c->scaled || c->aligned_op.region < YS_REGION_2_5))
     return 0;
   const int eval0 = c->n_eval;
@@ -406,7 +420,8 @@ int ys__case_point_own(ys_case *c, double yaw, double gain, ys_point *out, int *
   if (trc == YS_ERR_NOMEM) {
     /* a failed point, not one solved by the other rule (the rule must not
      * depend on the memory a process has) */
-    point_failed(c, yaw, gain, out);
+    point_start(c, yaw, out);
+    fail_yawed(out, gain);
     snprintf(out->info.reason, sizeof(out->info.reason), "%s at the pitch loop's speed",
              ys_strerror(trc));
     out->info.n_eval = c->n_eval - eval0;
@@ -448,22 +463,11 @@ int ys__case_point_from(ys_case *c, double yaw, double gain, int cst, const ys_p
  * again). */
 static int point_direct(ys_case *c, double yaw, double gain, int cls, ys_point *out)
 {
-  memset(out, 0, sizeof(*out));
-  out->yaw = yaw;
-  out->aligned = c->aligned;
-  out->power_ratio = out->rotor_speed_ratio = out->torque_ratio = out->thrust_ratio = NAN;
+  point_start(c, yaw, out);
   ys_solve_info *info = &out->info;
-  int rc;
-  if (!isfinite(yaw) || !(fabs(yaw) < M_PI / 2)) {
-    rc = isfinite(yaw) ? YS_ERR_RANGE : YS_ERR_NONFINITE;
-    snprintf(info->reason, sizeof(info->reason), "yaw must be inside (-90, 90) deg");
+  int rc = check_input(c, yaw, gain, info->reason, sizeof(info->reason));
+  if (rc != YS_OK)
     goto out;
-  }
-  if (c->m.speed_mode == YS_SPEED_TORQUE && (!isfinite(gain) || !(gain > 0.0))) {
-    rc = isfinite(gain) ? YS_ERR_RANGE : YS_ERR_NONFINITE;
-    snprintf(info->reason, sizeof(info->reason), "torque gain must be positive and finite");
-    goto out;
-  }
   if ((rc = set_yaw(c, yaw)) != YS_OK) {
     snprintf(info->reason, sizeof(info->reason), "inflow profile gave non-finite values");
     goto out;
@@ -514,11 +518,8 @@ static int point_direct(ys_case *c, double yaw, double gain, int cls, ys_point *
   out->flags = ys_case_state_flags(c, &out->yawed, l.unsolved) | op.flags;
   if (c->aligned_flags)
     out->flags |= YS_FLAG_REFERENCE_FLAGGED;
-  out->power_ratio = out->yawed.power / c->aligned.power;
-  out->rotor_speed_ratio = omega / omega0;
   /* below cut-in the rotor stands: no torque, no thrust, every ratio 0 */
-  out->torque_ratio = out->yawed.torque / c->aligned.torque;
-  out->thrust_ratio = out->yawed.thrust / c->aligned.thrust;
+  ys__point_ratios(out);
   rc = YS_OK;
 out:
   info->status = rc;

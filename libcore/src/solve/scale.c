@@ -61,6 +61,14 @@ uint32_t ys__state_flags(const ys_rotor *rt, int full, const ys_state *s, size_t
   return f;
 }
 
+void ys__point_ratios(ys_point *p)
+{
+  p->power_ratio = p->yawed.power / p->aligned.power;
+  p->rotor_speed_ratio = p->yawed.omega / p->aligned.omega;
+  p->torque_ratio = p->yawed.torque / p->aligned.torque;
+  p->thrust_ratio = p->yawed.thrust / p->aligned.thrust;
+}
+
 /* A canonical state at s = U / U_c times the canonical wind speed. */
 static void scaled(const ys_state *c, double s, double eff, ys_state *x)
 {
@@ -140,14 +148,8 @@ int ys__canon_point(const ys_rotor *rt, const ys_model *m, int st, const ys_poin
     *out = *cp;
     out->aligned = *a;
     out->yawed = y;
-    if (!a_scaled) {
-      /* the ratios against an aligned state solved at m's wind speed, as
-       * case.c's point_direct() takes them */
-      out->power_ratio = y.power / a->power;
-      out->rotor_speed_ratio = y.omega / a->omega;
-      out->torque_ratio = y.torque / a->torque;
-      out->thrust_ratio = y.thrust / a->thrust;
-    }
+    if (!a_scaled)
+      ys__point_ratios(out); /* against an aligned state solved at m's wind speed */
     out->flags = flags_at(rt, m, &y, (cp->flags & YS_FLAG_MOMENTUM_UNSOLVED) != 0);
     if (a_flags)
       out->flags |= YS_FLAG_REFERENCE_FLAGGED;

@@ -69,6 +69,10 @@ int ys__canon_aligned(const ys_rotor *rt, const ys_model *m, double k0, const ys
 int ys__canon_point(const ys_rotor *rt, const ys_model *m, int st, const ys_point *cp, double gain,
                     const ys_state *a, int a_scaled, uint32_t a_flags, ys_point *out);
 
+/* A point's ratios (P_r, Omega_r, T_r, F_r) from its yawed and aligned
+ * states, as every solve takes them. */
+void ys__point_ratios(ys_point *p);
+
 /* The canonical case of model m and profile p (case.c): m at
  * YS__CANON_WIND_SPEED under T = K Omega^2 at the fine pitch, its aligned
  * reference solved. @retval as ys_case_create() */
